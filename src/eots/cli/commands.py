@@ -1,0 +1,73 @@
+"""``eots run`` and ``eots list``."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from eots.cli.main import app
+from eots.config.presets import (
+    CONTROLLER_IDS,
+    ConfigError,
+    axis_names,
+    gains_families,
+    load_scenario,
+    scenario_names,
+)
+
+
+def fail(message: str) -> typer.Exit:
+    """Print ``message`` to stderr and return the exit to raise."""
+    typer.echo(f"error: {message}", err=True)
+    return typer.Exit(code=2)
+
+
+@app.command("list")
+def list_presets() -> None:
+    """Presets, scenarios and controllers."""
+    typer.echo("axes:        " + ", ".join(axis_names()))
+    typer.echo("scenarios:   " + ", ".join(scenario_names()))
+    typer.echo("controllers: " + ", ".join(CONTROLLER_IDS))
+    typer.echo("gain sets:   " + ", ".join(gains_families()))
+
+
+@app.command()
+def run(
+    scenario: Annotated[str, typer.Argument(help="scenario id (see `eots list`) or TOML file")],
+    controller: Annotated[str, typer.Option(help="controller id")] = "nftsm",
+    config: Annotated[Path | None, typer.Option(help="TOML overriding scenario tables")] = None,
+    save: Annotated[Path | None, typer.Option(help="trace file, .csv or .parquet")] = None,
+    plot: Annotated[Path | None, typer.Option(help="figure file, .png")] = None,
+    as_json: Annotated[bool, typer.Option("--json", help="print metrics as JSON")] = False,
+) -> None:
+    """Simulate one scenario with one controller and print its metrics."""
+    from eots.analysis.metrics import summary
+    from eots.config.presets import read_toml
+    from eots.sim.simulate import SimulationDiverged, simulate
+
+    if controller not in CONTROLLER_IDS:
+        raise fail(f"unknown controller {controller!r}; valid: {', '.join(CONTROLLER_IDS)}")
+    try:
+        overrides = read_toml(config) if config else None
+        sc = load_scenario(scenario, controller, overrides=overrides)
+        result = simulate(sc)
+    except (ConfigError, SimulationDiverged, ValueError) as exc:
+        raise fail(str(exc)) from None
+    metrics = summary(result)
+    if save:
+        result.save(save)
+    if plot:
+        fig = result.plot(("angle", "error", "voltage"))
+        fig.savefig(plot, dpi=120)
+    if as_json:
+        typer.echo(json.dumps(metrics, indent=2, allow_nan=False,
+                              default=lambda v: None))
+    else:
+        for key, value in metrics.items():
+            shown = "—" if value is None or (isinstance(value, float) and math.isnan(value)) \
+                else f"{value:.6g}" if isinstance(value, float) else value
+            typer.echo(f"{key:28s} {shown}")

@@ -1,0 +1,56 @@
+"""Shared pieces of the validated configuration: strict models and unit-carrying floats."""
+
+from __future__ import annotations
+
+from typing import Annotated, Any
+
+from pydantic import BaseModel, BeforeValidator, ConfigDict, ValidationInfo
+
+from eots.units import UnitError, to_si
+
+
+class Model(BaseModel):
+    """Strict, immutable configuration model: unknown keys are errors."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+def _converter(si_unit: str):
+    def convert(value: Any, info: ValidationInfo) -> Any:
+        require = bool(info.context and info.context.get("require_units"))
+        if isinstance(value, str):
+            try:
+                return to_si(value, si_unit, what=info.field_name or "value")
+            except UnitError as exc:
+                raise ValueError(str(exc).split(": ", 1)[-1]) from None
+        if require and isinstance(value, int | float) and not isinstance(value, bool):
+            raise ValueError(
+                f"needs a unit, e.g. \"{value} {si_unit}\" (bare numbers are only accepted "
+                "from Python, in SI)"
+            )
+        return value
+
+    return BeforeValidator(convert)
+
+
+def Dimensional(si_unit: str) -> Any:
+    """A float stored in ``si_unit``; accepts ``"<number> <unit>"`` strings (pint)."""
+    return Annotated[float, _converter(si_unit)]
+
+
+def first_error_line(exc: Exception) -> str:
+    """One line per pydantic error: ``field.path: message (got value)``."""
+    from pydantic import ValidationError
+
+    if not isinstance(exc, ValidationError):
+        return str(exc)
+    parts = []
+    for err in exc.errors():
+        loc = ".".join(str(p) for p in err["loc"]) or "<root>"
+        msg = err["msg"].removeprefix("Value error, ")
+        if err["type"] == "extra_forbidden":
+            msg = "unknown key"
+        elif err["type"] == "missing":
+            msg = "missing field"
+        parts.append(f"{loc}: {msg}")
+    return "; ".join(parts)

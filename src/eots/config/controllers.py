@@ -1,0 +1,102 @@
+"""Controller gains, validated against the theory's ranges (SPEC §2–3, BASELINES).
+
+Gains are in SI (radians). A gain outside the range the stability proof needs is an
+error, not a warning. Defaults are *not* the paper's (it gives none): presets state
+where each value comes from.
+"""
+
+from __future__ import annotations
+
+from typing import Literal
+
+from pydantic import Field, model_validator
+
+from eots.config._base import Model
+
+
+class BoundaryLayer(Model):
+    """Replace sgn(x) by sat(x/width) or tanh(x/width); ``none`` keeps sgn (paper)."""
+
+    kind: Literal["none", "sat", "tanh"] = "none"
+    width: float = Field(default=0.0, ge=0)
+
+    @model_validator(mode="after")
+    def _width(self) -> BoundaryLayer:
+        if self.kind != "none" and self.width <= 0:
+            raise ValueError(f"a {self.kind} boundary layer needs width > 0")
+        return self
+
+
+class Estimation(Model):
+    """Friction observer and adaptive laws shared by NFTSM and AIBSM (SPEC §3, §3a).
+
+    ``compensation = false`` removes the observer and all estimates (ablation);
+    ``adaptation = false`` freezes μ̂, ν̂, Δ̂ at their initial values (ablation).
+    ``projection`` keeps μ̂, ν̂ within the axis's bounds, |Δ̂| ≤ delta_bound and
+    |ẑ| ≤ max(Fs, Fc)/σ0 (SPEC §3a.2).
+    """
+
+    gamma: float = Field(default=1.0, gt=0, description="observer gain γ")
+    eta1: float = Field(default=1000.0, gt=0, description="Δ̂ adaptation gain")
+    eta2: float = Field(default=100.0, gt=0, description="μ̂ adaptation gain")
+    eta3: float = Field(default=100.0, gt=0, description="ν̂ adaptation gain")
+    compensation: bool = True
+    adaptation: bool = True
+    projection: bool = False
+    delta_bound: float = Field(default=2.0, gt=0, description="δ, N m")
+    mu0: float = Field(default=1.0, ge=0)
+    nu0: float = Field(default=1.0, ge=0)
+    delta0: float = 0.0
+
+
+class NFTSMGains(Model):
+    """Robust adaptive NFTSM (SPEC §2–3): surface k1, k2, φ1, φ2; reaching law k3, k4."""
+
+    kind: Literal["nftsm"] = "nftsm"
+    k1: float = Field(gt=0)
+    k2: float = Field(gt=0)
+    phi1: float
+    phi2: float
+    k3: float = Field(gt=0)
+    k4: float = Field(gt=0)
+    estimation: Estimation = Estimation()
+    boundary_layer: BoundaryLayer = BoundaryLayer()
+
+    @model_validator(mode="after")
+    def _theory(self) -> NFTSMGains:
+        if not 1.0 < self.phi2 < 2.0:
+            raise ValueError(f"phi2 must lie in (1, 2); got {self.phi2}")
+        if not self.phi1 > self.phi2:
+            raise ValueError(f"phi1 must exceed phi2 = {self.phi2}; got {self.phi1}")
+        return self
+
+
+class AIBSMGains(Model):
+    """AIBSM baseline derived after [3] (BASELINES §1): c1, c2, λ, k > 0."""
+
+    kind: Literal["aibsm"] = "aibsm"
+    c1: float = Field(gt=0)
+    c2: float = Field(gt=0)
+    lam: float = Field(gt=0, description="λ, integral gain of the virtual rate command")
+    k: float = Field(gt=0, description="switching gain")
+    estimation: Estimation = Estimation()
+    boundary_layer: BoundaryLayer = BoundaryLayer()
+
+
+class PIDGains(Model):
+    """PID with friction feed-forward and anti-windup (BASELINES §2).
+
+    ``coulomb_ff`` (F̂c, N m) and ``viscous_ff`` (σ̂2, N m s/rad) come from
+    identification; 0 gives a plain PID. ``ff_width`` is ε of tanh(ω/ε), rad/s.
+    """
+
+    kind: Literal["pid"] = "pid"
+    kp: float = Field(ge=0, description="1/s²")
+    ki: float = Field(ge=0, description="1/s³")
+    kd: float = Field(ge=0, description="1/s")
+    coulomb_ff: float = Field(default=0.0, ge=0)
+    viscous_ff: float = Field(default=0.0, ge=0)
+    ff_width: float = Field(default=1e-3, gt=0)
+
+
+Gains = NFTSMGains | AIBSMGains | PIDGains

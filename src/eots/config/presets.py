@@ -1,0 +1,156 @@
+"""Loading TOML presets and user files into validated models (DESIGN "config / units").
+
+Axis files carry a unit on every dimensional value (``sigma0 = "473 N*m/deg"``);
+pint converts them to SI radians once, here. Presets live in ``eots/presets``:
+``axes/<name>.toml``, ``scenarios/<id>.toml``, ``controllers/<family>.toml``.
+"""
+
+from __future__ import annotations
+
+import tomllib
+from importlib.resources import files
+from pathlib import Path
+from typing import Any
+
+from pydantic import BaseModel, ValidationError
+
+from eots.config._base import first_error_line
+from eots.config.plant import Axis
+from eots.config.scenario import Scenario
+
+CONTROLLER_IDS = ("nftsm", "aibsm", "pid", "nftsm-nocomp", "nftsm-fixed")
+ABLATIONS = {
+    "nftsm-nocomp": ("nftsm", {"compensation": False}),
+    "nftsm-fixed": ("nftsm", {"adaptation": False}),
+}
+
+
+class ConfigError(ValueError):
+    """A configuration file or preset that cannot be used, in one line."""
+
+
+def preset_root() -> Path:
+    return Path(str(files("eots") / "presets"))
+
+
+def _names(kind: str) -> list[str]:
+    return sorted(p.stem for p in (preset_root() / kind).glob("*.toml"))
+
+
+def axis_names() -> list[str]:
+    return _names("axes")
+
+
+def scenario_names() -> list[str]:
+    return _names("scenarios")
+
+
+def gains_families() -> list[str]:
+    return _names("controllers")
+
+
+def read_toml(path: Path) -> dict[str, Any]:
+    try:
+        with path.open("rb") as fh:
+            return tomllib.load(fh)
+    except FileNotFoundError:
+        raise ConfigError(f"{path}: no such file") from None
+    except tomllib.TOMLDecodeError as exc:
+        raise ConfigError(f"{path}: not valid TOML ({exc})") from None
+
+
+def validate(model: type[BaseModel], data: dict[str, Any], source: str):
+    """Validate ``data`` requiring units on dimensional values; one-line errors."""
+    try:
+        return model.model_validate(data, context={"require_units": True})
+    except ValidationError as exc:
+        raise ConfigError(f"{source}: {first_error_line(exc)}") from None
+
+
+def _resolve(kind: str, name_or_path: str | Path) -> Path:
+    path = Path(name_or_path)
+    if path.suffix == ".toml":
+        return path
+    candidate = preset_root() / kind / f"{name_or_path}.toml"
+    if not candidate.exists():
+        raise ConfigError(f"unknown {kind[:-1]} preset {str(name_or_path)!r}; "
+                          f"valid: {', '.join(_names(kind))}")
+    return candidate
+
+
+def axis_data(name_or_path: str | Path) -> dict[str, Any]:
+    return read_toml(_resolve("axes", name_or_path))
+
+
+def load_axis(name_or_path: str | Path, *, warn: bool = True) -> Axis:
+    """An :class:`Axis` from a preset name or a TOML file; warns when Fs < Fc."""
+    path = _resolve("axes", name_or_path)
+    axis = validate(Axis, read_toml(path), str(path))
+    if warn:
+        axis.friction.warn_if_no_stribeck_dip(f"axis {axis.name!r}")
+    return axis
+
+
+def gains_data(family: str, controller: str) -> dict[str, Any]:
+    """The gains table of ``controller`` in family ``family`` (ablations derived)."""
+    if controller not in CONTROLLER_IDS:
+        raise ConfigError(f"unknown controller {controller!r}; valid: {', '.join(CONTROLLER_IDS)}")
+    data = read_toml(_resolve("controllers", family))
+    base, change = ABLATIONS.get(controller, (controller, {}))
+    if base not in data:
+        raise ConfigError(f"gains family {family!r} has no [{base}] table")
+    table = dict(data[base])
+    if change:
+        table["estimation"] = dict(table.get("estimation", {})) | change
+    return table
+
+
+def tuning_info(family: str) -> dict[str, Any]:
+    """The ``[tuning]`` table of a gains family: objective, budget, seed, how chosen."""
+    return dict(read_toml(_resolve("controllers", family)).get("tuning", {}))
+
+
+def scenario_data(name_or_path: str | Path, controller: str = "nftsm") -> dict[str, Any]:
+    """Raw scenario data with the axis and gains presets filled in."""
+    path = _resolve("scenarios", name_or_path)
+    data = read_toml(path)
+    data = dict(data)
+    axis = data.get("axis", "paper-2019")
+    axis_dict = axis_data(axis) if isinstance(axis, str) else dict(axis)
+    truth = data.pop("truth", {})
+    if truth:
+        axis_dict["friction"] = dict(axis_dict.get("friction", {})) | truth
+    data["axis"] = axis_dict
+    family = data.pop("gains", None)
+    if "controller" not in data:
+        if family is None:
+            raise ConfigError(f"{path}: needs 'gains = <family>' or a [controller] table")
+        data["controller"] = gains_data(family, controller)
+        data["controller_id"] = controller
+    data.setdefault("name", path.stem)
+    return data
+
+
+def load_scenario(name_or_path: str | Path, controller: str = "nftsm", *,
+                  overrides: dict[str, Any] | None = None) -> Scenario:
+    """A validated :class:`Scenario` from a preset id or file, for ``controller``.
+
+    ``overrides`` is merged table by table (e.g. ``{"rig": {"drive_limit": "24 V"}}``).
+    """
+    data = scenario_data(name_or_path, controller)
+    for key, value in (overrides or {}).items():
+        if isinstance(value, dict) and isinstance(data.get(key), dict):
+            data[key] = _merge(data[key], value)
+        else:
+            data[key] = value
+    scenario = validate(Scenario, data, f"scenario {name_or_path!s}")
+    scenario.axis.friction.warn_if_no_stribeck_dip(f"scenario {scenario.name!r}")
+    return scenario
+
+
+def _merge(a: dict[str, Any], b: dict[str, Any]) -> dict[str, Any]:
+    out = dict(a)
+    for k, v in b.items():
+        out[k] = _merge(out[k], v) if isinstance(v, dict) and isinstance(out.get(k), dict) else v
+    return out
+

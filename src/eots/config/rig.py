@@ -1,0 +1,70 @@
+"""How the loop is closed (DESIGN "Rig"; SPEC §6 and §3a.6).
+
+``ideal``: continuous controller integrated with the plant. ``rig``: the controller
+runs at ``sample_period`` with zero-order hold, reads an encoder quantised to
+``encoder_resolution`` plus noise, estimates the rate from it, and its drive
+saturates at ``drive_limit``.
+"""
+
+from __future__ import annotations
+
+from typing import Literal
+
+from pydantic import Field, model_validator
+
+from eots.config._base import Dimensional, Model
+
+
+class BackwardDifference(Model):
+    """ω̂ = (θ_k − θ_{k−N}) / (N Ts), then a first-order low-pass at ``cutoff``."""
+
+    kind: Literal["backward-difference"] = "backward-difference"
+    window: int = Field(default=1, ge=1, le=1000)
+    cutoff: Dimensional("Hz") | None = Field(default=None, gt=0)
+
+
+class TrackingObserver(Model):
+    """Model-assisted second-order observer of (θ, ω) from the quantised angle.
+
+    θ̂' = ω̂ + 2ζω_b (θ_m − θ̂),  ω̂' = b U − (Kt Ke/(J R)) ω̂ + ω_b² (θ_m − θ̂),
+    advanced exactly over each sample. With ``use_model = false`` the b U terms are
+    dropped (a plain linear tracking differentiator).
+    """
+
+    kind: Literal["tracking-observer"] = "tracking-observer"
+    bandwidth: Dimensional("Hz") = Field(default=20.0, gt=0)
+    damping: float = Field(default=1.0, gt=0)
+    use_model: bool = True
+
+
+RateEstimator = BackwardDifference | TrackingObserver
+
+
+class Rig(Model):
+    """Loop closure. Every value here is an assumption the report prints."""
+
+    mode: Literal["ideal", "rig"] = "ideal"
+    sample_period: Dimensional("s") = Field(default=1e-3, gt=0)
+    encoder_resolution: Dimensional("rad") = Field(default=0.0, ge=0)
+    angle_noise_std: Dimensional("rad") = Field(default=0.0, ge=0)
+    rate_estimator: RateEstimator = Field(default_factory=BackwardDifference, discriminator="kind")
+    drive_limit: Dimensional("V") | None = Field(default=None, gt=0)
+    computation_delay: bool = False
+    seed: int = 0
+
+    @model_validator(mode="after")
+    def _ideal_is_ideal(self) -> Rig:
+        if self.mode == "ideal" and (self.encoder_resolution > 0 or self.angle_noise_std > 0):
+            raise ValueError(
+                "encoder_resolution and angle_noise_std apply to mode = 'rig' only; "
+                "the ideal loop measures the true state"
+            )
+        return self
+
+
+class Solver(Model):
+    """Fixed-step integration settings (SPEC §1 "Numerics")."""
+
+    step: Dimensional("s") = Field(default=1e-4, gt=0, le=1e-2)
+    log_period: Dimensional("s") = Field(default=1e-3, gt=0)
+    max_rate: Dimensional("rad/s") = Field(default=50.0, gt=0)

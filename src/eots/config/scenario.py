@@ -1,0 +1,66 @@
+"""A Scenario: Axis + Controller + Reference + Rig + duration (DESIGN "Scenario")."""
+
+from __future__ import annotations
+
+from typing import Annotated
+
+from pydantic import Field, model_validator
+
+from eots.config._base import Dimensional, Model
+from eots.config.controllers import AIBSMGains, NFTSMGains, PIDGains
+from eots.config.plant import Axis
+from eots.config.rig import Rig, Solver
+from eots.config.signals import (
+    Disturbance,
+    RampReference,
+    SineReference,
+    StepReference,
+    TableReference,
+)
+
+GainsField = Annotated[NFTSMGains | AIBSMGains | PIDGains, Field(discriminator="kind")]
+ReferenceField = Annotated[SineReference | StepReference | RampReference | TableReference,
+                           Field(discriminator="kind")]
+
+
+class Scenario(Model):
+    """Everything one simulation needs.
+
+    ``nominal`` is the axis the controller believes in (default: ``axis`` with μ = ν = 1:
+    the controller knows the nominal σ's, not the true scale factors).
+    """
+
+    name: str = "custom"
+    axis: Axis
+    controller: GainsField
+    controller_id: str = ""
+    reference: ReferenceField
+    disturbance: Disturbance = Disturbance()
+    rig: Rig = Rig()
+    solver: Solver = Solver()
+    duration: Dimensional("s") = Field(gt=0)
+    initial_angle: Dimensional("rad") = 0.0
+    initial_rate: Dimensional("rad/s") = 0.0
+    nominal: Axis | None = None
+
+    @model_validator(mode="after")
+    def _steps(self) -> Scenario:
+        if self.rig.mode == "rig" and self.rig.sample_period < self.solver.step * (1 - 1e-9):
+            raise ValueError(
+                f"rig.sample_period ({self.rig.sample_period:g} s) must not be shorter than "
+                f"solver.step ({self.solver.step:g} s)"
+            )
+        if self.solver.log_period > self.duration:
+            raise ValueError("solver.log_period exceeds the duration")
+        return self
+
+    @property
+    def controller_model(self) -> Axis:
+        """The axis the controller uses: ``nominal`` or the true axis with μ = ν = 1."""
+        if self.nominal is not None:
+            return self.nominal
+        return self.axis.with_friction(mu=1.0, nu=1.0)
+
+    def with_(self, **changes) -> Scenario:
+        """A validated copy with top-level fields replaced."""
+        return Scenario.model_validate(self.model_dump() | changes)

@@ -1,0 +1,76 @@
+"""Step-by-step controller API, as on the target DSP (issue "step-by-step API").
+
+>>> ctl = DigitalController(gains, nominal_axis, sample_period=1e-3, drive_limit=24.0)
+>>> ctl.reset()
+>>> u = ctl.update(t, angle_meas, rate_meas, Reference(yd, yd_rate, yd_accel))
+
+``update`` calls the same compiled ``sample_update`` as the engine's rig mode, so a
+full run reproduces the engine's voltages exactly.
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+
+from eots.config.controllers import Gains
+from eots.config.plant import Axis
+from eots.control.discrete import sample_update
+from eots.control.layout import (
+    KIND_CODES,
+    STATE_NAMES,
+    STATE_SIZE,
+    controller_vector,
+    initial_state,
+)
+
+
+class Reference(NamedTuple):
+    """yd (rad), yd' (rad/s), yd'' (rad/s²) at one sample."""
+
+    yd: float
+    yd_rate: float = 0.0
+    yd_accel: float = 0.0
+
+
+class DigitalController:
+    """One controller instance with its own states, advanced once per sample."""
+
+    def __init__(self, gains: Gains, nominal: Axis, *, sample_period: float,
+                 drive_limit: float | None = None) -> None:
+        if not sample_period > 0:
+            raise ValueError(f"sample_period must be > 0 s; got {sample_period}")
+        self.gains = gains
+        self.sample_period = float(sample_period)
+        self._kind = KIND_CODES[gains.kind]
+        self._params = controller_vector(gains, nominal, drive_limit)
+        self._dx = np.zeros(STATE_SIZE)
+        self._relax = np.zeros(STATE_SIZE)
+        self.reset()
+
+    def reset(self) -> None:
+        """Back to the initial estimates (ẑ = 0, μ̂ = μ0, ν̂ = ν0, Δ̂ = Δ0, χ = 0)."""
+        self._state = initial_state(self.gains)
+        self.last_sliding = 0.0
+        self.last_friction_estimate = 0.0
+        self.last_unsaturated = 0.0
+
+    @property
+    def state(self) -> dict[str, float]:
+        """The controller's internal states by name."""
+        return dict(zip(STATE_NAMES, map(float, self._state), strict=True))
+
+    def update(self, t: float, angle_meas: float, rate_meas: float,
+               reference: Reference | tuple[float, float, float]) -> float:
+        """The drive voltage U for this sample; advances the states by one sample period.
+
+        ``t`` is accepted for logging symmetry with the DSP loop; the law is time-invariant.
+        """
+        yd, yd1, yd2 = reference
+        u, u_raw, s, f_hat = sample_update(self._kind, self._params, self._state,
+                                           float(angle_meas), float(rate_meas), float(yd),
+                                           float(yd1), float(yd2), self.sample_period, self._dx,
+                                           self._relax)
+        self.last_sliding, self.last_friction_estimate, self.last_unsaturated = s, f_hat, u_raw
+        return float(u)

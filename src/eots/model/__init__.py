@@ -1,0 +1,19 @@
+"""Axis and friction dynamics (SPEC §1)."""
+
+from eots.model.friction import (
+    breakaway_torque,
+    bristle_rate,
+    friction_torque,
+    relaxation_rate,
+    steady_state_friction,
+    stribeck_g,
+)
+
+__all__ = [
+    "breakaway_torque",
+    "bristle_rate",
+    "friction_torque",
+    "relaxation_rate",
+    "steady_state_friction",
+    "stribeck_g",
+]

@@ -1,0 +1,55 @@
+"""Time-series figures of results (angles shown in degrees, units in every label)."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+
+from eots.sim.result import SIGNAL_UNITS, Result
+
+LABELS = {
+    "angle": "angle", "yd": "reference", "error": "error e1 = y − yd", "rate": "rate",
+    "voltage": "drive voltage U", "friction": "friction torque", "friction_est":
+    "friction estimate", "sliding": "sliding variable", "disturbance": "disturbance Δ",
+    "zhat": "observer ẑ", "muhat": "μ̂", "nuhat": "ν̂", "deltahat": "Δ̂",
+}
+ANGULAR = {"rad": "deg", "rad/s": "deg/s", "rad/s**2": "deg/s²"}
+
+
+def _scaled(name: str, degrees: bool) -> tuple[float, str]:
+    unit = SIGNAL_UNITS.get(name, "-")
+    if degrees and unit in ANGULAR:
+        return 180.0 / math.pi, ANGULAR[unit]
+    return 1.0, unit.replace("**2", "²")
+
+
+def plot_signals(results: Sequence[Result], signals: Sequence[str], *, labels=None,
+                 degrees: bool = True, axes=None, title: str | None = None):
+    """One panel per signal, one line per result; returns the figure."""
+    if axes is None:
+        fig, axes = plt.subplots(len(signals), 1, sharex=True,
+                                 figsize=(8, 1.9 * len(signals) + 0.6), squeeze=False)
+        axes = axes[:, 0]
+    else:
+        fig = axes[0].figure
+    labels = labels or [r.meta.get("controller", f"run {i}") for i, r in enumerate(results)]
+    for ax, name in zip(axes, signals, strict=True):
+        factor, unit = _scaled(name, degrees)
+        if name == "angle":
+            ref = results[0]
+            ax.plot(ref.t, ref.yd * factor, "k--", lw=1.0, label="reference")
+        for r, lab in zip(results, labels, strict=True):
+            ax.plot(r.t, r[name] * factor, lw=1.0, label=lab)
+        ax.set_ylabel(f"{LABELS.get(name, name)} [{unit}]", fontsize=8)
+        ax.grid(alpha=0.3)
+    axes[0].legend(fontsize=7, ncols=min(4, len(results) + 1), loc="best")
+    axes[-1].set_xlabel("time [s]")
+    if title:
+        fig.suptitle(title, fontsize=10)
+    fig.tight_layout()
+    return fig

@@ -1,0 +1,1 @@
+"""Closed-loop simulation: engine, packing, results (DESIGN "sim")."""

@@ -1,0 +1,130 @@
+"""Turn validated configuration into the kernels' plain arrays (DESIGN "Layers")."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+from scipy import interpolate, signal
+
+from eots.config.rig import BackwardDifference, Rig, TrackingObserver
+from eots.config.scenario import Scenario
+from eots.config.signals import (
+    Disturbance,
+    RampReference,
+    SineReference,
+    StepReference,
+    TableReference,
+)
+from eots.control.layout import KIND_CODES, controller_vector, initial_state
+from eots.io.tables import read_columns
+from eots.model.axis import plant_vector
+from eots.sim.rate_estimators import BACKWARD_DIFFERENCE, ESO, MAX_WINDOW
+from eots.sim.waveforms import REF_RAMP, REF_SINE, REF_STEP, REF_TABLE
+
+EMPTY_REF_TABLE = np.zeros((0, 4))
+EMPTY_DIST_TABLE = np.zeros((0, 2))
+
+
+@dataclass(frozen=True)
+class Packed:
+    """Kernel arguments for one scenario."""
+
+    plant: np.ndarray
+    kind: int
+    controller: np.ndarray
+    state0: np.ndarray
+    ref_kind: int
+    ref_params: np.ndarray
+    ref_table: np.ndarray
+    dist_params: np.ndarray
+    dist_table: np.ndarray
+
+
+def pack_reference(ref, duration: float) -> tuple[int, np.ndarray, np.ndarray]:
+    """(kind, params, table) for :func:`eots.sim.waveforms.reference_at`."""
+    if isinstance(ref, SineReference):
+        p = [ref.offset]
+        for c in ref.components:
+            p += [c.amplitude, 2 * math.pi * c.frequency, c.phase]
+        return REF_SINE, np.array(p), EMPTY_REF_TABLE
+    if isinstance(ref, StepReference):
+        rise = ref.rise_time if ref.prefilter == "minimum-jerk" else 0.0
+        return REF_STEP, np.array([ref.time, ref.amplitude, ref.initial, rise]), EMPTY_REF_TABLE
+    if isinstance(ref, RampReference):
+        return REF_RAMP, np.array([ref.time, ref.rate, ref.initial]), EMPTY_REF_TABLE
+    if isinstance(ref, TableReference):
+        cols = read_columns(ref.file, {"time": ref.time_unit, "angle": ref.angle_unit},
+                            {"time": "s", "angle": "rad"}, increasing="time")
+        t, y = cols["time"], cols["angle"]
+        spline = interpolate.CubicSpline(t, y)
+        return REF_TABLE, np.zeros(1), np.column_stack([t, y, spline(t, 1), spline(t, 2)])
+    raise TypeError(f"unknown reference {type(ref).__name__}")
+
+
+def band_limited_noise(std: float, bandwidth: float, duration: float, seed: int) -> np.ndarray:
+    """Rows [t, Δ]: white Gaussian noise through a 2nd-order Butterworth at ``bandwidth``,
+    rescaled to standard deviation ``std``, on a grid 20× finer than the bandwidth."""
+    fs = max(20.0 * bandwidth, 100.0)
+    n = math.ceil(duration * fs) + 2
+    rng = np.random.default_rng(seed)
+    sos = signal.butter(2, bandwidth, fs=fs, output="sos")
+    x = signal.sosfiltfilt(sos, rng.standard_normal(n + 200))[100:100 + n]
+    x *= std / (x.std() or 1.0)
+    return np.column_stack([np.arange(n) / fs, x])
+
+
+def pack_disturbance(dist: Disturbance, duration: float) -> tuple[np.ndarray, np.ndarray]:
+    """(params, table) for :func:`eots.sim.waveforms.disturbance_at`."""
+    p = [dist.constant]
+    for s in dist.sines:
+        p += [s.amplitude, 2 * math.pi * s.frequency, s.phase]
+    table = EMPTY_DIST_TABLE
+    if dist.noise is not None and dist.noise.std > 0:
+        table = band_limited_noise(dist.noise.std, dist.noise.bandwidth, duration, dist.noise.seed)
+    if dist.table is not None:
+        cols = read_columns(Path(dist.table.file),
+                            {"time": dist.table.time_unit, "torque": dist.table.torque_unit},
+                            {"time": "s", "torque": "N*m"}, increasing="time")
+        tab = np.column_stack([cols["time"], cols["torque"]])
+        if table.shape[0]:
+            grid = np.union1d(table[:, 0], tab[:, 0])
+            table = np.column_stack([grid, np.interp(grid, table[:, 0], table[:, 1])
+                                     + np.interp(grid, tab[:, 0], tab[:, 1])])
+        else:
+            table = tab
+    return np.array(p), np.ascontiguousarray(table)
+
+
+def pack_rate_estimator(rig: Rig, scenario: Scenario) -> tuple[int, np.ndarray]:
+    """(kind, params) for :func:`eots.sim.rate_estimators.estimate_rate`."""
+    est = rig.rate_estimator
+    ts = rig.sample_period
+    if isinstance(est, BackwardDifference):
+        if est.window > MAX_WINDOW:
+            raise ValueError(f"rate_estimator.window must be ≤ {MAX_WINDOW}")
+        alpha = 0.0 if est.cutoff is None else 1.0 - math.exp(-2 * math.pi * est.cutoff * ts)
+        return BACKWARD_DIFFERENCE, np.array([float(est.window), alpha])
+    if isinstance(est, TrackingObserver):
+        m = scenario.controller_model.motor
+        wb = 2 * math.pi * est.bandwidth
+        return ESO, np.array([wb, m.input_gain,
+                              m.torque_constant * m.back_emf_constant / (m.inertia * m.resistance),
+                              1.0 if est.use_model else 0.0])
+    raise TypeError(f"unknown rate estimator {type(est).__name__}")
+
+
+def pack(scenario: Scenario) -> Packed:
+    """All kernel arrays of ``scenario``."""
+    rk, rp, rt = pack_reference(scenario.reference, scenario.duration)
+    dp, dt = pack_disturbance(scenario.disturbance, scenario.duration)
+    gains = scenario.controller
+    return Packed(
+        plant=plant_vector(scenario.axis),
+        kind=KIND_CODES[gains.kind],
+        controller=controller_vector(gains, scenario.controller_model, scenario.rig.drive_limit),
+        state0=initial_state(gains),
+        ref_kind=rk, ref_params=rp, ref_table=rt, dist_params=dp, dist_table=dt,
+    )

@@ -1,0 +1,113 @@
+"""Result: named time series in SI plus the scenario that made them (DESIGN "Result")."""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+SIGNAL_UNITS: dict[str, str] = {
+    "t": "s", "yd": "rad", "yd_rate": "rad/s", "yd_accel": "rad/s**2", "angle": "rad",
+    "rate": "rad/s", "bristle": "rad", "voltage": "V", "friction": "N*m",
+    "disturbance": "N*m", "angle_meas": "rad", "rate_meas": "rad/s", "sliding": "-",
+    "friction_est": "N*m", "zhat": "rad", "muhat": "-", "nuhat": "-", "deltahat": "N*m",
+    "integral": "rad*s", "error": "rad",
+}
+
+
+def _column(name: str) -> str:
+    return f"{name} [{SIGNAL_UNITS.get(name, '-')}]"
+
+
+def _name(column: str) -> str:
+    return column.split(" [", 1)[0]
+
+
+@dataclass
+class Result:
+    """A simulation's signals (SI) with ``scenario`` (a dict) and ``meta``.
+
+    Signals: ``t, yd, yd_rate, yd_accel, angle, rate, bristle, voltage, friction,
+    disturbance, angle_meas, rate_meas`` and the controller's internals ``sliding``
+    (s for NFTSM, e2 for AIBSM, e1 for PID), ``friction_est`` (F̂), ``zhat, muhat,
+    nuhat, deltahat, integral``; ``error`` = angle − yd.
+    """
+
+    signals: dict[str, np.ndarray]
+    scenario: dict[str, Any] = field(default_factory=dict)
+    meta: dict[str, Any] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        if "error" not in self.signals and {"angle", "yd"} <= self.signals.keys():
+            self.signals["error"] = self.signals["angle"] - self.signals["yd"]
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        return self.signals[name]
+
+    def __getattr__(self, name: str) -> np.ndarray:
+        signals = self.__dict__.get("signals", {})
+        if name in signals:
+            return signals[name]
+        raise AttributeError(name)
+
+    @property
+    def names(self) -> list[str]:
+        return list(self.signals)
+
+    def to_frame(self) -> pd.DataFrame:
+        """A pandas DataFrame with one column per signal, the unit in each column name."""
+        return pd.DataFrame({_column(k): v for k, v in self.signals.items()})
+
+    def save(self, path: str | Path) -> Path:
+        """Write CSV or Parquet, chosen by the extension; the scenario goes in a sidecar
+        ``.json`` for CSV and in the file's metadata for Parquet."""
+        path = Path(path)
+        frame = self.to_frame()
+        meta = json.dumps({"scenario": self.scenario, "meta": self.meta}, default=str)
+        if path.suffix == ".csv":
+            frame.to_csv(path, index=False, float_format="%.17g")
+            path.with_suffix(".json").write_text(meta)
+        elif path.suffix in (".parquet", ".pq"):
+            import pyarrow as pa
+            import pyarrow.parquet as pq
+
+            table = pa.Table.from_pandas(frame, preserve_index=False)
+            table = table.replace_schema_metadata({**(table.schema.metadata or {}),
+                                                   b"eots": meta.encode()})
+            pq.write_table(table, path)
+        else:
+            raise ValueError(f"{path}: unknown extension {path.suffix!r}; use .csv or .parquet")
+        return path
+
+    @classmethod
+    def load(cls, path: str | Path) -> Result:
+        """Read a file written by :meth:`save`."""
+        path = Path(path)
+        info: dict[str, Any] = {}
+        if path.suffix == ".csv":
+            frame = pd.read_csv(path)
+            side = path.with_suffix(".json")
+            if side.exists():
+                info = json.loads(side.read_text())
+        elif path.suffix in (".parquet", ".pq"):
+            import pyarrow.parquet as pq
+
+            table = pq.read_table(path)
+            raw = (table.schema.metadata or {}).get(b"eots")
+            info = json.loads(raw) if raw else {}
+            frame = table.to_pandas()
+        else:
+            raise ValueError(f"{path}: unknown extension {path.suffix!r}; use .csv or .parquet")
+        signals = {_name(c): frame[c].to_numpy(dtype=float) for c in frame.columns}
+        return cls(signals, info.get("scenario", {}), info.get("meta", {}))
+
+    def plot(self, signals: tuple[str, ...] = ("angle", "error", "voltage"), *,
+             degrees: bool = True, ax=None):
+        """Stacked plots of ``signals`` against time; angles in degrees by default."""
+        from eots.report.plotting import plot_signals
+
+        return plot_signals([self], signals, degrees=degrees, axes=ax)

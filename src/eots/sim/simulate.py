@@ -1,0 +1,106 @@
+"""``simulate(scenario)``: the one entry point over the engine (DESIGN "diffrax" anchor)."""
+
+from __future__ import annotations
+
+import math
+import warnings
+
+import numpy as np
+
+from eots.config.scenario import Scenario
+from eots.sim.engine import LOG_COLUMNS, N_LOG, N_STATE, OK, TOO_FAST, run_ideal, run_rig
+from eots.sim.packing import pack, pack_rate_estimator
+from eots.sim.result import Result
+
+
+class SimulationDiverged(RuntimeError):
+    """The state became non-finite or |ω| exceeded ``solver.max_rate``."""
+
+    def __init__(self, message: str, time: float, state: dict[str, float]):
+        super().__init__(message)
+        self.time = time
+        self.state = state
+
+
+class CoarseEncoderWarning(UserWarning):
+    """One encoder count per sample reads as a rate larger than the reference's (SPEC §3a.6)."""
+
+
+def _steps(span: float, step: float, what: str) -> int:
+    n = span / step
+    if abs(n - round(n)) > 1e-6 * max(1.0, n):
+        raise ValueError(f"{what}: {span:g} s is not a whole multiple of {step:g} s")
+    return round(n)
+
+
+def simulate(scenario: Scenario) -> Result:
+    """Run ``scenario`` on the compiled engine and return its :class:`Result`.
+
+    Raises :class:`SimulationDiverged` with the time and state of failure.
+    """
+    k = pack(scenario)
+    X = np.zeros(N_STATE)
+    X[0], X[1] = scenario.initial_angle, scenario.initial_rate
+    X[3:] = k.state0
+    solver, rig = scenario.solver, scenario.rig
+    if rig.mode == "ideal":
+        h = solver.step
+        n = _steps(scenario.duration, h, "duration / solver.step")
+        every = max(1, _steps(solver.log_period, h, "solver.log_period / solver.step"))
+        logs = np.empty((n // every + 1, N_LOG))
+        rows, status, t_end = run_ideal(X, k.plant, k.kind, k.controller, k.ref_kind,
+                                        k.ref_params, k.ref_table, k.dist_params, k.dist_table,
+                                        h, n, every, solver.max_rate, logs)
+    else:
+        ts = rig.sample_period
+        substeps = max(1, math.ceil(ts / solver.step - 1e-9))
+        n = _steps(scenario.duration, ts, "duration / rig.sample_period")
+        h = ts / substeps
+        every = max(1, round(solver.log_period / h))
+        _warn_coarse_encoder(scenario)
+        noise = np.random.default_rng(rig.seed).normal(0.0, rig.angle_noise_std, n) \
+            if rig.angle_noise_std > 0 else np.zeros(n)
+        est_kind, ep = pack_rate_estimator(rig, scenario)
+        logs = np.empty((n * substeps // every + 1, N_LOG))
+        rows, status, t_end = run_rig(X, k.plant, k.kind, k.controller, k.ref_kind,
+                                      k.ref_params, k.ref_table, k.dist_params, k.dist_table,
+                                      ts, substeps, n, every, solver.max_rate,
+                                      rig.encoder_resolution, noise, est_kind, ep,
+                                      rig.computation_delay, logs)
+    if status != OK:
+        names = ("angle", "rate", "bristle", "zhat", "muhat", "nuhat", "deltahat", "integral")
+        state = dict(zip(names, map(float, X), strict=True))
+        why = (f"|rate| exceeded solver.max_rate = {solver.max_rate:g} rad/s"
+               if status == TOO_FAST else "the state became non-finite")
+        raise SimulationDiverged(
+            f"scenario {scenario.name!r} ({scenario.controller.kind}) diverged at t = "
+            f"{t_end:.6g} s: {why}; state: "
+            + ", ".join(f"{n}={v:.4g}" for n, v in state.items()), t_end, state)
+    signals = {name: logs[:rows, i].copy() for i, name in enumerate(LOG_COLUMNS)}
+    if rig.mode == "ideal":
+        signals.pop("angle_meas")
+        signals.pop("rate_meas")
+    return Result(signals, scenario.model_dump(mode="json"),
+                  {"step_s": h, "mode": rig.mode, "controller": scenario.controller_id
+                   or scenario.controller.kind})
+
+
+def _warn_coarse_encoder(scenario: Scenario) -> None:
+    rig, ref = scenario.rig, scenario.reference
+    if rig.encoder_resolution <= 0:
+        return
+    count_rate = rig.encoder_resolution / rig.sample_period
+    peak = _peak_reference_rate(ref)
+    if peak is not None and count_rate > peak:
+        warnings.warn(
+            f"one encoder count per sample reads as {count_rate:.3g} rad/s, more than the "
+            f"reference's peak rate {peak:.3g} rad/s: the rate estimate is mostly quantisation "
+            "noise (SPEC §3a.6); the rate estimator choice matters",
+            CoarseEncoderWarning, stacklevel=3)
+
+
+def _peak_reference_rate(ref) -> float | None:
+    comps = getattr(ref, "components", None)
+    if comps:
+        return sum(abs(c.amplitude) * 2 * math.pi * c.frequency for c in comps)
+    return None

@@ -1,0 +1,63 @@
+"""Reference yd(t), yd', yd'' and disturbance Δ(t) evaluated inside the kernels.
+
+Packed forms (built by ``eots.sim.packing``):
+- sine reference: rp = [offset, A1, w1, φ1, A2, w2, φ2, …], w = 2πf;
+- step reference: rp = [t0, A, initial, rise_time] (rise_time 0: raw step, else the
+  minimum-jerk quintic);
+- ramp reference: rp = [t0, rate, initial];
+- table reference: rows [t, yd, yd', yd''] linearly interpolated;
+- disturbance: dp = [constant, A1, w1, φ1, …] plus a table [t, Δ] (may be empty).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+REF_SINE, REF_STEP, REF_TABLE, REF_RAMP = 0, 1, 2, 3
+
+
+@njit(cache=True)
+def reference_at(kind: int, rp: np.ndarray, table: np.ndarray, t: float):
+    """(yd, yd', yd'') at time t."""
+    if kind == REF_SINE:
+        y, y1, y2 = rp[0], 0.0, 0.0
+        for i in range((rp.size - 1) // 3):
+            a, w, ph = rp[1 + 3 * i], rp[2 + 3 * i], rp[3 + 3 * i]
+            sn, cs = math.sin(w * t + ph), math.cos(w * t + ph)
+            y += a * sn
+            y1 += a * w * cs
+            y2 -= a * w * w * sn
+        return y, y1, y2
+    if kind == REF_STEP:
+        t0, amp, init, rise = rp[0], rp[1], rp[2], rp[3]
+        if t < t0:
+            return init, 0.0, 0.0
+        if rise <= 0.0 or t >= t0 + rise:
+            return init + amp, 0.0, 0.0
+        tau = (t - t0) / rise
+        t2 = tau * tau
+        y = init + amp * t2 * tau * (10.0 - 15.0 * tau + 6.0 * t2)
+        y1 = amp * t2 * (30.0 - 60.0 * tau + 30.0 * t2) / rise
+        y2 = amp * tau * (60.0 - 180.0 * tau + 120.0 * t2) / (rise * rise)
+        return y, y1, y2
+    if kind == REF_RAMP:
+        t0, rate, init = rp[0], rp[1], rp[2]
+        if t < t0:
+            return init, 0.0, 0.0
+        return init + rate * (t - t0), rate, 0.0
+    return (np.interp(t, table[:, 0], table[:, 1]), np.interp(t, table[:, 0], table[:, 2]),
+            np.interp(t, table[:, 0], table[:, 3]))
+
+
+@njit(cache=True)
+def disturbance_at(dp: np.ndarray, table: np.ndarray, t: float) -> float:
+    """Δ(t) = constant + Σ sines + table(t) (N m)."""
+    d = dp[0]
+    for i in range((dp.size - 1) // 3):
+        d += dp[1 + 3 * i] * math.sin(dp[2 + 3 * i] * t + dp[3 + 3 * i])
+    if table.shape[0] > 0:
+        d += np.interp(t, table[:, 0], table[:, 1])
+    return d
