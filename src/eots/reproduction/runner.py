@@ -1,0 +1,91 @@
+"""Run the scenario × controller matrix, in parallel processes, keeping every outcome.
+
+A run that diverges is kept as an :class:`Outcome` with ``status = "diverged"`` and the
+engine's message, never dropped. Warnings raised during a run (e.g. the Fs < Fc
+``StribeckWarning``, ``CoarseEncoderWarning``) are recorded with it for the report.
+"""
+
+from __future__ import annotations
+
+import multiprocessing
+import time
+import warnings
+from collections.abc import Callable, Iterable
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from dataclasses import dataclass, field
+from typing import Any
+
+from eots.analysis.metrics import summary
+from eots.config.presets import load_scenario
+from eots.reproduction.plan import QUICK_DURATION_S
+from eots.sim.result import Result
+from eots.sim.simulate import SimulationDiverged, simulate
+
+FIGURE_SIGNALS = ("t", "yd", "angle", "error", "rate", "voltage", "friction", "friction_est")
+
+
+@dataclass
+class Outcome:
+    """One run: its metrics (or why it failed) and the signals the figures need."""
+
+    scenario: str
+    controller: str
+    status: str  # "ok" | "diverged"
+    metrics: dict[str, Any] = field(default_factory=dict)
+    message: str = ""
+    result: Result | None = None
+    warnings: list[str] = field(default_factory=list)
+    elapsed_s: float = 0.0
+
+    @property
+    def ok(self) -> bool:
+        return self.status == "ok"
+
+
+def run_one(scenario_id: str, controller: str, quick: bool = False) -> Outcome:
+    """Simulate one preset scenario with one controller and measure it."""
+    start = time.perf_counter()
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        scenario = load_scenario(scenario_id, controller)
+        if quick:
+            scenario = scenario.with_(duration=min(scenario.duration, QUICK_DURATION_S))
+        try:
+            result = simulate(scenario)
+        except SimulationDiverged as exc:
+            outcome = Outcome(scenario_id, controller, "diverged", message=str(exc))
+        else:
+            kept = {k: result.signals[k] for k in FIGURE_SIGNALS}
+            outcome = Outcome(scenario_id, controller, "ok", metrics=summary(result),
+                              result=Result(kept, {}, dict(result.meta)))
+    outcome.warnings = sorted({f"{w.category.__name__}: {w.message}" for w in caught})
+    outcome.elapsed_s = time.perf_counter() - start
+    return outcome
+
+
+def run_matrix(pairs: Iterable[tuple[str, str]], *, quick: bool = False, jobs: int = 1,
+               on_done: Callable[[Outcome], None] | None = None) -> list[Outcome]:
+    """Run every (scenario, controller) pair; ``jobs > 1`` uses that many processes.
+
+    Returns the outcomes in the order of ``pairs``; ``on_done`` is called as each ends.
+    """
+    pairs = list(pairs)
+    if jobs < 1:
+        raise ValueError(f"jobs must be ≥ 1; got {jobs}")
+    done: dict[tuple[str, str], Outcome] = {}
+
+    def finish(outcome: Outcome) -> None:
+        done[(outcome.scenario, outcome.controller)] = outcome
+        if on_done is not None:
+            on_done(outcome)
+
+    if jobs == 1:
+        for scenario, controller in pairs:
+            finish(run_one(scenario, controller, quick))
+    else:
+        context = multiprocessing.get_context("spawn")
+        with ProcessPoolExecutor(max_workers=jobs, mp_context=context) as pool:
+            futures = [pool.submit(run_one, s, c, quick) for s, c in pairs]
+            for future in as_completed(futures):
+                finish(future.result())
+    return [done[p] for p in pairs]
