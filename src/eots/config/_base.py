@@ -12,7 +12,7 @@ from eots.units import UnitError, to_si
 class Model(BaseModel):
     """Strict, immutable configuration model: unknown keys are errors."""
 
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
 
 def _converter(si_unit: str):
