@@ -30,7 +30,9 @@ def test_valid_gains_are_accepted() -> None:
     ({"k1": math.nan}, "k1"),
     ({"phi2": 1.0}, "phi2 must lie in (1, 2)"), ({"phi2": 2.0}, "phi2 must lie in (1, 2)"),
     ({"phi2": 0.5, "phi1": 2.2}, "phi2 must lie in (1, 2)"),
-    ({"phi2": math.nan}, "phi2 must lie in (1, 2)"),
+    ({"phi2": math.nan}, "phi2"),
+    ({"k1": math.inf}, "k1"),
+    ({"k4": -math.inf}, "k4"),
     ({"phi1": 1.5}, "phi1 must exceed phi2"), ({"phi1": 1.2}, "phi1 must exceed phi2"),
 ])
 def test_nftsm_out_of_range(change, message) -> None:
