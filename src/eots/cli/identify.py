@@ -1,0 +1,225 @@
+"""``eots identify static|presliding|experiment``: friction identification (SPEC §5)."""
+
+from __future__ import annotations
+
+import json
+import math
+import warnings
+from pathlib import Path
+from typing import Annotated, Any
+
+import typer
+from pydantic import ValidationError
+
+from eots.cli.commands import fail
+from eots.config._base import first_error_line
+from eots.config.presets import ConfigError, load_axis
+
+identify_app = typer.Typer(no_args_is_help=True, add_completion=False,
+                           help="Identify LuGre friction from test data or the simulated rig.")
+
+AsJson = Annotated[bool, typer.Option("--json", help="print the fitted parameters as JSON (SI)")]
+Out = Annotated[Path | None, typer.Option(help="directory for the JSON summary, figure and "
+                                                "axis TOML")]
+Name = Annotated[str, typer.Option(help="name of the identified axis in its TOML")]
+DIRECTION_HELP = ("both: one odd curve for both directions; positive/negative: that side "
+                  "only; each: both together and each side alone")
+
+
+def _run(job, *args, **kwargs):
+    """Run a workflow job; map bad input to a clean CLI error; return the outcome."""
+    from eots.identify.diagnostics import IdentificationError
+    from eots.io.tables import TableError
+    from eots.sim.simulate import SimulationDiverged
+    from eots.units import UnitError
+
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")  # the outcome lists them; printed below
+            outcome = job(*args, **kwargs)
+    except (IdentificationError, TableError, UnitError, ConfigError, SimulationDiverged,
+            ValueError) as exc:
+        raise fail(first_error_line(exc) if isinstance(exc, ValidationError) else str(exc)
+                   ) from None
+    for message in outcome.warnings:
+        typer.echo(f"warning: {message}", err=True)
+    return outcome
+
+
+def _finish(outcome, out: Path | None, printed: dict[str, Any], as_json: bool,
+            lines: list[str]) -> None:
+    """Print ``printed`` as JSON, or ``lines`` for a human; then write the files."""
+    from eots.identify.io import write_files
+
+    typer.echo(json.dumps(printed, indent=2, allow_nan=False) if as_json else "\n".join(lines))
+    if out is not None:
+        try:
+            written = write_files(out, outcome.files)
+        except OSError as exc:
+            raise fail(f"cannot write to {out}: {exc}") from None
+        if not as_json:
+            typer.echo("wrote " + ", ".join(str(p) for p in written))
+
+
+def _entry_lines(entries: dict[str, Any]) -> list[str]:
+    return [f"{name:10s} {_pm(entry)}" for name, entry in entries.items()
+            if isinstance(entry, dict) and "value" in entry]
+
+
+def _pm(entry: dict[str, float | None]) -> str:
+    err = entry["stderr"]
+    return f"{entry['value']:.6g}" + ("" if err is None else f" ± {err:.2g}")
+
+
+def _axis(preset: str):
+    try:
+        return load_axis(preset, warn=False)
+    except ConfigError as exc:
+        raise fail(str(exc)) from None
+
+
+def static(
+    file: Annotated[Path, typer.Argument(help="CSV with columns velocity,torque")],
+    as_json: AsJson = False,
+    out: Out = None,
+    preset: Annotated[str | None, typer.Option(
+        help="axis preset or TOML giving the motor and σ0, σ1 of the identified axis TOML "
+             "(without it no TOML is written)")] = None,
+    direction: Annotated[str, typer.Option(help=DIRECTION_HELP)] = "both",
+    velocity_unit: Annotated[str, typer.Option(help="unit of the velocity column")] = "rad/s",
+    torque_unit: Annotated[str, typer.Option(help="unit of the torque column")] = "N*m",
+    name: Name = "identified",
+) -> None:
+    """Fit Fc, Fs, ωs, σ2 of the Stribeck curve (eq. 7–10) to a constant-speed test."""
+    from eots.identify.outputs import static_entries
+    from eots.identify.workflow import static_job
+
+    axis = _axis(preset) if preset else None
+    outcome = _run(static_job, file, velocity_unit=velocity_unit, torque_unit=torque_unit,
+                   direction=direction, preset=axis, name=name)
+    fit = outcome.static
+    entries = static_entries(fit)
+    lines = [*_entry_lines(entries),
+             f"  (omega_s = {math.degrees(fit.params_['omega_s']):.6g} deg/s; rms residual "
+             f"{fit.rms_:.3g} N m over {fit.n_} points)"]
+    lines += [f"{side} side: " + ", ".join(f"{k} {_pm(v)}" for k, v in entry.items())
+              for side, entry in entries.get("directions", {}).items()]
+    _finish(outcome, out, entries, as_json, lines)
+
+
+def presliding(
+    file: Annotated[Path, typer.Argument(help="CSV with columns time,torque,angle")],
+    preset: Annotated[str, typer.Option(
+        help="axis preset or TOML giving J and the static Fc, Fs, ωs, σ2 (e.g. the TOML "
+             "written by `eots identify static --preset`)")],
+    as_json: AsJson = False,
+    out: Out = None,
+    time_unit: Annotated[str, typer.Option(help="unit of the time column")] = "s",
+    torque_unit: Annotated[str, typer.Option(help="unit of the torque column")] = "N*m",
+    angle_unit: Annotated[str, typer.Option(help="unit of the angle column")] = "rad",
+    c1: Annotated[float, typer.Option(help="weight of the mean square error (eq. 15)")] = 1.0,
+    c2: Annotated[float, typer.Option(help="weight of the max error (eq. 15)")] = 0.0,
+    resolution: Annotated[str | None, typer.Option(
+        help="encoder resolution, e.g. '0.001 deg' (default: read from the data)")] = None,
+    name: Name = "identified",
+) -> None:
+    """Fit σ0, σ1 (eq. 11–15) to a presliding test: torque held between samples, angle."""
+    from eots.identify.outputs import parameter_entries
+    from eots.identify.workflow import presliding_job
+
+    axis = _axis(preset)
+    step = _quantity(resolution, "rad", "--resolution") if resolution else None
+    outcome = _run(presliding_job, file, axis, time_unit=time_unit, torque_unit=torque_unit,
+                   angle_unit=angle_unit, c1=c1, c2=c2, resolution=step, name=name)
+    fit = outcome.presliding
+    entries = parameter_entries(fit.params_, fit.stderr_)
+    lines = [*_entry_lines(entries),
+             f"  (first guess eq. 11–12: sigma0 {fit.initial_guess_['sigma0']:.6g}, sigma1 "
+             f"{fit.initial_guess_['sigma1']:.6g}; rms residual {math.degrees(fit.rms_):.3g} "
+             "deg)"]
+    _finish(outcome, out, entries, as_json, lines)
+
+
+def experiment(
+    preset: Annotated[str, typer.Option(help="axis preset or TOML: the simulated truth")],
+    out: Annotated[Path, typer.Option(help="directory for CSVs, fits, figures, axis TOML")],
+    friction: Annotated[list[str] | None, typer.Option(
+        help="change a friction value of the truth, e.g. 'stribeck_velocity=1 deg/s' "
+             "(repeatable)")] = None,
+    encoder_resolution: Annotated[str, typer.Option(help="encoder step")] = "0.01 deg",
+    angle_noise: Annotated[str, typer.Option(help="angle noise std before quantisation")
+                           ] = "0 deg",
+    sample_period: Annotated[str, typer.Option(help="DSP sample period")] = "1 ms",
+    drive_limit: Annotated[str, typer.Option(help="drive voltage limit")] = "24 V",
+    seed: Annotated[int, typer.Option(help="noise seed")] = 0,
+    speeds: Annotated[int, typer.Option(help="speeds per direction")] = 16,
+    min_speed: Annotated[str | None, typer.Option(help="slowest speed (default ωs/10)")] = None,
+    max_speed: Annotated[str | None, typer.Option(
+        help="fastest speed (default half the no-load speed)")] = None,
+    loop_bandwidth: Annotated[str, typer.Option(help="speed-loop triple pole")] = "60 rad/s",
+    velocity_unit: Annotated[str, typer.Option(help="velocity unit in static.csv")] = "rad/s",
+    torque_unit: Annotated[str, typer.Option(help="torque unit in the CSVs")] = "N*m",
+    time_unit: Annotated[str, typer.Option(help="time unit in presliding.csv")] = "s",
+    angle_unit: Annotated[str, typer.Option(help="angle unit in presliding.csv")] = "rad",
+    as_json: Annotated[bool, typer.Option("--json", help="print the comparison as JSON")
+                       ] = False,
+) -> None:
+    """Simulate static and presliding tests on a preset, fit, compare with the truth, plot."""
+    from eots.identify.experiments import IDENTIFICATION_RIG, StaticExperiment
+    from eots.identify.workflow import experiment_job
+
+    truth = _axis(preset)
+    try:
+        truth = truth.with_friction(**_assignments(friction or []))
+        rig = IDENTIFICATION_RIG.model_copy(update={
+            "encoder_resolution": _quantity(encoder_resolution, "rad", "--encoder-resolution"),
+            "angle_noise_std": _quantity(angle_noise, "rad", "--angle-noise"),
+            "sample_period": _quantity(sample_period, "s", "--sample-period"),
+            "drive_limit": _quantity(drive_limit, "V", "--drive-limit"), "seed": seed})
+        rig = type(rig).model_validate(rig.model_dump())
+        design = StaticExperiment.model_validate({
+            "count": speeds, "loop_bandwidth": loop_bandwidth,
+            "min_speed": min_speed, "max_speed": max_speed})
+    except ValidationError as exc:
+        raise fail(first_error_line(exc)) from None
+    outcome = _run(experiment_job, truth, rig=rig, static_design=design,
+                   units={"velocity": velocity_unit, "torque": torque_unit, "time": time_unit,
+                          "angle": angle_unit})
+    table = outcome.summary["comparison"]
+    lines = [f"{'parameter':10s} {'truth':>12s} {'estimate':>12s} {'stderr':>10s} {'error':>8s}"]
+    for key, row in table.items():
+        err = "—" if row["stderr"] is None else f"{row['stderr']:.2g}"
+        lines.append(f"{key:10s} {row['truth']:12.6g} {row['estimate']:12.6g} {err:>10s} "
+                     f"{100 * row['relative_error']:+7.2f}%")
+    _finish(outcome, out, table, as_json, lines)
+
+
+def _quantity(text: str, si_unit: str, option: str) -> float:
+    from eots.units import UnitError, to_si
+
+    try:
+        return to_si(text, si_unit, what=option)
+    except UnitError as exc:
+        raise fail(str(exc)) from None
+
+
+def _assignments(items: list[str]) -> dict[str, Any]:
+    changes: dict[str, Any] = {}
+    for item in items:
+        key, sep, value = item.partition("=")
+        if not sep:
+            raise fail(f"--friction {item!r}: expected NAME=VALUE, e.g. 'coulomb=1.5 N*m'")
+        value = value.strip()
+        try:
+            changes[key.strip()] = float(value)
+        except ValueError:
+            changes[key.strip()] = value
+    return changes
+
+
+def register(app: typer.Typer) -> None:
+    """Add ``eots identify static|presliding|experiment`` to ``app``."""
+    identify_app.command("static")(static)
+    identify_app.command("presliding")(presliding)
+    identify_app.command("experiment")(experiment)
+    app.add_typer(identify_app, name="identify")

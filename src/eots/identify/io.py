@@ -1,0 +1,95 @@
+"""CSV in and out for identification data, and all-or-nothing writing of outputs.
+
+Static files have the header ``velocity,torque``; presliding files ``time,torque,angle``.
+The units of the columns are chosen by the caller (CLI flags such as
+``--velocity-unit deg/s``) and converted by pint; inside, everything is SI radians.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import io
+import uuid
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from eots.identify.diagnostics import IdentificationError
+from eots.identify.validation import Where, check_presliding, check_static
+from eots.io.tables import read_columns
+from eots.units import from_si, has_dimension
+
+STATIC_SI = {"velocity": "rad/s", "torque": "N*m"}
+PRESLIDING_SI = {"time": "s", "torque": "N*m", "angle": "rad"}
+CSV_FIRST_ROW = 2  # the header is line 1
+
+
+def check_units(units: dict[str, str], si_units: dict[str, str]) -> None:
+    """Every unit converts to its column's SI unit, else an error naming the column."""
+    for column, unit in units.items():
+        if not has_dimension(unit, si_units[column]):
+            raise IdentificationError(f"{column} unit {unit!r} is unknown or not a "
+                                      f"{si_units[column]} unit")
+
+
+def read_static_csv(path: Path | str, *, velocity_unit: str = "rad/s", torque_unit: str = "N*m",
+                    direction: str = "both") -> tuple[np.ndarray, np.ndarray]:
+    """(velocity rad/s, torque N m) from a static-test CSV, validated for ``direction``."""
+    cols = read_columns(path, {"velocity": velocity_unit, "torque": torque_unit}, STATIC_SI,
+                        min_rows=1)
+    return check_static(cols["velocity"], cols["torque"], direction,
+                        Where(str(path), CSV_FIRST_ROW))
+
+
+def read_presliding_csv(path: Path | str, *, time_unit: str = "s", torque_unit: str = "N*m",
+                        angle_unit: str = "rad") -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(time s, torque N m, angle rad) from a presliding-test CSV, validated."""
+    cols = read_columns(path, {"time": time_unit, "torque": torque_unit, "angle": angle_unit},
+                        PRESLIDING_SI, increasing="time", min_rows=1)
+    return check_presliding(cols["time"], cols["torque"], cols["angle"],
+                            Where(str(path), CSV_FIRST_ROW))
+
+
+def csv_bytes(columns: dict[str, np.ndarray], units: dict[str, str],
+              si_units: dict[str, str]) -> bytes:
+    """CSV text (header = column names) with each SI column converted to ``units``."""
+    check_units(units, si_units)
+    frame = pd.DataFrame({name: np.asarray(values) * from_si(1.0, si_units[name], units[name])
+                          for name, values in columns.items()})
+    return frame.to_csv(index=False, float_format="%.17g").encode()
+
+
+def figure_bytes(figure) -> bytes:
+    """A matplotlib figure as PNG bytes."""
+    buffer = io.BytesIO()
+    figure.savefig(buffer, format="png", dpi=120)
+    return buffer.getvalue()
+
+
+def write_files(directory: Path | str, files: dict[str, bytes]) -> list[Path]:
+    """Write every file or none: each goes to a temporary file in ``directory`` first, and
+    only when all are written are they renamed into place."""
+    directory = Path(directory)
+    if directory.exists() and not directory.is_dir():
+        raise NotADirectoryError(f"{directory} exists and is not a directory")
+    blocked = [name for name in files if (directory / name).is_dir()]
+    if blocked:
+        raise IsADirectoryError(f"{directory / blocked[0]} is a directory; nothing was written")
+    directory.mkdir(parents=True, exist_ok=True)
+    staged: list[tuple[str, Path]] = []
+    try:
+        for name, data in files.items():
+            tmp = directory / f".{name}.{uuid.uuid4().hex}.partial"
+            staged.append((name, tmp))
+            with tmp.open("xb") as fh:
+                fh.write(data)
+        placed = []
+        for name, tmp in staged:
+            tmp.replace(directory / name)
+            placed.append(directory / name)
+        return placed
+    finally:
+        for _, tmp in staged:
+            with contextlib.suppress(FileNotFoundError):
+                tmp.unlink()
