@@ -110,6 +110,9 @@ def test_time_to_stay_within_ignores_early_entries() -> None:
     x = np.where((t > 2.0) & (t < 3.0), 1.0, 0.0) + np.where(t < 1.0, 1.0, 0.0)
     assert m.time_to_stay_within(t, x, 0.5) == pytest.approx(3.0, abs=0.011)
     assert m.time_to_stay_within(t, np.zeros_like(t), 0.5) == 0.0
+    late = np.where(t < 9.5, 1.0, 0.0)  # inside only for the last 0.5 s
+    assert m.time_to_stay_within(t, late, 0.5) == pytest.approx(9.5, abs=0.011)
+    assert m.time_to_stay_within(t, late, 0.5, min_stay=1.0) is None
     with pytest.raises(ValueError, match="band must be > 0"):
         m.time_to_stay_within(t, x, 0.0)
 

@@ -11,12 +11,15 @@ Definitions (also in ``docs/reproduction.md``):
   t = 30.6 s, not the 30° sum of its components). A step's is its travel, from the
   scenario (a step at t = 0 has ``yd(0)`` already at the target).
 - Step metrics (settling, overshoot, steady state) are measured from the step time;
-  they are ``None`` for other references. A step that never stays in its band has
-  ``settling_time = None`` too: ``summary`` then sets ``settled = False``.
-- The steady-state window is the last ``STEADY_FRACTION`` of the run.
-- The reaching time of the sliding variable is the first time after which |s| stays
-  below a threshold (the boundary-layer width, else ``DEFAULT_REACHING_THRESHOLD``);
-  it applies to NFTSM (s, rad) and AIBSM (e2, rad/s), not to the PID.
+  they are ``None`` for other references.
+- The steady-state window is the last ``STEADY_FRACTION`` (20 %) of the run.
+- Settling and reaching times are the first time after which the signal stays within
+  its band to the end of the run, provided it stays there for at least the length of
+  the steady window; otherwise they are ``None`` ("not settled" — ``summary`` then sets
+  ``settled = False`` — or "not reached").
+- The reaching time of the sliding variable uses the band |s| < boundary-layer width
+  (else ``DEFAULT_REACHING_THRESHOLD``); it applies to NFTSM (s, rad) and AIBSM
+  (e2, rad/s), not to the PID.
 """
 
 from __future__ import annotations
@@ -65,12 +68,12 @@ def reference_amplitude(yd: np.ndarray, offset: float = 0.0) -> float:
     return float(np.max(np.abs(yd - offset)))
 
 
-def time_to_stay_within(t: np.ndarray, x: np.ndarray, band: float,
-                        start: float = 0.0) -> float | None:
+def time_to_stay_within(t: np.ndarray, x: np.ndarray, band: float, start: float = 0.0,
+                        min_stay: float = 0.0) -> float | None:
     """Time after ``start`` from which |x| ≤ ``band`` for the rest of the run.
 
-    0 if |x| never leaves the band after ``start``; ``None`` if |x| is outside it at
-    the last sample (it never stays).
+    0 if |x| never leaves the band after ``start``; ``None`` if it does not stay in
+    the band for at least ``min_stay`` seconds before the run ends.
     """
     if band <= 0:
         raise ValueError(f"band must be > 0; got {band:g}")
@@ -83,13 +86,14 @@ def time_to_stay_within(t: np.ndarray, x: np.ndarray, band: float,
     hits = np.nonzero(outside)[0]
     if hits.size == 0:
         return 0.0
-    return float(tt[hits[-1] + 1] - start)
+    entry = float(tt[hits[-1] + 1])
+    return entry - start if t[-1] - entry >= min_stay else None
 
 
 def settling_time(t: np.ndarray, y: np.ndarray, target: float, band: float,
-                  start: float = 0.0) -> float | None:
+                  start: float = 0.0, min_stay: float = 0.0) -> float | None:
     """Time after ``start`` from which |y − target| ≤ ``band`` (see ``time_to_stay_within``)."""
-    return time_to_stay_within(t, y - target, band, start)
+    return time_to_stay_within(t, y - target, band, start, min_stay)
 
 
 def overshoot_pct(t: np.ndarray, y: np.ndarray, initial: float, final: float,
@@ -146,22 +150,28 @@ def summary(result: Result, *, reaching_threshold: float | None = None) -> dict[
     if controller.get("kind") in SLIDING_CONTROLLERS:
         threshold = reaching_threshold or _layer_width(controller) or DEFAULT_REACHING_THRESHOLD
         out["reaching_threshold"] = threshold
-        out["reaching_time_s"] = time_to_stay_within(t, result.sliding, threshold, start)
+        out["reaching_time_s"] = time_to_stay_within(t, result.sliding, threshold, start,
+                                                     _min_stay(t))
     return out
 
 
 def _step_metrics(t, y, e, start, initial, travel) -> dict[str, Any]:
     final = initial + travel
-    settle = settling_time(t, y, final, SETTLING_BAND_FRACTION * abs(travel), start)
+    stay = _min_stay(t)
+    settle = settling_time(t, y, final, SETTLING_BAND_FRACTION * abs(travel), start, stay)
     steady = e[steady_window(t)]
     return {
         "settling_time_s": settle,
         "settled": settle is not None,
-        "settling_time_001deg_s": settling_time(t, y, final, FINE_SETTLING_BAND, start),
+        "settling_time_001deg_s": settling_time(t, y, final, FINE_SETTLING_BAND, start, stay),
         "overshoot_pct": overshoot_pct(t, y, initial, final, start),
         "steady_state_error_deg": math.degrees(float(np.max(np.abs(steady)))),
         "steady_state_oscillation_deg": math.degrees(peak_to_peak(steady)),
     }
+
+
+def _min_stay(t: np.ndarray) -> float:
+    return STEADY_FRACTION * float(t[-1] - t[0])
 
 
 def _layer_width(controller: dict[str, Any]) -> float | None:

@@ -73,7 +73,7 @@ def reproduce(out: Path, *, quick: bool = False, jobs: int | None = None,
     presets = _load_presets()
     modes = {sid: sc.rig.mode for sid, sc in presets.items()}
     pairs = [(s.id, c) for s in SCENARIOS for c in CONTROLLERS]
-    outcomes = run_matrix(pairs, quick=quick, jobs=jobs,
+    outcomes = run_matrix(pairs, quick=quick, jobs=jobs, modes=modes,
                           on_done=lambda o: step(f"{o.scenario} / {o.controller}: {o.status}"))
     runs_done = time.perf_counter()
     metrics = metrics_by_scenario(outcomes)

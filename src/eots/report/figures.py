@@ -3,8 +3,8 @@
 Fig. 3: angle, error, rate, control, friction vs observed friction. Figs. 6–8: angle,
 error, control. Each compares the proposed NFTSM with the AIBSM baseline (the paper's
 blue and green curves); a second figure per scenario shows the error of every
-controller. Angles in degrees; a step's error axis is symmetric-log (linear within
-one encoder count, 0.01°) so the 20° transient and the steady state both show.
+controller. Angles in degrees. A step's error axis is symmetric-log (linear within one
+encoder count, 0.01°, shaded) so the 20° transient and the steady state both show.
 """
 
 from __future__ import annotations
@@ -22,6 +22,7 @@ from eots.sim.result import Result
 FIG3_SIGNALS = ("angle", "error", "rate", "voltage")
 EXPERIMENT_SIGNALS = ("angle", "error", "voltage")
 DPI = 110
+LEGEND_LOC = "upper right"  # "best" costs ~1 s per figure on 60 000-sample signals
 
 
 def figure_name(scenario: PaperScenario) -> str:
@@ -71,7 +72,8 @@ def paper_figure(scenario: PaperScenario, mode: str, results: Mapping[str, Resul
     fig, axes = plt.subplots(rows, 1, sharex=True, figsize=(8, 1.9 * rows + 0.8),
                              squeeze=False)
     axes = axes[:, 0]
-    plot_signals(list(shown.values()), signals, labels=_labels(shown), axes=axes[:len(signals)])
+    plot_signals(list(shown.values()), signals, labels=_labels(shown), axes=axes[:len(signals)],
+                 legend_loc="lower right" if scenario.is_step else LEGEND_LOC)
     if fig3:
         axes[len(signals) - 1].set_xlabel("")
         _friction_panel(axes[-1], shown)
@@ -92,7 +94,7 @@ def _friction_panel(ax, results: Mapping[str, Result]) -> None:
                 label=f"{name}: observed F̂")
     ax.set_ylabel("friction [N m]", fontsize=8)
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=7, ncols=2, loc="best")
+    ax.legend(fontsize=7, ncols=2, loc=LEGEND_LOC)
 
 
 def errors_figure(scenario: PaperScenario, mode: str, results: Mapping[str, Result]):
@@ -101,7 +103,8 @@ def errors_figure(scenario: PaperScenario, mode: str, results: Mapping[str, Resu
     title = _title(scenario, mode, missing, "Tracking error of every controller")
     if not results:
         return _empty(title)
-    fig = plot_signals(list(results.values()), ("error",), labels=_labels(results))
+    fig = plot_signals(list(results.values()), ("error",), labels=_labels(results),
+                       legend_loc=LEGEND_LOC)
     if scenario.is_step:
         _log_error_axis(fig.axes[0])
     fig.suptitle(title, fontsize=9)

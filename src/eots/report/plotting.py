@@ -29,8 +29,13 @@ def _scaled(name: str, degrees: bool) -> tuple[float, str]:
 
 
 def plot_signals(results: Sequence[Result], signals: Sequence[str], *, labels=None,
-                 degrees: bool = True, axes=None, title: str | None = None):
-    """One panel per signal, one line per result; returns the figure."""
+                 degrees: bool = True, axes=None, title: str | None = None,
+                 legend_loc: str = "best"):
+    """One panel per signal, one line per result; returns the figure.
+
+    ``legend_loc`` is matplotlib's legend ``loc``; a fixed place is much faster to draw
+    than ``"best"`` for long signals.
+    """
     if axes is None:
         fig, axes = plt.subplots(len(signals), 1, sharex=True,
                                  figsize=(8, 1.9 * len(signals) + 0.6), squeeze=False)
@@ -47,7 +52,7 @@ def plot_signals(results: Sequence[Result], signals: Sequence[str], *, labels=No
             ax.plot(r.t, r[name] * factor, lw=1.0, label=lab)
         ax.set_ylabel(f"{LABELS.get(name, name)} [{unit}]", fontsize=8)
         ax.grid(alpha=0.3)
-    axes[0].legend(fontsize=7, ncols=min(4, len(results) + 1), loc="best")
+    axes[0].legend(fontsize=7, ncols=min(4, len(results) + 1), loc=legend_loc)
     axes[-1].set_xlabel("time [s]")
     if title:
         fig.suptitle(title, fontsize=10)

@@ -47,9 +47,12 @@ def _get(metrics: Metrics, scenario: str, controller: str, key: str) -> Any:
         return "not run"
     if runs[controller] is None:
         return "diverged"
-    v = runs[controller].get(key)
-    if v is None and key.startswith("settling") and runs[controller].get("settled") is not None:
+    metrics = runs[controller]
+    v = metrics.get(key)
+    if v is None and key.startswith("settling") and metrics.get("settled") is not None:
         return "not settled"
+    if v is None and key == "reaching_time_s" and "reaching_threshold" in metrics:
+        return f"not reached (|s| < {metrics['reaching_threshold']:g})"
     return v
 
 

@@ -10,7 +10,7 @@ from __future__ import annotations
 import multiprocessing
 import time
 import warnings
-from collections.abc import Callable, Iterable
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass, field
 from typing import Any
@@ -63,11 +63,22 @@ def run_one(scenario_id: str, controller: str, quick: bool = False) -> Outcome:
     return outcome
 
 
+def one_per_mode(pairs: Sequence[tuple[str, str]],
+                 modes: Mapping[str, str]) -> list[tuple[str, str]]:
+    """The first pair of each loop mode: running these first compiles each engine
+    kernel (``run_ideal``, ``run_rig``) once, in parallel, into numba's cache, instead of
+    every worker compiling both (~30 s each on an idle core)."""
+    return list({modes[s]: (s, c) for s, c in reversed(pairs)}.values())
+
+
 def run_matrix(pairs: Iterable[tuple[str, str]], *, quick: bool = False, jobs: int = 1,
+               modes: Mapping[str, str] | None = None,
                on_done: Callable[[Outcome], None] | None = None) -> list[Outcome]:
     """Run every (scenario, controller) pair; ``jobs > 1`` uses that many processes.
 
-    Returns the outcomes in the order of ``pairs``; ``on_done`` is called as each ends.
+    ``modes`` (scenario → "ideal" | "rig") lets a parallel run compile each kernel once
+    first (:func:`one_per_mode`). Returns the outcomes in the order of ``pairs``;
+    ``on_done`` is called as each ends.
     """
     pairs = list(pairs)
     if jobs < 1:
@@ -83,9 +94,14 @@ def run_matrix(pairs: Iterable[tuple[str, str]], *, quick: bool = False, jobs: i
         for scenario, controller in pairs:
             finish(run_one(scenario, controller, quick))
     else:
+        first = one_per_mode(pairs, modes) if modes is not None else []
         context = multiprocessing.get_context("spawn")
         with ProcessPoolExecutor(max_workers=jobs, mp_context=context) as pool:
-            futures = [pool.submit(run_one, s, c, quick) for s, c in pairs]
+            for outcome in pool.map(run_one, *zip(*first, strict=True),
+                                    [quick] * len(first)):
+                finish(outcome)
+            futures = [pool.submit(run_one, s, c, quick) for s, c in pairs
+                       if (s, c) not in done]
             for future in as_completed(futures):
                 finish(future.result())
     return [done[p] for p in pairs]
