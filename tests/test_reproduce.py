@@ -11,6 +11,7 @@ import pytest
 from typer.testing import CliRunner
 
 from eots.cli.main import app
+from eots.report.build import headline
 from eots.report.figures import errors_name, figure_name
 from eots.reproduction import runner, verdicts
 from eots.reproduction.collect import run_entry
@@ -88,6 +89,7 @@ def test_reports_carry_verdicts_and_html_is_self_contained(quick_out) -> None:
     for claim in verdicts.CLAIMS:
         assert claim.claim_id in md and claim.claim_id in output
     assert "0.2789" in md and "Table 2" in md and "Quick mode" in md
+    assert "NFTSM beats the AIBSM baseline in" in md
     sources = re.findall(r'<img[^>]+src="([^"]+)"', html)
     assert len(sources) == 2 * len(SCENARIOS)
     assert all(s.startswith("data:image/png;base64,") for s in sources)
@@ -135,3 +137,12 @@ def test_a_diverged_run_is_kept_with_its_message(monkeypatch) -> None:
     assert outcome.status == "diverged" and "t = 0.1 s" in outcome.message
     entry = run_entry(outcome)
     assert entry["status"] == "diverged" and entry["rms_error_deg"] is None
+
+
+def test_headline_says_where_nftsm_loses() -> None:
+    claim = next(c for c in verdicts.CLAIMS if c.claim_id == "superior-overall")
+    metrics = {"sine": _runs(2, 1), "multisine": _runs(1, 2)}
+    modes = {"sine": "rig", "multisine": "rig"}
+    text = headline([verdicts.evaluate(claim, metrics, modes)], modes)
+    assert text.startswith("NFTSM beats the AIBSM baseline in 1 of 2 scenarios: multisine (rig)")
+    assert "It does not in sine (rig)" in text

@@ -86,7 +86,7 @@ def reproduce(out: Path, *, quick: bool = False, jobs: int | None = None,
             "quick_duration_s": QUICK_DURATION_S if quick else None, "jobs": jobs,
             "elapsed_s": round(elapsed, 2), "phases": phases,
             "date": dt.datetime.now(dt.UTC).isoformat(timespec="seconds"),
-            "margin": MARGIN, "tolerance": TOLERANCE,
+            "margin": MARGIN, "tolerance": TOLERANCE, "modes": modes,
             "runs": {f"{o.scenario}/{o.controller}": round(o.elapsed_s, 3) for o in outcomes}}
     files = write_metrics(out, metrics_document(outcomes, modes, verdicts, meta),
                           metrics_frame(outcomes, modes))
@@ -130,6 +130,23 @@ def _write_figures(out: Path, outcomes: Sequence[Outcome], modes: dict[str, str]
     return entries
 
 
+def headline(verdicts: Sequence[Verdict], modes: dict[str, str]) -> str:
+    """Where NFTSM beats the AIBSM baseline and where it does not (issue 4 item 7)."""
+    by_id = {v.claim_id: v for v in verdicts}
+    checks = [c for cid in ("sim-sine-error", "superior-overall") if cid in by_id
+              for c in by_id[cid].checks]
+    if not checks:
+        return ""
+    wins = [f"{c.scenario} ({modes[c.scenario]})" for c in checks if c.holds]
+    losses = [f"{c.scenario} ({modes[c.scenario]})" for c in checks if not c.holds]
+    text = (f"NFTSM beats the AIBSM baseline in {len(wins)} of {len(checks)} scenarios"
+            + (f": {', '.join(wins)}" if wins else ""))
+    if losses:
+        text += (f". It does not in {', '.join(losses)}, under the assumptions and gains "
+                 "printed below (rules: sim-sine-error and superior-overall).")
+    return text
+
+
 def _gains_caveat(families: Sequence[str]) -> str:
     untuned = [f"'{f}' ({tuning_info(f).get('status', 'no [tuning] table')})"
                for f in families
@@ -155,7 +172,7 @@ def _context(presets: dict[str, Scenario], outcomes: Sequence[Outcome], metrics,
         "quick": meta["quick"],
         "prose": templates.prose(margin=round(100 * MARGIN), tolerance=round(100 * TOLERANCE),
                                  quick_duration=QUICK_DURATION_S),
-        "verdicts": verdicts,
+        "verdicts": verdicts, "headline": headline(verdicts, meta["modes"]),
         "gains_caveat": _gains_caveat([f for f in families if f != "(inline)"]),
         "paper_tables": [tables.step_table(metrics), tables.paper_table(metrics, "sine"),
                          tables.paper_table(metrics, "multisine")],

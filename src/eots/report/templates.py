@@ -62,6 +62,8 @@ Paper: {{ paper }}. {{ prose.intro }}
 
 ## Verdicts on the paper's claims
 
+**{{ headline }}**
+
 {{ prose.rules }}
 
 | claim | paper | rule | verdict |
@@ -161,6 +163,7 @@ code { background: #f4f4f4; padding: 0 0.2em; }
 <p>Paper: {{ paper }}. {{ prose.intro }}</p>
 
 <h2>Verdicts on the paper's claims</h2>
+<p><b>{{ headline }}</b></p>
 <p>{{ prose.rules }}</p>
 <table><thead><tr><th>claim</th><th>paper</th><th>rule</th><th>verdict</th><th>the numbers behind it</th></tr></thead><tbody>
 {% for v in verdicts %}<tr><td>{{ v.claim }}</td><td>{{ v.source }}</td><td>{{ v.rule }}</td>

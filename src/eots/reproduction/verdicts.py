@@ -97,7 +97,7 @@ def show(v: float, unit: str = "") -> str:
 def _ratio(a: float, b: float) -> str:
     if math.isinf(a) or math.isinf(b) or b == 0:
         return "n/a"
-    return f"{a / b:.2f}"
+    return f"{a / b:.2g}"
 
 
 def beats_on(rival: str, keys: tuple[tuple[str, str], ...], *, paper: str | None = None,
