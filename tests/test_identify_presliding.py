@@ -124,3 +124,17 @@ def test_rejects_bad_weights_and_records(swapped_axis) -> None:
         PreslidingFit(swapped_axis).fit([0.0, 0.1, 0.1, 0.2], [0, 1, 1, 0], [0, 1, 2, 3])
     with pytest.raises(IdentificationError, match="fewer than 3"):
         PreslidingFit(swapped_axis).fit([0.0, 0.1], [0, 1], [0, 1e-5])
+
+
+def test_static_parameters_one_percent_off_still_give_sigma0_sigma1(paper_axis) -> None:
+    # no Stribeck dip (Fs < Fc): the default ramp takes the bristle to 0.8 of its rest
+    # range; eq. 12's overdamped guess once trapped the search at 12× the true σ1 here
+    truth = paper_axis.with_friction(stribeck_velocity=1.0 * DEG)
+    rig = Rig(mode="rig", sample_period=1e-3, encoder_resolution=0.001 * DEG,
+              angle_noise_std=0.0002 * DEG)
+    time, torque, angle = run_presliding_experiment(truth, rig, reference_torque=1.01 * 1.52)
+    f = truth.friction
+    believed = truth.with_friction(coulomb=1.01 * f.coulomb, stiction=1.01 * f.stiction)
+    fit = PreslidingFit(believed).fit(time, torque, angle)
+    assert fit.params_["sigma0"] == pytest.approx(f.sigma0, rel=0.05)
+    assert fit.params_["sigma1"] == pytest.approx(f.sigma1, rel=0.10)

@@ -72,10 +72,16 @@ def _pm(entry: dict[str, float | None]) -> str:
 
 
 def _axis(preset: str):
+    """The preset's axis; its load warnings (e.g. no Stribeck dip) are printed."""
     try:
-        return load_axis(preset, warn=False)
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            axis = load_axis(preset)
     except ConfigError as exc:
         raise fail(str(exc)) from None
+    for w in caught:
+        typer.echo(f"warning: {w.message}", err=True)
+    return axis
 
 
 def static(

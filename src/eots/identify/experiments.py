@@ -17,6 +17,7 @@ from __future__ import annotations
 import math
 import warnings
 from dataclasses import dataclass
+from typing import Literal
 
 import numpy as np
 from pydantic import Field, model_validator
@@ -59,7 +60,7 @@ class StaticExperiment(Model):
     count: int = Field(default=16, ge=5, le=200, description="speeds per direction, > 4")
     min_speed: Dimensional("rad/s") | None = Field(default=None, gt=0)
     max_speed: Dimensional("rad/s") | None = Field(default=None, gt=0)
-    directions: str = Field(default="both", pattern="^(both|positive|negative)$")
+    directions: Literal["both", "positive", "negative"] = "both"
     loop_bandwidth: Dimensional("rad/s") = Field(default=60.0, gt=0)
     settle_angle: Dimensional("rad") = Field(default=0.1 * DEG, gt=0)
     min_settle: Dimensional("s") = Field(default=0.5, gt=0)

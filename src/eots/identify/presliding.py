@@ -11,7 +11,9 @@ objective is I = c1·mean(ê²) + c2·max|ê| with ê = e/span(θ): eq. 15 with 
 rescaled by N and by the angle span so that the defaults do not depend on units or
 record length. It is minimised over (ln σ0, ln σ1) by Nelder–Mead: derivative-free,
 because the max term is not differentiable; in logarithms, because the first guess of σ1
-(critical damping) can be an order of magnitude high.
+(critical damping) can be an order of magnitude high. That guess lies on a plateau (the
+response of an overdamped bristle hardly depends on σ1), so the search starts from the
+best of a log-spaced scan of σ1 at σ0'.
 
 Standard errors: Gauss–Newton at the optimum, s²(AᵀA)⁻¹ with A = ∂θ/∂(σ0, σ1, offset)
 by finite differences and s² = Σe²/(N − 3), inflated by (1 + ρ)/(1 − ρ) for the lag-one
@@ -45,6 +47,8 @@ UNITS = {"sigma0": "N*m/rad", "sigma1": "N*m*s/rad"}
 MIN_COUNTS = 4
 #: Search box around the first guess, as factors: σ0' / 10 … 10 σ0', σ1 ∈ [1e-4, 10]·2√(σ0'J).
 SIGMA0_RANGE, SIGMA1_RANGE = 10.0, (1e-4, 10.0)
+#: Start scan of σ1 (factors of 2√(σ0'J), number of points).
+SIGMA1_SCAN = (1e-3, 2.0, 12)
 
 
 def encoder_step(angle: np.ndarray) -> float | None:
@@ -114,7 +118,11 @@ class PreslidingFit:
                 return math.inf
             return self.c1 * float(np.mean(e * e)) + self.c2 * float(np.max(np.abs(e)))
 
-        u0 = np.clip(np.log(guess), lower, upper)
+        # the objective is flat for overdamped σ1, where eq. 12's guess lies: start from the
+        # best of a log-spaced scan of σ1 at σ0' instead
+        scan = np.log(guess[0]), np.log(critical * np.geomspace(*SIGMA1_SCAN))
+        start = min(scan[1], key=lambda v: objective(np.array([scan[0], v])))
+        u0 = np.clip([scan[0], start], lower, upper)
         step = np.where(u0 + math.log(2.0) <= upper, math.log(2.0), -math.log(2.0))
         simplex = np.vstack([u0, u0 + np.diag(step)])  # factors of 2 in σ0 and in σ1
         result = minimize(objective, u0, method="Nelder-Mead", bounds=list(zip(lower, upper,
