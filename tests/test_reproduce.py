@@ -146,3 +146,10 @@ def test_headline_says_where_nftsm_loses() -> None:
     text = headline([verdicts.evaluate(claim, metrics, modes)], modes)
     assert text.startswith("NFTSM beats the AIBSM baseline in 1 of 2 scenarios: multisine (rig)")
     assert "It does not in sine (rig)" in text
+
+
+def test_out_must_be_a_directory(tmp_path) -> None:
+    target = tmp_path / "a-file"
+    target.write_text("")
+    done = CliRunner().invoke(app, ["reproduce", "--quick", "--out", str(target)])
+    assert done.exit_code == 2 and "is not a directory" in done.output

@@ -17,8 +17,14 @@ def reproduce(
     = None,
 ) -> None:
     """Run every paper scenario for every controller; write metrics, figures and report."""
+    from eots.cli.commands import fail
+    from eots.config.presets import ConfigError
     from eots.report.build import reproduce as run
     from eots.report.build import total_steps
+
+    if out.exists() and not out.is_dir():
+        raise fail(f"--out {out} exists and is not a directory; give a directory to write "
+                   "metrics, figures and the report into")
 
     console = Console(stderr=True)
     with Progress(TextColumn("{task.description:<48}"), BarColumn(), MofNCompleteColumn(),
@@ -28,7 +34,10 @@ def reproduce(
         def progress(what: str, done: int, total: int) -> None:
             bar.update(task, completed=done, total=total, description=what[:48])
 
-        result = run(out, quick=quick, jobs=jobs, progress=progress)
+        try:
+            result = run(out, quick=quick, jobs=jobs, progress=progress)
+        except ConfigError as exc:
+            raise fail(f"a preset cannot be used: {exc}") from None
     for v in result.verdicts:
         typer.echo(f"{v.claim_id:22s} {v.verdict}")
     diverged = [o for o in result.outcomes if not o.ok]
