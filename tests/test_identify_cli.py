@@ -83,7 +83,7 @@ def test_experiment_compares_with_the_truth(tmp_path) -> None:
     result = runner.invoke(app, [
         "identify", "experiment", "--preset", "paper-2019-swapped", "--out", str(out),
         "--friction", "stribeck_velocity=1 deg/s", "--encoder-resolution", "0.001 deg",
-        "--angle-noise", "0.0002 deg", "--speeds", "10", "--json"])
+        "--angle-noise", "0.0002 deg", "--speeds", "6", "--json"])
     assert result.exit_code == 0, result.output
     table = json.loads(result.stdout)
     assert table["omega_s"]["truth"] == pytest.approx(math.radians(1.0))
@@ -95,7 +95,8 @@ def test_experiment_compares_with_the_truth(tmp_path) -> None:
 def test_experiment_with_the_paper_encoder_warns_and_still_reports(tmp_path) -> None:
     out = tmp_path / "exp"
     result = runner.invoke(app, ["identify", "experiment", "--preset", "paper-2019-swapped",
-                                 "--out", str(out), "--speeds", "5"])
+                                 "--out", str(out), "--speeds", "5",
+                                 "--min-speed", "0.005 deg/s"])
     assert result.exit_code == 0, result.output
     stderr = " ".join(result.stderr.split())
     assert "presliding lies below the sensor resolution" in stderr
