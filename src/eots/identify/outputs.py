@@ -137,7 +137,7 @@ def presliding_figure(fit: PreslidingFit, time: np.ndarray, torque: np.ndarray,
     fig = Figure(figsize=(7.5, 8.0), layout="constrained")
     loops, trace, residual = fig.subplots(3, 1, height_ratios=[3, 2, 1])
     loops.plot(torque, angle * scale, ".", ms=2, alpha=0.4, label="measured")
-    loops.plot(torque, model * scale, "k-", lw=0.8, label="fit")
+    loops.plot(torque, model * scale, "k-", lw=0.4, alpha=0.7, label="fit")
     loops.set_xlabel("motor torque [N m]")
     loops.set_ylabel(f"angle [{angle_unit}]")
     p = fit.params_
