@@ -28,8 +28,9 @@ EXPECTED_MODE = {"sim-sine": "ideal", "step": "rig", "sine": "rig", "multisine":
 
 @pytest.fixture(scope="module")
 def quick_out(tmp_path_factory):
+    # two workers: a cold numba cache compiles the two engine kernels in parallel
     out = tmp_path_factory.mktemp("reproduce")
-    done = CliRunner().invoke(app, ["reproduce", "--quick", "--jobs", "1", "--out", str(out)])
+    done = CliRunner().invoke(app, ["reproduce", "--quick", "--jobs", "2", "--out", str(out)])
     assert done.exit_code == 0, done.output
     return out, done.output
 
