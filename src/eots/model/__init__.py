@@ -1,7 +1,6 @@
 """Axis and friction dynamics (SPEC §1)."""
 
 from eots.model.friction import (
-    breakaway_torque,
     bristle_rate,
     friction_torque,
     relaxation_rate,
@@ -10,7 +9,6 @@ from eots.model.friction import (
 )
 
 __all__ = [
-    "breakaway_torque",
     "bristle_rate",
     "friction_torque",
     "relaxation_rate",

@@ -2,6 +2,11 @@
 
 Arguments are plain floats in SI radians so that the plant and the controllers' nominal
 models share one implementation. ``stribeck_g`` has units of rad.
+
+Breakaway: from rest, a constant torque T < Fs = σ0 g(0) leaves the axis in presliding
+(bristle deflection z → T/σ0 < g(0), no drift); above Fs it slides. This holds even when
+Fs < Fc (Table 1 as published): a torque between them then creeps at the speed where the
+steady curve of eq. 7 reaches T, inside the Stribeck band.
 """
 
 from __future__ import annotations
@@ -11,12 +16,21 @@ import math
 import numpy as np
 from numba import njit, vectorize
 
+# exp(−x) is exactly 0.0 in double precision for x above ~745.13
+_EXP_UNDERFLOW = 746.0
+
 
 @njit(cache=True, inline="always")
 def stribeck_g(omega: float, sigma0: float, fc: float, fs: float, omega_s: float) -> float:
-    """g(ω) = (Fc + (Fs − Fc) exp(−(ω/ωs)²)) / σ0 (eq. 4)."""
+    """g(ω) = (Fc + (Fs − Fc) exp(−(ω/ωs)²)) / σ0 (eq. 4).
+
+    Beyond |ω| ≈ 27 ωs the exponential underflows to 0: it is then skipped (same result,
+    one exp() less per call, and the engine makes two calls per stage).
+    """
     r = omega / omega_s
-    return (fc + (fs - fc) * math.exp(-r * r)) / sigma0
+    x = r * r
+    dip = (fs - fc) * math.exp(-x) if x < _EXP_UNDERFLOW else 0.0
+    return (fc + dip) / sigma0
 
 
 @njit(cache=True, inline="always")
@@ -46,8 +60,3 @@ def steady_state_friction(omega: float, fc: float, fs: float, omega_s: float,
     """F_ss(ω) = (Fc + (Fs − Fc) exp(−(ω/ωs)²)) sgn(ω) + σ2 ω (eq. 7, μ = ν = 1)."""
     r = omega / omega_s
     return (fc + (fs - fc) * math.exp(-r * r)) * np.sign(omega) + sigma2 * omega
-
-
-def breakaway_torque(fc: float, fs: float) -> float:
-    """The largest steady friction at rest, max(Fs, Fc): a torque below it does not slide."""
-    return max(fc, fs)

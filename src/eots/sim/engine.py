@@ -1,18 +1,36 @@
 """The closed-loop engine: one numba kernel for every controller (SPEC §1 "Numerics").
 
-State X = [θ, ω, z, ẑ, μ̂, ν̂, Δ̂, χ]. Each step is a Lawson (integrating-factor) RK4:
-the linear bristle relaxation −|ω|/g(ω)·z of the plant (and of the observer's ẑ) is
-frozen at the step's start and integrated exactly, the rest by classical RK4. This
-stays stable at slew speed where explicit RK4 at the same step is not.
+State X = [θ, ω, z, ẑ, μ̂, ν̂, Δ̂, χ]. A fixed step h advances it by an exponential RK4
+(Cox & Matthews' ETDRK4, :func:`_advance`) in the variables Y = [θ, p, z, ẑ, …], where
+the generalized momentum p = J ω + μ σ1 z replaces ω. The linear bristle relaxation
+−|ω|/g(ω)·z of the plant (and of the observer's ẑ) is frozen at the step's start and
+integrated exactly, the rest to fourth order. Both choices matter at slew speed, where
+z relaxes at a = |ω|/g(ω) ≫ 1/h (SPEC §1):
+
+- in (θ, ω, z) the damping term σ1 z' of eq. 5 turns into an impulse inside each step
+  that RK stage samples cannot integrate: an integrating-factor RK4 there is unstable
+  above ~1 rad/s at h = 1e-4 s (step-map eigenvalue 1.02 at 10 rad/s on
+  ``paper-2019-swapped``). In p the term is absorbed (p' = T_m − μσ0 z − νσ2 ω − Δ) and
+  z's relaxation is the only stiff term left;
+- a Lawson (integrating-factor) RK4 settles z at the wrong value, off by a factor of
+  about a h/6 when a h ≫ 1 (18 % of the friction at 10 rad/s, h = 1e-4 s on
+  ``paper-2019``); ETDRK4 is exact for a constant forcing and gets g(ω) sgn(ω).
 
 Modes:
 - ideal: the controller's states integrate with the plant's, and the law is evaluated
   at every RK stage (a continuous controller);
 - rig: the controller runs every ``ts`` from the quantised, noisy angle and an
   estimated rate, its output held (ZOH), optionally delayed by one sample; the plant
-  runs ``substeps`` Lawson steps per sample.
+  runs ``substeps`` steps per sample.
 
+A logged row at time t holds the state at t and the values computed from it; in rig mode
+the controller states logged over [t_k, t_k+1) are those the held U was computed from.
 Logged columns are ``LOG_COLUMNS``. Status: 0 ok, 1 non-finite state, 2 |ω| too large.
+
+Performance: the stepping kernels run without the Numba runtime (see the note above
+:func:`_start`), work arrays are allocated once per run, the reference and disturbance
+are evaluated once per distinct stage time (t, t + h/2, t + h), and the exponentials
+are skipped where the relaxation rate is zero.
 """
 
 from __future__ import annotations
@@ -25,7 +43,7 @@ from numba import njit
 from eots.control.discrete import sample_update
 from eots.control.dispatch import clamp_states, evaluate
 from eots.control.layout import STATE_SIZE
-from eots.model.axis import axis_rates
+from eots.model.axis import momentum, momentum_rates, rate_from_momentum
 from eots.sim.rate_estimators import MEMORY, estimate_rate
 from eots.sim.waveforms import disturbance_at, reference_at
 
@@ -38,59 +56,152 @@ LOG_COLUMNS = (
 N_LOG = len(LOG_COLUMNS)
 OK, NONFINITE, TOO_FAST = 0, 1, 2
 
+# rows of the work array W (all in Y = [θ, p, z, …]): rates, relaxation rates, frozen
+# relaxation L0, exp(−L0 h), exp(−L0 h/2), the ETD weights (h/2)φ1(z/2), f_u, f_ab, f_c,
+# the stage slopes N1..N3, the stage-2 state, the stage state, the start-of-step state
+_F, _RL, _L0, _E, _E2, _P1, _FU, _FAB, _FC, _K1, _K2, _K3, _A, _XS, _Y = range(15)
+_W_ROWS = 15
+# below |z| = 1/2, φ3(z) = Σ_j z^j/(j+3)! by its Taylor series (the closed forms cancel
+# there); 13 terms leave a remainder below 0.5**13 / 16! ≈ 6e-18
+_SERIES_BELOW = 0.5
+_PHI3_COEFFS = tuple(1.0 / math.factorial(j + 3) for j in range(13))
+# out = [U, F_f, Δ, s, F̂, yd, yd', yd'']
+_OUT_SIZE = 8
+
 
 @njit(cache=True, inline="always")
-def _rates(X, t, ideal, u_hold, P, kind, cp, rkind, rp, rtab, dp, dtab, F, RL, dxc, rlc, out):
-    """Fill F = X' and RL (relaxation rates); out = [U, F_f, Δ, s, F̂, yd, yd', yd'']."""
-    theta, omega = X[0], X[1]
+def _phi(z):
+    """(φ1, φ2, φ3)(z) of exponential integrators, φ_k(z) = Σ_j z^j/(j+k)!, for z ≤ 0.
+
+    φ1 = (e^z − 1)/z, φ2 = (φ1 − 1)/z, φ3 = (φ2 − 1/2)/z where these do not cancel;
+    nearer 0, φ3 from its series and φ2 = 1/2 + z φ3, φ1 = 1 + z φ2.
+    """
+    if -z < _SERIES_BELOW:
+        p3 = 0.0
+        for j in range(len(_PHI3_COEFFS) - 1, -1, -1):
+            p3 = p3 * z + _PHI3_COEFFS[j]
+        p2 = 0.5 + z * p3
+        return 1.0 + z * p2, p2, p3
+    p1 = math.expm1(z) / z
+    p2 = (p1 - 1.0) / z
+    return p1, p2, (p2 - 0.5) / z
+
+
+@njit(cache=True, inline="always")
+def _signals_at(rkind, rp, rtab, dp, dtab, t):
+    """(yd, yd', yd'', Δ) at time t: everything the stage rates need from outside."""
     yd, yd1, yd2 = reference_at(rkind, rp, rtab, t)
-    delta = disturbance_at(dp, dtab, t)
+    return yd, yd1, yd2, disturbance_at(dp, dtab, t)
+
+
+@njit(cache=True, inline="always")
+def _rates(W, ideal, u_hold, P, kind, cp, sig, xc, dxc, rlc, out):
+    """W[_F] = Y', W[_RL] = relaxation rates at Y = W[_XS]; out = [U, F_f, Δ, s, F̂, yd, …].
+
+    ``sig`` = (yd, yd', yd'', Δ) at the stage time; ``xc`` receives a copy of the
+    controller states (ideal mode) for the law to read.
+    """
+    yd, yd1, yd2, delta = sig
+    theta, z = W[_XS, 0], W[_XS, 2]
+    omega = rate_from_momentum(W[_XS, 1], z, P)
     if ideal:
-        xc = X[3:]
+        for i in range(STATE_SIZE):
+            xc[i] = W[_XS, 3 + i]
         u, _, s, f_hat = evaluate(kind, cp, xc, theta, omega, yd, yd1, yd2, dxc, rlc)
         for i in range(STATE_SIZE):
-            F[3 + i] = dxc[i]
-            RL[3 + i] = rlc[i]
+            W[_F, 3 + i] = dxc[i]
+            W[_RL, 3 + i] = rlc[i]
         out[3], out[4] = s, f_hat
     else:
         u = u_hold  # rig mode: X holds the plant only
-    domega, dz, ff, a = axis_rates(X[2], omega, u, delta, P)
-    F[0], F[1], F[2] = omega, domega, dz
-    RL[0], RL[1], RL[2] = 0.0, 0.0, a
+    dp, dz, ff, a = momentum_rates(z, omega, u, delta, P)
+    W[_F, 0], W[_F, 1], W[_F, 2] = omega, dp, dz
+    W[_RL, 0], W[_RL, 1], W[_RL, 2] = 0.0, 0.0, a
     out[0], out[1], out[2], out[5], out[6], out[7] = u, ff, delta, yd, yd1, yd2
 
 
-@njit(cache=True)
-def _lawson_step(X, t, h, ideal, u_hold, P, kind, cp, rkind, rp, rtab, dp, dtab, W, out):
-    """Advance X by one Lawson-RK4 step of size h; ``out`` gets the start-of-step values."""
-    F, RL, L0, E, E2, K1, K2, K3, Xs, dxc, rlc, tmp = (W[0], W[1], W[2], W[3], W[4], W[5],
-                                                      W[6], W[7], W[8], W[9], W[10], W[11])
-    n = X.size
-    _rates(X, t, ideal, u_hold, P, kind, cp, rkind, rp, rtab, dp, dtab, F, RL, dxc, rlc, out)
+# The two stepping kernels below only index arrays they are given: compiled without the
+# Numba runtime (_nrt=False) they carry no reference counting, which in this branchy code
+# the refcount pruner cannot remove (numba issue #2350) and which otherwise costs half
+# the run time. They must not allocate (the compiler refuses if they do).
+@njit(cache=True, _nrt=False)
+def _start(X, n, t, ideal, u_hold, P, kind, cp, rkind, rp, rtab, dp, dtab, W, xc, dxc, rlc,
+           out):
+    """Stage 1 of a step: Y = X with p for ω into W[_Y], rates at (t, Y), start-of-step
+    values into ``out``."""
     for i in range(n):
-        L0[i] = RL[i]
-        E2[i] = math.exp(-0.5 * h * L0[i])
-        E[i] = E2[i] * E2[i]
-        K1[i] = F[i] + L0[i] * X[i]
-        Xs[i] = E2[i] * (X[i] + 0.5 * h * K1[i])
-    _rates(Xs, t + 0.5 * h, ideal, u_hold, P, kind, cp, rkind, rp, rtab, dp, dtab, F, RL, dxc,
-           rlc, tmp)
+        W[_Y, i] = X[i]
+    W[_Y, 1] = momentum(X[1], X[2], P)
     for i in range(n):
-        K2[i] = F[i] + L0[i] * Xs[i]
-        Xs[i] = E2[i] * X[i] + 0.5 * h * K2[i]
-    _rates(Xs, t + 0.5 * h, ideal, u_hold, P, kind, cp, rkind, rp, rtab, dp, dtab, F, RL, dxc,
-           rlc, tmp)
-    for i in range(n):
-        K3[i] = F[i] + L0[i] * Xs[i]
-        Xs[i] = E[i] * X[i] + h * E2[i] * K3[i]
-    _rates(Xs, t + h, ideal, u_hold, P, kind, cp, rkind, rp, rtab, dp, dtab, F, RL, dxc, rlc,
-           tmp)
-    for i in range(n):
-        K4 = F[i] + L0[i] * Xs[i]
-        X[i] = E[i] * X[i] + h / 6.0 * (E[i] * K1[i] + 2.0 * E2[i] * (K2[i] + K3[i]) + K4)
+        W[_XS, i] = W[_Y, i]
+    sig = _signals_at(rkind, rp, rtab, dp, dtab, t)
+    _rates(W, ideal, u_hold, P, kind, cp, sig, xc, dxc, rlc, out)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
+def _etd_weights(W, i, h):
+    """ETDRK4 weights of state i for z = −L0 h: e^z, e^(z/2), (h/2)φ1(z/2), f_u, f_ab, f_c.
+
+    With L0 = 0 they are classical RK4's (1, 1, h/2, h/6, h/3, h/6), exactly.
+    """
+    L0 = W[_RL, i]
+    W[_L0, i] = L0
+    if L0 == 0.0:
+        W[_E, i], W[_E2, i], W[_P1, i] = 1.0, 1.0, 0.5 * h
+        W[_FU, i], W[_FAB, i], W[_FC, i] = h / 6.0, h / 3.0, h / 6.0
+        return
+    z = -L0 * h
+    E2 = math.exp(0.5 * z)
+    half, _, _ = _phi(0.5 * z)
+    p1, p2, p3 = _phi(z)
+    W[_E, i], W[_E2, i], W[_P1, i] = E2 * E2, E2, 0.5 * h * half
+    W[_FU, i] = h * (p1 - 3.0 * p2 + 4.0 * p3)
+    W[_FAB, i] = h * (2.0 * p2 - 4.0 * p3)
+    W[_FC, i] = h * (4.0 * p3 - p2)
+
+
+@njit(cache=True, _nrt=False)
+def _advance(X, n, t, h, ideal, u_hold, P, kind, cp, rkind, rp, rtab, dp, dtab, W, xc, dxc,
+             rlc, tmp):
+    """Finish the ETDRK4 step of size h begun by :func:`_start`: stages 2–4, then X.
+
+    Cox & Matthews' exponential time differencing RK4 (J. Comput. Phys. 176, 2002) with
+    the diagonal linear part −L0·Y frozen at the step's start and N = Y' + L0·Y:
+
+        a = e^(z/2) Y + (h/2)φ1(z/2) N(Y, t)
+        b = e^(z/2) Y + (h/2)φ1(z/2) N(a, t + h/2)
+        c = e^(z/2) a + (h/2)φ1(z/2) (2 N(b, t + h/2) − N(Y, t))
+        Y ← e^z Y + f_u N(Y) + f_ab (N(a) + N(b)) + f_c N(c)
+
+    f_u = h(φ1 − 3φ2 + 4φ3), f_ab = h(2φ2 − 4φ3), f_c = h(4φ3 − φ2) at z = −L0 h. Unlike
+    the Lawson (integrating-factor) form it is exact for a constant forcing, so the
+    bristle deflection settles at g(ω) sgn(ω) at any a h (Lawson's is off by ~a h/6).
+    Where L0 = 0 it is classical RK4. Stages 2 and 3 share the reference and disturbance.
+    """
+    sig_half = _signals_at(rkind, rp, rtab, dp, dtab, t + 0.5 * h)
+    for i in range(n):
+        _etd_weights(W, i, h)
+        W[_K1, i] = W[_F, i] + W[_L0, i] * W[_Y, i]
+        W[_A, i] = W[_E2, i] * W[_Y, i] + W[_P1, i] * W[_K1, i]
+        W[_XS, i] = W[_A, i]
+    _rates(W, ideal, u_hold, P, kind, cp, sig_half, xc, dxc, rlc, tmp)
+    for i in range(n):
+        W[_K2, i] = W[_F, i] + W[_L0, i] * W[_XS, i]
+        W[_XS, i] = W[_E2, i] * W[_Y, i] + W[_P1, i] * W[_K2, i]
+    _rates(W, ideal, u_hold, P, kind, cp, sig_half, xc, dxc, rlc, tmp)
+    for i in range(n):
+        W[_K3, i] = W[_F, i] + W[_L0, i] * W[_XS, i]
+        W[_XS, i] = W[_E2, i] * W[_A, i] + W[_P1, i] * (2.0 * W[_K3, i] - W[_K1, i])
+    sig_end = _signals_at(rkind, rp, rtab, dp, dtab, t + h)
+    _rates(W, ideal, u_hold, P, kind, cp, sig_end, xc, dxc, rlc, tmp)
+    for i in range(n):
+        K4 = W[_F, i] + W[_L0, i] * W[_XS, i]
+        X[i] = (W[_E, i] * W[_Y, i] + W[_FU, i] * W[_K1, i]
+                + W[_FAB, i] * (W[_K2, i] + W[_K3, i]) + W[_FC, i] * K4)
+    X[1] = rate_from_momentum(X[1], X[2], P)
+
+
+@njit(cache=True, _nrt=False)
 def _check(X, max_rate):
     for i in range(X.size):
         if not math.isfinite(X[i]):
@@ -100,12 +211,12 @@ def _check(X, max_rate):
     return OK
 
 
-@njit(cache=True)
-def _log(logs, row, t, xp, xc, out, angle_meas, rate_meas):
-    """Write one row of ``LOG_COLUMNS``."""
+@njit(cache=True, _nrt=False)
+def _log(logs, row, t, X, xc, out, angle_meas, rate_meas):
+    """Write one row of ``LOG_COLUMNS``: plant state X[0:3], controller states xc."""
     logs[row, 0] = t
     logs[row, 1], logs[row, 2], logs[row, 3] = out[5], out[6], out[7]
-    logs[row, 4], logs[row, 5], logs[row, 6] = xp[0], xp[1], xp[2]
+    logs[row, 4], logs[row, 5], logs[row, 6] = X[0], X[1], X[2]
     logs[row, 7], logs[row, 8], logs[row, 9] = out[0], out[1], out[2]
     logs[row, 10], logs[row, 11] = angle_meas, rate_meas
     logs[row, 12], logs[row, 13] = out[3], out[4]
@@ -113,30 +224,42 @@ def _log(logs, row, t, xp, xc, out, angle_meas, rate_meas):
         logs[row, 14 + i] = xc[i]
 
 
+@njit(cache=True, _nrt=False)
+def _clamp(kind, cp, X, xc):
+    """Projection of the controller states held in X[3:] (via the work copy xc)."""
+    for i in range(STATE_SIZE):
+        xc[i] = X[3 + i]
+    clamp_states(kind, cp, xc)
+    for i in range(STATE_SIZE):
+        X[3 + i] = xc[i]
+
+
 @njit(cache=True)
 def run_ideal(X, P, kind, cp, rkind, rp, rtab, dp, dtab, h, n_steps, log_every, max_rate,
               logs):
     """Continuous controller (ideal mode). Returns (rows logged, status, time reached)."""
-    W = np.zeros((12, X.size))
-    out = np.zeros(8)
-    Xlog = X.copy()
+    n = X.size
+    W = np.zeros((_W_ROWS, n))
+    xc = np.zeros(STATE_SIZE)
+    dxc = np.zeros(STATE_SIZE)
+    rlc = np.zeros(STATE_SIZE)
+    out = np.zeros(_OUT_SIZE)
+    tmp = np.zeros(_OUT_SIZE)
     row = 0
     for k in range(n_steps + 1):
         t = k * h
         logging = k % log_every == 0 and row < logs.shape[0]
-        if k == n_steps:
-            if logging:
-                _rates(X, t, True, 0.0, P, kind, cp, rkind, rp, rtab, dp, dtab, W[0], W[1],
-                       W[9], W[10], out)
-                _log(logs, row, t, X[:3], X[3:], out, X[0], X[1])
-                row += 1
-            break
-        Xlog[:] = X
-        _lawson_step(X, t, h, True, 0.0, P, kind, cp, rkind, rp, rtab, dp, dtab, W, out)
+        if logging or k < n_steps:
+            _start(X, n, t, True, 0.0, P, kind, cp, rkind, rp, rtab, dp, dtab, W, xc, dxc, rlc,
+                   out)
         if logging:
-            _log(logs, row, t, Xlog[:3], Xlog[3:], out, Xlog[0], Xlog[1])
+            _log(logs, row, t, X, xc, out, X[0], X[1])
             row += 1
-        clamp_states(kind, cp, X[3:])
+        if k == n_steps:
+            break
+        _advance(X, n, t, h, True, 0.0, P, kind, cp, rkind, rp, rtab, dp, dtab, W, xc, dxc,
+                 rlc, tmp)
+        _clamp(kind, cp, X, xc)
         status = _check(X, max_rate)
         if status != OK:
             return row, status, t + h
@@ -147,19 +270,26 @@ def run_ideal(X, P, kind, cp, rkind, rp, rtab, dp, dtab, h, n_steps, log_every, 
 def run_rig(X, P, kind, cp, rkind, rp, rtab, dp, dtab, ts, substeps, n_samples, log_every,
             max_rate, resolution, noise, est_kind, ep, delay, logs):
     """Sampled controller with ZOH (rig mode). Returns (rows logged, status, failure time)."""
-    W = np.zeros((12, 3))
+    W = np.zeros((_W_ROWS, 3))
     dxc = np.zeros(STATE_SIZE)
     rlc = np.zeros(STATE_SIZE)
     est = np.zeros(MEMORY)  # rate-estimator memory
-    out = np.zeros(8)
-    xc = X[3:].copy()
-    Xp = X[:3].copy()
-    Xs = Xp.copy()
+    out = np.zeros(_OUT_SIZE)
+    tmp = np.zeros(_OUT_SIZE)
+    xc = np.zeros(STATE_SIZE)  # controller states, advanced once per sample
+    xlog = np.zeros(STATE_SIZE)  # the states the held U was computed from
+    Xp = np.zeros(3)
+    for i in range(STATE_SIZE):
+        xc[i] = X[3 + i]
+    for i in range(3):
+        Xp[i] = X[i]
     h = ts / substeps
     u_apply = 0.0  # voltage applied over the current interval
     u_pending = 0.0  # computed, waiting one sample (computation_delay)
     row = 0
     step = 0
+    status = OK
+    t_end = n_samples * ts
     for k in range(n_samples):
         t = k * ts
         angle = Xp[0] + noise[k]
@@ -167,27 +297,33 @@ def run_rig(X, P, kind, cp, rkind, rp, rtab, dp, dtab, ts, substeps, n_samples, 
             angle = resolution * math.floor(angle / resolution + 0.5)
         rate = estimate_rate(est_kind, ep, est, k, angle, ts, u_apply)
         yd, yd1, yd2 = reference_at(rkind, rp, rtab, t)
+        for i in range(STATE_SIZE):
+            xlog[i] = xc[i]
         u_new, _u_raw, s, f_hat = sample_update(kind, cp, xc, angle, rate, yd, yd1, yd2, ts, dxc,
                                                rlc)
         if delay:
             u_apply, u_pending = u_pending, u_new
         else:
             u_apply = u_new
+        out[3], out[4] = s, f_hat
         for j in range(substeps):
             tj = t + j * h
-            Xs[:] = Xp
-            _lawson_step(Xp, tj, h, False, u_apply, P, kind, cp, rkind, rp, rtab, dp, dtab, W,
-                         out)
+            _start(Xp, 3, tj, False, u_apply, P, kind, cp, rkind, rp, rtab, dp, dtab, W, xc,
+                   dxc, rlc, out)
             if step % log_every == 0 and row < logs.shape[0]:
-                out[3], out[4] = s, f_hat
-                _log(logs, row, tj, Xs, xc, out, angle, rate)
+                _log(logs, row, tj, Xp, xlog, out, angle, rate)
                 row += 1
+            _advance(Xp, 3, tj, h, False, u_apply, P, kind, cp, rkind, rp, rtab, dp, dtab, W,
+                     xc, dxc, rlc, tmp)
             step += 1
             status = _check(Xp, max_rate)
             if status != OK:
-                X[:3] = Xp
-                X[3:] = xc
-                return row, status, tj + h
-    X[:3] = Xp
-    X[3:] = xc
-    return row, OK, n_samples * ts
+                t_end = tj + h
+                break
+        if status != OK:
+            break
+    for i in range(3):
+        X[i] = Xp[i]
+    for i in range(STATE_SIZE):
+        X[3 + i] = xc[i]
+    return row, status, t_end

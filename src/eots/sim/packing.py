@@ -112,7 +112,7 @@ def pack_rate_estimator(rig: Rig, scenario: Scenario) -> tuple[int, np.ndarray]:
         wb = 2 * math.pi * est.bandwidth
         return ESO, np.array([wb, m.input_gain,
                               m.torque_constant * m.back_emf_constant / (m.inertia * m.resistance),
-                              1.0 if est.use_model else 0.0])
+                              1.0 if est.use_model else 0.0, est.damping])
     raise TypeError(f"unknown rate estimator {type(est).__name__}")
 
 

@@ -7,6 +7,9 @@ Packed forms (built by ``eots.sim.packing``):
 - ramp reference: rp = [t0, rate, initial];
 - table reference: rows [t, yd, yd', yd''] linearly interpolated;
 - disturbance: dp = [constant, A1, w1, φ1, …] plus a table [t, Δ] (may be empty).
+
+Both are inlined into the engine's stepping kernels, which run without the Numba
+runtime (no allocation): hence ``table_value`` instead of ``np.interp``, which allocates.
 """
 
 from __future__ import annotations
@@ -19,7 +22,23 @@ from numba import njit
 REF_SINE, REF_STEP, REF_TABLE, REF_RAMP = 0, 1, 2, 3
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
+def table_value(table: np.ndarray, col: int, t: float) -> float:
+    """Linear interpolation of column ``col`` against column 0 at t, held constant beyond
+    the ends: the same numbers as ``np.interp(t, table[:, 0], table[:, col])``."""
+    n = table.shape[0]
+    j = np.searchsorted(table[:, 0], t, side="right") - 1  # table[j, 0] <= t < table[j+1, 0]
+    if j < 0:
+        return table[0, col]
+    if j >= n - 1:
+        return table[n - 1, col]
+    if table[j, 0] == t:
+        return table[j, col]
+    slope = (table[j + 1, col] - table[j, col]) / (table[j + 1, 0] - table[j, 0])
+    return slope * (t - table[j, 0]) + table[j, col]
+
+
+@njit(cache=True, inline="always")
 def reference_at(kind: int, rp: np.ndarray, table: np.ndarray, t: float):
     """(yd, yd', yd'') at time t."""
     if kind == REF_SINE:
@@ -48,16 +67,15 @@ def reference_at(kind: int, rp: np.ndarray, table: np.ndarray, t: float):
         if t < t0:
             return init, 0.0, 0.0
         return init + rate * (t - t0), rate, 0.0
-    return (np.interp(t, table[:, 0], table[:, 1]), np.interp(t, table[:, 0], table[:, 2]),
-            np.interp(t, table[:, 0], table[:, 3]))
+    return table_value(table, 1, t), table_value(table, 2, t), table_value(table, 3, t)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def disturbance_at(dp: np.ndarray, table: np.ndarray, t: float) -> float:
     """Δ(t) = constant + Σ sines + table(t) (N m)."""
     d = dp[0]
     for i in range((dp.size - 1) // 3):
         d += dp[1 + 3 * i] * math.sin(dp[2 + 3 * i] * t + dp[3 + 3 * i])
     if table.shape[0] > 0:
-        d += np.interp(t, table[:, 0], table[:, 1])
+        d += table_value(table, 1, t)
     return d
