@@ -1,0 +1,71 @@
+"""Store tuned gains in a gains-family preset (``presets/controllers/<family>.toml``).
+
+The file keeps its layout: ``[tuning]`` (the plan and, under ``[tuning.results.<id>]``,
+each controller's best objective, budget, seed and date, the measures of the scored
+run (``run``, on the plan's shortened scenario) and of the rig check (``check``), and
+of the full-length ``validation`` runs), then ``[nftsm]``, ``[aibsm]``, ``[pid]``. The
+ablations are derived from ``[nftsm]`` when loaded.
+"""
+
+from __future__ import annotations
+
+import datetime
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import optuna
+import tomli_w
+
+from eots.campaigns.tuning import Outcome, Plan
+from eots.config.presets import preset_root, read_toml
+
+TABLE_ORDER = ("tuning", "nftsm", "aibsm", "pid")
+KEPT_MEASURES = ("rms_error_deg", "itae_deg", "max_error_deg", "late_rms_error_deg",
+                 "control_variation_V_per_s", "late_control_variation_V_per_s",
+                 "late_saturation_fraction")
+HEADER = """\
+# Gains for the '{family}' scenario family, SI units (rad, s, V, N m).
+# Written by `eots tune --family {family} --write`: every controller tuned by the same
+# plan ([tuning]: objective, budget, seed, rig check); see docs/gains.md.
+"""
+
+
+def family_path(family: str) -> Path:
+    return preset_root() / "controllers" / f"{family}.toml"
+
+
+def write_outcomes(plan: Plan, outcomes: Sequence[Outcome], path: Path | None = None) -> Path:
+    """Replace the tuned controllers' tables in the family file and record the results."""
+    path = path or family_path(plan.family)
+    data = read_toml(path)
+    tuning = dict(data.get("tuning", {}))
+    results = dict(tuning.get("results", {}))
+    for outcome in outcomes:
+        if outcome.family != plan.family:
+            raise ValueError(f"outcome of family {outcome.family!r} cannot go in {path}")
+        data[outcome.controller] = outcome.gains
+        results[outcome.controller] = _record(plan, outcome)
+    tuning |= {"status": "tuned",
+               "sampler": f"optuna {optuna.__version__} TPESampler (multivariate), seeded",
+               "results": results}
+    data["tuning"] = tuning
+    ordered = {key: data[key] for key in TABLE_ORDER if key in data}
+    ordered |= {key: value for key, value in data.items() if key not in ordered}
+    path.write_text(HEADER.format(family=plan.family) + "\n" + tomli_w.dumps(ordered))
+    return path
+
+
+def _record(plan: Plan, outcome: Outcome) -> dict[str, Any]:
+    record: dict[str, Any] = {
+        "objective": outcome.value, "best_trial": outcome.trial, "trials": outcome.trials,
+        "seed": plan.seed, "feasible_trials": outcome.feasible,
+        "diverged_trials": outcome.diverged, "date": datetime.date.today().isoformat(),
+        "study": outcome.study_name,
+        "run": {k: outcome.run[k] for k in KEPT_MEASURES},
+    }
+    if outcome.check is not None:
+        record["check"] = {k: outcome.check[k] for k in KEPT_MEASURES}
+    if outcome.validation:
+        record["validation"] = outcome.validation
+    return record

@@ -1,0 +1,215 @@
+"""Fair tuning (BASELINES §4): one procedure, one objective, one budget for every controller.
+
+For a gains family the ``[tuning]`` table of ``presets/controllers/<family>.toml`` is
+the plan: the scenario the objective is measured on (shortened to ``duration``; the
+ideal variant for the families the scenarios use, the rig variant for the ``-rig``
+families of the sensitivity study in docs/gains.md),
+the objective (:class:`~eots.campaigns.objective.Objective`), the budget (``trials``),
+the ``seed``, the fixed options (projection, boundary-layer kind) and the rig check.
+Each controller gets an Optuna study (multivariate TPE, seeded, SQLite storage) whose
+first trial is its hand-chosen start (:mod:`eots.campaigns.spaces`).
+
+Rig check (SPEC §3a): every trial's gains also run on the rig variant of the scenario
+for the same duration; a trial is infeasible (Optuna constraints, never chosen as best)
+if either run diverges or if, over the second half of the rig run, the drive is
+saturated more than ``rig_max_late_saturation`` of the time (a full-drive limit
+cycle), the RMS error exceeds ``rig_max_late_rms_error`` (deg), or the drive command
+varies faster than ``rig_max_late_control_variation`` (V/s, total variation per
+second: a chattering limit cycle that the plant's inertia hides from the angle).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import optuna
+
+from eots.campaigns.objective import Objective, evaluate
+from eots.campaigns.spaces import SPACES
+from eots.config.presets import (
+    ConfigError,
+    load_scenario,
+    preset_root,
+    read_toml,
+    scenario_names,
+    tuning_info,
+)
+from eots.config.scenario import Scenario
+
+TUNABLE = ("nftsm", "aibsm", "pid")
+PLAN_KEYS = ("scenario", "duration", "error_measure", "chatter_weight", "trials", "seed",
+             "projection", "boundary_layer")
+CHECK_KEYS = ("rig_max_late_saturation", "rig_max_late_rms_error",
+              "rig_max_late_control_variation")
+
+
+@dataclass(frozen=True)
+class Plan:
+    """How a family is tuned; read from its ``[tuning]`` table (:meth:`from_preset`)."""
+
+    family: str
+    scenario: str
+    check_scenario: str | None
+    duration: str
+    objective: Objective
+    trials: int
+    seed: int
+    fixed: dict[str, Any]
+    rig_max_late_saturation: float = 0.0
+    rig_max_late_rms_error: float = 0.0
+    rig_max_late_control_variation: float = 0.0
+    validation: tuple[str, ...] = ()
+
+    @classmethod
+    def from_preset(cls, family: str, *, trials: int | None = None,
+                    seed: int | None = None) -> Plan:
+        """The plan of ``family``; ``trials`` and ``seed`` may override the preset's."""
+        info = tuning_info(family)
+        needed = PLAN_KEYS + (CHECK_KEYS if "check_scenario" in info else ())
+        missing = [k for k in needed if k not in info]
+        if missing:
+            raise ConfigError(f"gains family {family!r}: [tuning] lacks {', '.join(missing)}")
+        trials = info["trials"] if trials is None else trials
+        if trials < 1:
+            raise ValueError(f"trials must be ≥ 1; got {trials}")
+        return cls(family=family, scenario=info["scenario"],
+                   check_scenario=info.get("check_scenario"), duration=info["duration"],
+                   objective=Objective(info["error_measure"], float(info["chatter_weight"])),
+                   trials=int(trials), seed=int(info["seed"] if seed is None else seed),
+                   fixed={"projection": info["projection"],
+                          "boundary_layer": info["boundary_layer"]},
+                   validation=tuple(info.get("validation_scenarios", family_scenarios(family))),
+                   **{k: float(info[k]) for k in CHECK_KEYS if k in info})
+
+    def scenario_for(self, controller: str, scenario_id: str) -> Scenario:
+        return load_scenario(scenario_id, controller, overrides={"duration": self.duration})
+
+
+@dataclass
+class Outcome:
+    """The best feasible trial of one controller's study: its gains, objective value,
+    the measures of the run the objective scored (``run``) and of the rig check
+    (``check``, ``None`` without a rig variant)."""
+
+    family: str
+    controller: str
+    gains: dict[str, Any]
+    value: float
+    trial: int
+    trials: int
+    feasible: int
+    diverged: int
+    run: dict[str, Any]
+    check: dict[str, Any] | None
+    study_name: str
+    storage: str
+    validation: dict[str, dict[str, Any]] = field(default_factory=dict)
+
+
+def study_name(family: str, controller: str) -> str:
+    return f"{family}-{controller}"
+
+
+def tune(plan: Plan, controller: str, storage: Path,
+         on_trial: Callable[[optuna.Study, optuna.trial.FrozenTrial], None] | None = None
+         ) -> Outcome:
+    """Run ``plan`` for ``controller``; the study (replaced if present) goes to ``storage``."""
+    if controller not in TUNABLE:
+        raise ValueError(f"controller {controller!r} is not tuned (ablations reuse the "
+                         f"nftsm gains); tunable: {', '.join(TUNABLE)}")
+    scored = plan.scenario_for(controller, plan.scenario)
+    rig = plan.scenario_for(controller, plan.check_scenario) if plan.check_scenario else None
+    space = SPACES[scored.controller.kind]
+    nominal = scored.controller_model
+    url = f"sqlite:///{Path(storage).resolve()}"
+    name = study_name(plan.family, controller)
+    Path(storage).parent.mkdir(parents=True, exist_ok=True)
+    if name in optuna.get_all_study_names(url):
+        optuna.delete_study(study_name=name, storage=url)
+    study = optuna.create_study(storage=url, study_name=name, direction="minimize",
+                                sampler=optuna.samplers.TPESampler(seed=plan.seed))
+    study.set_user_attr("objective", plan.objective.describe())
+    study.set_user_attr("scenario", f"{plan.scenario} ({plan.duration})")
+    study.set_user_attr("check_scenario", plan.check_scenario)
+    study.enqueue_trial(space.start)
+
+    def objective(trial: optuna.Trial) -> float:
+        gains = space.build(space.suggest(trial), plan.fixed, nominal)
+        trial.set_user_attr("gains", gains)
+        run = evaluate(scored.with_(controller=gains))
+        trial.set_user_attr("run", run)
+        if rig is None or run["diverged"]:
+            check = None
+        elif plan.check_scenario == plan.scenario:  # the objective is measured on the rig
+            check = run
+        else:
+            check = evaluate(rig.with_(controller=gains))
+        if check is not None:
+            trial.set_user_attr("check", check)
+        for key, value in _violations(plan, run, check, rig is not None).items():
+            trial.set_constraint(key, value)
+        return plan.objective(run)
+
+    study.optimize(objective, n_trials=plan.trials,
+                   callbacks=[on_trial] if on_trial else None)
+    return _outcome(plan, controller, study, url)
+
+
+def _violations(plan: Plan, run: dict[str, Any], check: dict[str, Any] | None,
+                checked: bool) -> dict[str, float]:
+    """Constraint values (feasible iff all ≤ 0)."""
+    diverged = bool(run["diverged"]) or (checked and (check is None or bool(check["diverged"])))
+    out = {"diverged": 1.0 if diverged else 0.0}
+    if checked:
+        if check is None or check["diverged"]:
+            out |= dict.fromkeys(("rig_late_saturation", "rig_late_rms_error",
+                                  "rig_late_control_variation"), 1.0)
+        else:
+            out["rig_late_saturation"] = (check["late_saturation_fraction"]
+                                          - plan.rig_max_late_saturation)
+            out["rig_late_rms_error"] = (check["late_rms_error_deg"]
+                                         - plan.rig_max_late_rms_error)
+            out["rig_late_control_variation"] = (check["late_control_variation_V_per_s"]
+                                                 / plan.rig_max_late_control_variation - 1)
+    return out
+
+
+def _outcome(plan: Plan, controller: str, study: optuna.Study, url: str) -> Outcome:
+    trials = study.get_trials(deepcopy=False)
+    feasible = [t for t in trials if t.value is not None and math.isfinite(t.value)
+                and all(v <= 0 for v in t.constraints.values())]
+    if not feasible:
+        raise RuntimeError(f"{study.study_name}: no feasible trial among {len(trials)}; "
+                           "widen the budget or check the plan")
+    best = min(feasible, key=lambda t: t.value)
+    return Outcome(family=plan.family, controller=controller, gains=best.user_attrs["gains"],
+                   value=float(best.value), trial=best.number, trials=len(trials),
+                   feasible=len(feasible),
+                   diverged=sum(t.constraints.get("diverged", 0) > 0 for t in trials),
+                   run=best.user_attrs["run"], check=best.user_attrs.get("check"),
+                   study_name=study.study_name, storage=url)
+
+
+def family_scenarios(family: str) -> list[str]:
+    """The preset scenarios whose gains come from ``family``."""
+    root = preset_root() / "scenarios"
+    return [name for name in scenario_names()
+            if read_toml(root / f"{name}.toml").get("gains") == family]
+
+
+def validate(plan: Plan, outcome: Outcome) -> dict[str, dict[str, Any]]:
+    """Run the tuned gains on the plan's validation scenarios at full length (default:
+    every preset scenario whose gains come from the family)."""
+    out = {}
+    for name in plan.validation:
+        base = load_scenario(name, outcome.controller)
+        run = evaluate(base.with_(controller=outcome.gains))
+        out[name] = {k: run[k] for k in ("diverged", "rms_error_deg", "max_error_deg",
+                                         "itae_deg", "rms_control_V",
+                                         "control_variation_V_per_s")}
+    outcome.validation = out
+    return out

@@ -1,0 +1,108 @@
+"""``eots tune``: rerun the fair tuning of BASELINES §4 with a progress bar."""
+
+from __future__ import annotations
+
+import warnings
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from eots.cli.commands import fail
+
+
+def tune(
+    family: Annotated[str | None, typer.Option(help="gains family (default: all)")] = None,
+    controller: Annotated[str | None, typer.Option(
+        help="nftsm, aibsm or pid (default: all three)")] = None,
+    trials: Annotated[int | None, typer.Option(
+        help="trials per controller (default: the family's [tuning] budget)")] = None,
+    seed: Annotated[int | None, typer.Option(help="sampler seed (default: the family's)")] = None,
+    storage: Annotated[Path, typer.Option(
+        help="Optuna SQLite file; a study of the same name in it is replaced")] = Path(
+        "out/tuning.db"),
+    write: Annotated[bool, typer.Option(
+        "--write", help="store the tuned gains in the family's preset")] = False,
+) -> None:
+    """Tune every controller of a family by the same plan (objective, budget, seed)."""
+    import optuna
+    from rich.console import Console
+    from rich.markup import escape
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+
+    from eots.campaigns.gainsfile import write_outcomes
+    from eots.campaigns.tuning import TUNABLE, Plan, validate
+    from eots.campaigns.tuning import tune as run_tuning
+    from eots.config.presets import ConfigError, gains_families
+
+    families = gains_families()
+    if family is not None and family not in families:
+        raise fail(f"unknown gains family {family!r}; valid: {', '.join(families)}")
+    if controller is not None and controller not in TUNABLE:
+        raise fail(f"controller {controller!r} is not tuned (the ablations nftsm-nocomp and "
+                   f"nftsm-fixed reuse the nftsm gains); valid: {', '.join(TUNABLE)}")
+    controllers = [controller] if controller else list(TUNABLE)
+    try:
+        plans = [Plan.from_preset(f, trials=trials, seed=seed) for f in
+                 ([family] if family else families)]
+        defaults = [Plan.from_preset(f) for f in ([family] if family else families)]
+    except (ConfigError, ValueError) as exc:
+        raise fail(str(exc)) from None
+    if write and any((p.trials, p.seed) != (d.trials, d.seed)
+                     for p, d in zip(plans, defaults, strict=True)):
+        raise fail("--write needs the family's own budget and seed, so every controller is "
+                   "tuned alike; change 'trials'/'seed' in the preset's [tuning] table instead")
+    optuna.logging.set_verbosity(optuna.logging.WARNING)
+    console = Console()
+    columns = (TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(),
+               TextColumn("best {task.fields[best]}"), TimeElapsedColumn())
+    for plan in plans:
+        console.print(f"[bold]{plan.family}[/]: {escape(plan.objective.describe())} on "
+                      f"{plan.scenario} "
+                      f"({plan.duration}), rig check {plan.check_scenario or '—'}, "
+                      f"{plan.trials} trials, seed {plan.seed}")
+        outcomes = []
+        with Progress(*columns, console=console) as progress, warnings.catch_warnings():
+            warnings.simplefilter("ignore", UserWarning)
+            for name in controllers:
+                task = progress.add_task(f"{plan.family}/{name}", total=plan.trials, best="—")
+
+                def advance(study, trial, task=task):
+                    best = _best_feasible(study)
+                    progress.update(task, advance=1,
+                                    best="—" if best is None else f"{best:.4g}")
+
+                try:
+                    outcome = run_tuning(plan, name, storage, on_trial=advance)
+                except RuntimeError as exc:
+                    raise fail(str(exc)) from None
+                validate(plan, outcome)
+                outcomes.append(outcome)
+        for outcome in outcomes:
+            _print_outcome(console, outcome)
+        if write:
+            path = write_outcomes(plan, outcomes)
+            console.print(f"wrote {path}")
+    console.print(f"studies in {storage}")
+
+
+def _best_feasible(study) -> float | None:
+    values = [t.value for t in study.get_trials(deepcopy=False)
+              if t.value is not None and all(v <= 0 for v in t.constraints.values())]
+    return min(values) if values else None
+
+
+def _print_outcome(console, outcome) -> None:
+    console.print(f"  {outcome.controller:6s} objective {outcome.value:.5g} (trial "
+                  f"{outcome.trial}; {outcome.feasible}/{outcome.trials} feasible, "
+                  f"{outcome.diverged} diverged)")
+    for name, run in outcome.validation.items():
+        shown = "diverged" if run["diverged"] else (
+            f"RMS e {run['rms_error_deg']:.4g}°, max |e| {run['max_error_deg']:.4g}°, "
+            f"ITAE {run['itae_deg']:.4g}°, "
+            f"TV(U)/T {run['control_variation_V_per_s']:.4g} V/s")
+        console.print(f"         {name:16s} {shown}")
+
+
+def register(app: typer.Typer) -> None:
+    app.command("tune")(tune)
