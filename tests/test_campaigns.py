@@ -135,6 +135,10 @@ def test_cli_campaigns_write_one_row_per_run(tmp_path) -> None:
     bad = runner.invoke(app, ["campaign", "grid", "step", "--set", "axis.friction.nu"])
     assert bad.exit_code == 2
     assert "PATH=V1,V2" in bad.output
+    spread = runner.invoke(app, ["campaign", "montecarlo", "step", "--runs", "1", "--inertia",
+                                 "1.5"])
+    assert spread.exit_code == 2
+    assert "inertia: Input should be less than 1" in spread.output
     both = runner.invoke(app, ["campaign", "montecarlo", "step", "--runs", "1", "--dask",
                                "tcp://127.0.0.1:1", "--local-cluster", "1"])
     assert both.exit_code == 2

@@ -49,13 +49,14 @@ def tiny_plan(trials: int = 4, seed: int = 5) -> Plan:
 def test_error_measures_on_known_signals() -> None:
     t = np.linspace(0.0, 2.0, 2001)
     e0 = 0.01 * DEG
-    assert rms_error_deg(np.full_like(t, e0)) == pytest.approx(0.01, rel=1e-12)
+    assert rms_error_deg(t, np.full_like(t, e0)) == pytest.approx(0.01, rel=1e-12)
     # a constant error scores itself under the normalised ITAE
     assert itae_deg(t, np.full_like(t, -e0)) == pytest.approx(0.01, rel=1e-9)
     # e = e0·t/T: ∫ t·(e0 t/T) dt / ∫ t dt = (2/3) e0
     assert itae_deg(t, e0 * t / 2.0) == pytest.approx(0.01 * 2 / 3, rel=1e-5)
     # RMS of a sine of amplitude A over whole periods is A/√2
-    assert rms_error_deg(DEG * np.sin(2 * np.pi * t)) == pytest.approx(1 / math.sqrt(2), rel=1e-3)
+    assert rms_error_deg(t, DEG * np.sin(2 * np.pi * t)) == pytest.approx(1 / math.sqrt(2),
+                                                                          rel=1e-6)
 
 
 def test_chattering_and_saturation_on_known_signals() -> None:

@@ -1,8 +1,9 @@
 """What one campaign run measures, and the tuning score built from it (BASELINES §4).
 
 Every measure is computed from the logged signals of a :class:`~eots.sim.result.Result`
-(1 ms log), in the units an engineer reads: degrees, volts, seconds. A run that
-diverges is a failure, not an exception: :func:`evaluate` records it.
+(1 ms log), in the units an engineer reads: degrees, volts, seconds; RMS and total
+variation are those of :mod:`eots.analysis.metrics`, so campaign numbers match the
+report's. A run that diverges is a failure, not an exception: :func:`evaluate` records it.
 """
 
 from __future__ import annotations
@@ -13,6 +14,7 @@ from typing import Literal
 
 import numpy as np
 
+from eots.analysis.metrics import rms, total_variation
 from eots.config.scenario import Scenario
 from eots.sim.result import Result
 from eots.sim.simulate import SimulationDiverged, simulate
@@ -21,9 +23,9 @@ ErrorMeasure = Literal["rms", "itae"]
 SATURATION_MARGIN = 0.98  # |U| ≥ 98 % of the drive limit counts as saturated
 
 
-def rms_error_deg(error: np.ndarray) -> float:
-    """RMS of e = y − yd in degrees (paper Tables 2–3)."""
-    return math.degrees(float(np.sqrt(np.mean(error**2))))
+def rms_error_deg(t: np.ndarray, error: np.ndarray) -> float:
+    """Time-weighted RMS of e = y − yd in degrees (paper Tables 2–3)."""
+    return math.degrees(rms(t, error))
 
 
 def itae_deg(t: np.ndarray, error: np.ndarray) -> float:
@@ -45,7 +47,7 @@ MEASURE_NAMES = ("rms_error_deg", "itae_deg", "max_error_deg", "late_rms_error_d
 
 def control_variation_rate(t: np.ndarray, voltage: np.ndarray) -> float:
     """Total variation of U per second, V/s: Σ|U_k+1 − U_k| / duration (chattering)."""
-    return float(np.abs(np.diff(voltage)).sum() / (t[-1] - t[0]))
+    return total_variation(voltage) / float(t[-1] - t[0])
 
 
 def saturation_fraction(voltage: np.ndarray, drive_limit: float | None) -> float:
@@ -65,11 +67,11 @@ def measures(result: Result, drive_limit: float | None) -> dict[str, float]:
     t, e, u = result.t, result.error, result.voltage
     late = second_half(t)
     return {
-        "rms_error_deg": rms_error_deg(e),
+        "rms_error_deg": rms_error_deg(t, e),
         "itae_deg": itae_deg(t, e),
         "max_error_deg": math.degrees(float(np.max(np.abs(e)))),
-        "late_rms_error_deg": rms_error_deg(e[late]),
-        "rms_control_V": float(np.sqrt(np.mean(u**2))),
+        "late_rms_error_deg": rms_error_deg(t[late], e[late]),
+        "rms_control_V": rms(t, u),
         "control_variation_V_per_s": control_variation_rate(t, u),
         "late_control_variation_V_per_s": control_variation_rate(t[late], u[late]),
         "late_saturation_fraction": saturation_fraction(u[late], drive_limit),

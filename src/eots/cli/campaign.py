@@ -46,14 +46,15 @@ def montecarlo(
 ) -> None:
     """Seeded perturbations of the true plant (μ, ν, J, disturbance, noise seeds)."""
     from eots.campaigns.montecarlo import Spread, monte_carlo
+    from eots.config._base import first_error_line
 
     base = _scenario(scenario, controller, duration)
     try:
         spread = Spread(mu=_pair(mu, "mu"), nu=_pair(nu, "nu"), inertia=inertia,
                         disturbance=disturbance)
         cases = monte_carlo(base, runs, seed, spread)
-    except ValueError as exc:
-        raise fail(str(exc)) from None
+    except ValueError as exc:  # pydantic's ValidationError included
+        raise fail(first_error_line(exc)) from None
     _run(cases, dask, local_cluster, processes, out)
 
 
