@@ -47,7 +47,7 @@ def evaluate(kind: int, p: np.ndarray, x: np.ndarray, theta: float, omega: float
     return saturate(u_raw, p[UMAX]), u_raw, s, f_hat
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def clamp_states(kind: int, p: np.ndarray, x: np.ndarray) -> None:
     """Projection after a step (no-op for PID)."""
     if kind != PID:

@@ -93,7 +93,7 @@ def estimation_rates(p: np.ndarray, x: np.ndarray, omega: float, a: float, q: fl
         dx[DELTAHAT] = _project(dx[DELTAHAT], x[DELTAHAT], -p[DELTA_BOUND], p[DELTA_BOUND])
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def clamp_estimates(p: np.ndarray, x: np.ndarray) -> None:
     """After a step, put projected estimates back inside their bounds (SPEC §3a.2)."""
     if p[PROJECTION] == 0.0 or p[COMPENSATION] == 0.0:

@@ -12,9 +12,10 @@ z relaxes at a = |ω|/g(ω) ≫ 1/h (SPEC §1):
   above ~1 rad/s at h = 1e-4 s (step-map eigenvalue 1.02 at 10 rad/s on
   ``paper-2019-swapped``). In p the term is absorbed (p' = T_m − μσ0 z − νσ2 ω − Δ) and
   z's relaxation is the only stiff term left;
-- a Lawson (integrating-factor) RK4 settles z at the wrong value, off by a factor of
-  about a h/6 when a h ≫ 1 (18 % of the friction at 10 rad/s, h = 1e-4 s on
-  ``paper-2019``); ETDRK4 is exact for a constant forcing and gets g(ω) sgn(ω).
+- a Lawson (integrating-factor) RK4 settles z at (1 + 4e^(−ah/2) + e^(−ah)) ah /
+  (6 (1 − e^(−ah))) times its true value g(ω) sgn(ω): 18 % too high at a h = 5.7
+  (10 rad/s, h = 1e-4 s on ``paper-2019``), about a h/6 beyond. ETDRK4 is exact for a
+  constant forcing and settles z exactly.
 
 Modes:
 - ideal: the controller's states integrate with the plant's, and the law is evaluated
@@ -47,7 +48,8 @@ from eots.model.axis import momentum, momentum_rates, rate_from_momentum
 from eots.sim.rate_estimators import MEMORY, estimate_rate
 from eots.sim.waveforms import disturbance_at, reference_at
 
-N_STATE = 3 + STATE_SIZE
+N_PLANT = 3  # θ, ω, z
+N_STATE = N_PLANT + STATE_SIZE
 LOG_COLUMNS = (
     "t", "yd", "yd_rate", "yd_accel", "angle", "rate", "bristle", "voltage", "friction",
     "disturbance", "angle_meas", "rate_meas", "sliding", "friction_est",
@@ -120,15 +122,18 @@ def _rates(W, ideal, u_hold, P, kind, cp, sig, xc, dxc, rlc, out):
     out[0], out[1], out[2], out[5], out[6], out[7] = u, ff, delta, yd, yd1, yd2
 
 
-# The two stepping kernels below only index arrays they are given: compiled without the
-# Numba runtime (_nrt=False) they carry no reference counting, which in this branchy code
-# the refcount pruner cannot remove (numba issue #2350) and which otherwise costs half
-# the run time. They must not allocate (the compiler refuses if they do).
-@njit(cache=True, _nrt=False)
-def _start(X, n, t, ideal, u_hold, P, kind, cp, rkind, rp, rtab, dp, dtab, W, xc, dxc, rlc,
+# The stepping kernels below (and the time loops they are inlined into) only index arrays
+# they are given: compiled without the Numba runtime (_nrt=False, the switch numba's own
+# maintainers use to show the cost, numba issue #2350) they carry no reference counting,
+# which in this branchy code the refcount pruner cannot remove and which otherwise costs
+# more than half the run time. They must not allocate (the compiler refuses if they do);
+# run_ideal / run_rig allocate the work arrays and call the loops.
+@njit(cache=True, inline="always")
+def _start(X, t, ideal, u_hold, P, kind, cp, rkind, rp, rtab, dp, dtab, W, xc, dxc, rlc,
            out):
     """Stage 1 of a step: Y = X with p for ω into W[_Y], rates at (t, Y), start-of-step
     values into ``out``."""
+    n = N_STATE if ideal else N_PLANT  # a compile-time constant: ``ideal`` is a literal
     for i in range(n):
         W[_Y, i] = X[i]
     W[_Y, 1] = momentum(X[1], X[2], P)
@@ -160,8 +165,8 @@ def _etd_weights(W, i, h):
     W[_FC, i] = h * (4.0 * p3 - p2)
 
 
-@njit(cache=True, _nrt=False)
-def _advance(X, n, t, h, ideal, u_hold, P, kind, cp, rkind, rp, rtab, dp, dtab, W, xc, dxc,
+@njit(cache=True, inline="always")
+def _advance(X, t, h, ideal, u_hold, P, kind, cp, rkind, rp, rtab, dp, dtab, W, xc, dxc,
              rlc, tmp):
     """Finish the ETDRK4 step of size h begun by :func:`_start`: stages 2–4, then X.
 
@@ -175,29 +180,32 @@ def _advance(X, n, t, h, ideal, u_hold, P, kind, cp, rkind, rp, rtab, dp, dtab, 
 
     f_u = h(φ1 − 3φ2 + 4φ3), f_ab = h(2φ2 − 4φ3), f_c = h(4φ3 − φ2) at z = −L0 h. Unlike
     the Lawson (integrating-factor) form it is exact for a constant forcing, so the
-    bristle deflection settles at g(ω) sgn(ω) at any a h (Lawson's is off by ~a h/6).
-    Where L0 = 0 it is classical RK4. Stages 2 and 3 share the reference and disturbance.
+    bristle deflection settles at g(ω) sgn(ω) at any a h. Where L0 = 0 it is classical
+    RK4. Stages 2 and 3 share the reference and disturbance.
     """
-    sig_half = _signals_at(rkind, rp, rtab, dp, dtab, t + 0.5 * h)
+    n = N_STATE if ideal else N_PLANT
+    sig = _signals_at(rkind, rp, rtab, dp, dtab, t + 0.5 * h)
     for i in range(n):
         _etd_weights(W, i, h)
         W[_K1, i] = W[_F, i] + W[_L0, i] * W[_Y, i]
         W[_A, i] = W[_E2, i] * W[_Y, i] + W[_P1, i] * W[_K1, i]
         W[_XS, i] = W[_A, i]
-    _rates(W, ideal, u_hold, P, kind, cp, sig_half, xc, dxc, rlc, tmp)
-    for i in range(n):
-        W[_K2, i] = W[_F, i] + W[_L0, i] * W[_XS, i]
-        W[_XS, i] = W[_E2, i] * W[_Y, i] + W[_P1, i] * W[_K2, i]
-    _rates(W, ideal, u_hold, P, kind, cp, sig_half, xc, dxc, rlc, tmp)
-    for i in range(n):
-        W[_K3, i] = W[_F, i] + W[_L0, i] * W[_XS, i]
-        W[_XS, i] = W[_E2, i] * W[_A, i] + W[_P1, i] * (2.0 * W[_K3, i] - W[_K1, i])
-    sig_end = _signals_at(rkind, rp, rtab, dp, dtab, t + h)
-    _rates(W, ideal, u_hold, P, kind, cp, sig_end, xc, dxc, rlc, tmp)
-    for i in range(n):
-        K4 = W[_F, i] + W[_L0, i] * W[_XS, i]
-        X[i] = (W[_E, i] * W[_Y, i] + W[_FU, i] * W[_K1, i]
-                + W[_FAB, i] * (W[_K2, i] + W[_K3, i]) + W[_FC, i] * K4)
+    # stages 2–4 in one loop, so that the law is compiled (inlined) once, not three times
+    for stage in range(2, 5):
+        if stage == 4:
+            sig = _signals_at(rkind, rp, rtab, dp, dtab, t + h)
+        _rates(W, ideal, u_hold, P, kind, cp, sig, xc, dxc, rlc, tmp)
+        for i in range(n):
+            slope = W[_F, i] + W[_L0, i] * W[_XS, i]
+            if stage == 2:
+                W[_K2, i] = slope
+                W[_XS, i] = W[_E2, i] * W[_Y, i] + W[_P1, i] * slope
+            elif stage == 3:
+                W[_K3, i] = slope
+                W[_XS, i] = W[_E2, i] * W[_A, i] + W[_P1, i] * (2.0 * slope - W[_K1, i])
+            else:
+                X[i] = (W[_E, i] * W[_Y, i] + W[_FU, i] * W[_K1, i]
+                        + W[_FAB, i] * (W[_K2, i] + W[_K3, i]) + W[_FC, i] * slope)
     X[1] = rate_from_momentum(X[1], X[2], P)
 
 
@@ -238,26 +246,29 @@ def _clamp(kind, cp, X, xc):
 def run_ideal(X, P, kind, cp, rkind, rp, rtab, dp, dtab, h, n_steps, log_every, max_rate,
               logs):
     """Continuous controller (ideal mode). Returns (rows logged, status, time reached)."""
-    n = X.size
-    W = np.zeros((_W_ROWS, n))
-    xc = np.zeros(STATE_SIZE)
-    dxc = np.zeros(STATE_SIZE)
-    rlc = np.zeros(STATE_SIZE)
-    out = np.zeros(_OUT_SIZE)
-    tmp = np.zeros(_OUT_SIZE)
+    return _ideal_loop(X, P, kind, cp, rkind, rp, rtab, dp, dtab, h, n_steps, log_every,
+                       max_rate, logs, np.zeros((_W_ROWS, N_STATE)), np.zeros(STATE_SIZE),
+                       np.zeros(STATE_SIZE), np.zeros(STATE_SIZE), np.zeros(_OUT_SIZE),
+                       np.zeros(_OUT_SIZE))
+
+
+@njit(cache=True, _nrt=False)
+def _ideal_loop(X, P, kind, cp, rkind, rp, rtab, dp, dtab, h, n_steps, log_every, max_rate,
+                logs, W, xc, dxc, rlc, out, tmp):
+    """The time loop of :func:`run_ideal` over its preallocated work arrays."""
     row = 0
     for k in range(n_steps + 1):
         t = k * h
         logging = k % log_every == 0 and row < logs.shape[0]
         if logging or k < n_steps:
-            _start(X, n, t, True, 0.0, P, kind, cp, rkind, rp, rtab, dp, dtab, W, xc, dxc, rlc,
+            _start(X, t, True, 0.0, P, kind, cp, rkind, rp, rtab, dp, dtab, W, xc, dxc, rlc,
                    out)
         if logging:
             _log(logs, row, t, X, xc, out, X[0], X[1])
             row += 1
         if k == n_steps:
             break
-        _advance(X, n, t, h, True, 0.0, P, kind, cp, rkind, rp, rtab, dp, dtab, W, xc, dxc,
+        _advance(X, t, h, True, 0.0, P, kind, cp, rkind, rp, rtab, dp, dtab, W, xc, dxc,
                  rlc, tmp)
         _clamp(kind, cp, X, xc)
         status = _check(X, max_rate)
@@ -270,18 +281,23 @@ def run_ideal(X, P, kind, cp, rkind, rp, rtab, dp, dtab, h, n_steps, log_every, 
 def run_rig(X, P, kind, cp, rkind, rp, rtab, dp, dtab, ts, substeps, n_samples, log_every,
             max_rate, resolution, noise, est_kind, ep, delay, logs):
     """Sampled controller with ZOH (rig mode). Returns (rows logged, status, failure time)."""
-    W = np.zeros((_W_ROWS, 3))
-    dxc = np.zeros(STATE_SIZE)
-    rlc = np.zeros(STATE_SIZE)
-    est = np.zeros(MEMORY)  # rate-estimator memory
-    out = np.zeros(_OUT_SIZE)
-    tmp = np.zeros(_OUT_SIZE)
-    xc = np.zeros(STATE_SIZE)  # controller states, advanced once per sample
-    xlog = np.zeros(STATE_SIZE)  # the states the held U was computed from
-    Xp = np.zeros(3)
+    return _rig_loop(X, P, kind, cp, rkind, rp, rtab, dp, dtab, ts, substeps, n_samples,
+                     log_every, max_rate, resolution, noise, est_kind, ep, delay, logs,
+                     np.zeros((_W_ROWS, N_PLANT)), np.zeros(N_PLANT), np.zeros(STATE_SIZE),
+                     np.zeros(STATE_SIZE), np.zeros(STATE_SIZE), np.zeros(STATE_SIZE),
+                     np.zeros(MEMORY), np.zeros(_OUT_SIZE), np.zeros(_OUT_SIZE))
+
+
+@njit(cache=True, _nrt=False)
+def _rig_loop(X, P, kind, cp, rkind, rp, rtab, dp, dtab, ts, substeps, n_samples, log_every,
+              max_rate, resolution, noise, est_kind, ep, delay, logs, W, Xp, xc, xlog, dxc,
+              rlc, est, out, tmp):
+    """The sample loop of :func:`run_rig` over its preallocated work arrays: ``xc`` the
+    controller states (advanced once per sample), ``xlog`` the states the held U was
+    computed from, ``est`` the rate estimator's memory."""
     for i in range(STATE_SIZE):
-        xc[i] = X[3 + i]
-    for i in range(3):
+        xc[i] = X[N_PLANT + i]
+    for i in range(N_PLANT):
         Xp[i] = X[i]
     h = ts / substeps
     u_apply = 0.0  # voltage applied over the current interval
@@ -308,12 +324,12 @@ def run_rig(X, P, kind, cp, rkind, rp, rtab, dp, dtab, ts, substeps, n_samples, 
         out[3], out[4] = s, f_hat
         for j in range(substeps):
             tj = t + j * h
-            _start(Xp, 3, tj, False, u_apply, P, kind, cp, rkind, rp, rtab, dp, dtab, W, xc,
+            _start(Xp, tj, False, u_apply, P, kind, cp, rkind, rp, rtab, dp, dtab, W, xc,
                    dxc, rlc, out)
             if step % log_every == 0 and row < logs.shape[0]:
                 _log(logs, row, tj, Xp, xlog, out, angle, rate)
                 row += 1
-            _advance(Xp, 3, tj, h, False, u_apply, P, kind, cp, rkind, rp, rtab, dp, dtab, W,
+            _advance(Xp, tj, h, False, u_apply, P, kind, cp, rkind, rp, rtab, dp, dtab, W,
                      xc, dxc, rlc, tmp)
             step += 1
             status = _check(Xp, max_rate)
@@ -322,8 +338,8 @@ def run_rig(X, P, kind, cp, rkind, rp, rtab, dp, dtab, ts, substeps, n_samples, 
                 break
         if status != OK:
             break
-    for i in range(3):
+    for i in range(N_PLANT):
         X[i] = Xp[i]
     for i in range(STATE_SIZE):
-        X[3 + i] = xc[i]
+        X[N_PLANT + i] = xc[i]
     return row, status, t_end
