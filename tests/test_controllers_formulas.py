@@ -151,8 +151,9 @@ def random_gains(controller: str, kind: str, rng: np.random.Generator):
         return AIBSMGains(c1=float(10 ** rng.uniform(0, 2)), c2=float(10 ** rng.uniform(0, 2)),
                           lam=float(10 ** rng.uniform(0, 3)), k=float(10 ** rng.uniform(-2, 0)),
                           estimation=estimation(rng), boundary_layer=layer(kind))
-    return PIDGains(kp=float(10 ** rng.uniform(2, 4)), ki=float(10 ** rng.uniform(3, 5)),
-                    kd=float(10 ** rng.uniform(1, 2)), coulomb_ff=float(rng.uniform(0, 5)),
+    kp, kd = float(10 ** rng.uniform(2, 4)), float(10 ** rng.uniform(1, 2))
+    return PIDGains(kp=kp, ki=float(rng.uniform(0.01, 0.99)) * kp * kd,  # Routh: Ki < Kp Kd
+                    kd=kd, coulomb_ff=float(rng.uniform(0, 5)),
                     viscous_ff=float(rng.uniform(0, 0.2)),
                     ff_width=float(10 ** rng.uniform(-4, -2)))
 

@@ -94,3 +94,9 @@ def test_preset_overrides_are_validated(controller, override, message) -> None:
         with pytest.raises(ConfigError) as info:
             load_scenario("sim-sine", controller, overrides={"controller": override})
     assert message in str(info.value)
+
+
+def test_pid_unstable_integral_gain_raises() -> None:
+    with pytest.raises(ValidationError, match="ki must be below kp·kd"):
+        PIDGains(kp=100.0, ki=2000.0, kd=10.0)
+    assert PIDGains(kp=100.0, ki=999.0, kd=10.0).ki == 999.0

@@ -98,5 +98,15 @@ class PIDGains(Model):
     viscous_ff: float = Field(default=0.0, ge=0)
     ff_width: float = Field(default=1e-3, gt=0)
 
+    @model_validator(mode="after")
+    def _routh(self) -> PIDGains:
+        # nominal closed loop J(s³ + Kd s² + Kp s + Ki): Routh needs Kd Kp > Ki when Ki > 0
+        if self.ki > 0 and not (self.kp > 0 and self.kd > 0 and self.kp * self.kd > self.ki):
+            raise ValueError(
+                f"ki must be below kp·kd = {self.kp * self.kd:g} for a stable nominal loop "
+                f"s³ + kd s² + kp s + ki (Routh); got ki = {self.ki:g}"
+            )
+        return self
+
 
 Gains = NFTSMGains | AIBSMGains | PIDGains
