@@ -3,8 +3,10 @@
 A current-mode drive: the commanded motor torque T_k is held (zero-order hold) over
 [t_k, t_k+1), as a DSP writing a current command does; the current loop rejects the
 back-EMF, so J ω' = T − F_f (eq. 1, 5 with Δ = 0). Each interval is integrated by
-``substeps`` Lawson-RK4 steps that, like the closed-loop engine, freeze the bristle
-relaxation rate |ω|/g(ω) at the step's start and integrate it exactly.
+``substeps`` Lawson-RK4 steps that freeze the bristle relaxation rate |ω|/g(ω) at the
+step's start and integrate it exactly. That form is accurate only while |ω|/g(ω)·h ≪ 1,
+i.e. at presliding speeds; the closed-loop engine (``eots.sim.engine``) uses ETDRK4 in
+the momentum variable, which stays stable and accurate at slew.
 """
 
 from __future__ import annotations
