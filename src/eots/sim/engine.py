@@ -26,7 +26,8 @@ Modes:
 
 A logged row at time t holds the state at t and the values computed from it; in rig mode
 the controller states logged over [t_k, t_k+1) are those the held U was computed from.
-Logged columns are ``LOG_COLUMNS``. Status: 0 ok, 1 non-finite state, 2 |ω| too large.
+``logs`` has one row per name in ``LOG_COLUMNS`` and one column per logged time.
+Status: 0 ok, 1 non-finite state, 2 |ω| too large.
 
 Performance: the stepping kernels run without the Numba runtime (see the note above
 :func:`_start`), work arrays are allocated once per run, the reference and disturbance
@@ -221,15 +222,16 @@ def _check(X, max_rate):
 
 @njit(cache=True, _nrt=False)
 def _log(logs, row, t, X, xc, out, angle_meas, rate_meas):
-    """Write one row of ``LOG_COLUMNS``: plant state X[0:3], controller states xc."""
-    logs[row, 0] = t
-    logs[row, 1], logs[row, 2], logs[row, 3] = out[5], out[6], out[7]
-    logs[row, 4], logs[row, 5], logs[row, 6] = X[0], X[1], X[2]
-    logs[row, 7], logs[row, 8], logs[row, 9] = out[0], out[1], out[2]
-    logs[row, 10], logs[row, 11] = angle_meas, rate_meas
-    logs[row, 12], logs[row, 13] = out[3], out[4]
+    """Write column ``row`` of ``logs`` (one row per name in ``LOG_COLUMNS``, so that each
+    signal is contiguous): plant state X[0:3], controller states xc."""
+    logs[0, row] = t
+    logs[1, row], logs[2, row], logs[3, row] = out[5], out[6], out[7]
+    logs[4, row], logs[5, row], logs[6, row] = X[0], X[1], X[2]
+    logs[7, row], logs[8, row], logs[9, row] = out[0], out[1], out[2]
+    logs[10, row], logs[11, row] = angle_meas, rate_meas
+    logs[12, row], logs[13, row] = out[3], out[4]
     for i in range(STATE_SIZE):
-        logs[row, 14 + i] = xc[i]
+        logs[14 + i, row] = xc[i]
 
 
 @njit(cache=True, _nrt=False)
@@ -259,7 +261,7 @@ def _ideal_loop(X, P, kind, cp, rkind, rp, rtab, dp, dtab, h, n_steps, log_every
     row = 0
     for k in range(n_steps + 1):
         t = k * h
-        logging = k % log_every == 0 and row < logs.shape[0]
+        logging = k % log_every == 0 and row < logs.shape[1]
         if logging or k < n_steps:
             _start(X, t, True, 0.0, P, kind, cp, rkind, rp, rtab, dp, dtab, W, xc, dxc, rlc,
                    out)
@@ -326,7 +328,7 @@ def _rig_loop(X, P, kind, cp, rkind, rp, rtab, dp, dtab, ts, substeps, n_samples
             tj = t + j * h
             _start(Xp, tj, False, u_apply, P, kind, cp, rkind, rp, rtab, dp, dtab, W, xc,
                    dxc, rlc, out)
-            if step % log_every == 0 and row < logs.shape[0]:
+            if step % log_every == 0 and row < logs.shape[1]:
                 _log(logs, row, tj, Xp, xlog, out, angle, rate)
                 row += 1
             _advance(Xp, tj, h, False, u_apply, P, kind, cp, rkind, rp, rtab, dp, dtab, W,

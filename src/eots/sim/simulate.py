@@ -47,7 +47,7 @@ def simulate(scenario: Scenario) -> Result:
         h = solver.step
         n = _steps(scenario.duration, h, "duration / solver.step")
         every = max(1, _steps(solver.log_period, h, "solver.log_period / solver.step"))
-        logs = np.empty((n // every + 1, N_LOG))
+        logs = np.empty((N_LOG, n // every + 1))
         rows, status, t_end = run_ideal(X, k.plant, k.kind, k.controller, k.ref_kind,
                                         k.ref_params, k.ref_table, k.dist_params, k.dist_table,
                                         h, n, every, solver.max_rate, logs)
@@ -61,7 +61,7 @@ def simulate(scenario: Scenario) -> Result:
         noise = np.random.default_rng(rig.seed).normal(0.0, rig.angle_noise_std, n) \
             if rig.angle_noise_std > 0 else np.zeros(n)
         est_kind, ep = pack_rate_estimator(rig, scenario)
-        logs = np.empty((n * substeps // every + 1, N_LOG))
+        logs = np.empty((N_LOG, n * substeps // every + 1))
         rows, status, t_end = run_rig(X, k.plant, k.kind, k.controller, k.ref_kind,
                                       k.ref_params, k.ref_table, k.dist_params, k.dist_table,
                                       ts, substeps, n, every, solver.max_rate,
@@ -76,7 +76,7 @@ def simulate(scenario: Scenario) -> Result:
             f"scenario {scenario.name!r} ({scenario.controller.kind}) diverged at t = "
             f"{t_end:.6g} s: {why}; state: "
             + ", ".join(f"{n}={v:.4g}" for n, v in state.items()), t_end, state)
-    signals = {name: logs[:rows, i].copy() for i, name in enumerate(LOG_COLUMNS)}
+    signals = dict(zip(LOG_COLUMNS, logs[:, :rows], strict=True))  # contiguous rows, no copy
     if rig.mode == "ideal":
         signals.pop("angle_meas")
         signals.pop("rate_meas")
