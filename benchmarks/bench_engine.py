@@ -62,14 +62,18 @@ def scenario(gains, step: float, duration: float = DURATION):
                       solver={"step": step, "log_period": max(step, 1e-3)})
 
 
-def wall(fn, runs: int) -> tuple[float, object]:
-    """(median wall time of ``runs`` calls, last result)."""
-    times, out = [], None
-    for _ in range(runs):
-        t0 = time.perf_counter()
-        out = fn()
-        times.append(time.perf_counter() - t0)
-    return statistics.median(times), out
+class Timing:
+    """Wall-clock median and minimum, and CPU-time median, of repeated calls."""
+
+    def __init__(self, fn, runs: int) -> None:
+        walls, cpus = [], []
+        for _ in range(runs):
+            w0, c0 = time.perf_counter(), time.process_time()
+            self.result = fn()
+            cpus.append(time.process_time() - c0)
+            walls.append(time.perf_counter() - w0)
+        self.median, self.min = statistics.median(walls), min(walls)
+        self.cpu = statistics.median(cpus)
 
 
 def kernel_only(sc):
@@ -117,10 +121,10 @@ def main() -> None:
     # fine-step references of the same engine
     refs = {}
     for name, gains in (("nftsm", SPEC_NFTSM), ("pid", PID_FF)):
-        t_ref, ref = wall(lambda g=gains: simulate(scenario(g, REFERENCE_STEP)), 1)
-        refs[name] = ref
+        timing = Timing(lambda g=gains: simulate(scenario(g, REFERENCE_STEP)), 1)
+        refs[name] = timing.result
         print(f"reference {name}: h = {REFERENCE_STEP:g} s, {DURATION / REFERENCE_STEP:.0f} "
-              f"steps, {t_ref:.2f} s")
+              f"steps, {timing.median:.2f} s")
     if not args.quick:
         finer = simulate(scenario(SPEC_NFTSM, REFERENCE_STEP / 2))
         print(f"  check: nftsm reference vs h = {REFERENCE_STEP / 2:g} s: RMS "
@@ -131,26 +135,29 @@ def main() -> None:
     steps = [2e-3, 1e-3, 2.5e-4, 5e-5] if args.quick else [2e-3, 1e-3, 5e-4, 2.5e-4, 1e-4,
                                                             5e-5, 2.5e-5]
     print(f"\n{'controller':10s} {'step [s]':>9s} {'steps':>9s} {'wall [ms]':>10s} "
-          f"{'steps/s':>10s} {'RMS dev [rad]':>14s} {'max dev [rad]':>14s}  target")
+          f"{'(min)':>7s} {'cpu [ms]':>9s} {'steps/s':>10s} {'RMS dev [rad]':>14s} "
+          f"{'max dev [rad]':>14s}  target")
     main_row = {}
     for name, gains in (("nftsm", SPEC_NFTSM), ("pid", PID_FF)):
         for h in (steps if name == "nftsm" else [2e-3, 1e-3, 5e-4]):
             sc = scenario(gains, h)
             runs = args.runs if h >= 5e-4 else 3
-            t, r = wall(lambda sc=sc: simulate(sc), runs)
+            timing = Timing(lambda sc=sc: simulate(sc), runs)
+            r, t = timing.result, timing.median
             ref = refs[name].angle[::round(sc.solver.log_period / 1e-3)]
             dev, worst = rms(r.angle, ref), float(np.abs(r.angle - ref).max())
             n = round(DURATION / h)
             ok = "met" if t <= TARGET_TIME and dev <= TARGET_DEVIATION else "-"
-            print(f"{name:10s} {h:9.2g} {n:9d} {t * 1e3:10.1f} {n / t:10.3g} {dev:14.2e} "
-                  f"{worst:14.2e}  {ok}")
+            print(f"{name:10s} {h:9.2g} {n:9d} {t * 1e3:10.1f} {timing.min * 1e3:7.1f} "
+                  f"{timing.cpu * 1e3:9.1f} {n / t:10.3g} {dev:14.2e} {worst:14.2e}  {ok}")
             if name == "nftsm" and h == STEP:
-                main_row = {"time": t, "dev": dev, "result": r}
+                main_row = {"timing": timing, "dev": dev, "result": r}
 
     # plain-Python RK4 of the same model, same step, shorter span
     loop = PlainLoop.from_scenario(scenario(SPEC_NFTSM, STEP))
     n_py = round(args.python_span / STEP)
-    t_py, angles = wall(lambda: rk4(loop, STEP, n_py, 1), 1)
+    python = Timing(lambda: rk4(loop, STEP, n_py, 1), 1)
+    t_py, angles = python.median, python.result
     t_py_60 = t_py * DURATION / args.python_span
     span = slice(0, n_py + 1)
     dev_py = rms(angles, refs["nftsm"].angle[span])
@@ -158,16 +165,19 @@ def main() -> None:
 
     # LSODA on the same plain-Python equations
     t_grid = np.minimum(refs["nftsm"].t, DURATION)  # k·h may overshoot 60 s by an ulp
-    t_ls, sol = wall(lambda: integrate.solve_ivp(loop.rates, (0.0, DURATION),
-                                                 loop.initial_state(), method="LSODA",
-                                                 rtol=1e-8, atol=1e-12, t_eval=t_grid), 1)
+    lsoda = Timing(lambda: integrate.solve_ivp(loop.rates, (0.0, DURATION),
+                                               loop.initial_state(), method="LSODA",
+                                               rtol=1e-8, atol=1e-12, t_eval=t_grid), 1)
+    t_ls, sol = lsoda.median, lsoda.result
     dev_ls = rms(sol.y[0], refs["nftsm"].angle) if sol.success else math.nan
 
-    t_eng = main_row["time"]
-    t_kernel, _ = wall(kernel_only(scenario(SPEC_NFTSM, STEP)), args.runs)
-    print(f"\n60 s of sim-sine NFTSM, h = {STEP:g} s unless stated:")
+    engine = main_row["timing"]
+    t_eng = engine.median
+    kernel = Timing(kernel_only(scenario(SPEC_NFTSM, STEP)), args.runs)
+    print(f"\n60 s of sim-sine NFTSM, h = {STEP:g} s unless stated (wall-clock medians):")
     print(f"  engine (simulate)         {t_eng * 1e3:9.1f} ms   RMS dev {main_row['dev']:.2e} rad"
-          f"; kernel alone {t_kernel * 1e3:.1f} ms")
+          f"; min {engine.min * 1e3:.1f} ms, CPU {engine.cpu * 1e3:.1f} ms; kernel alone "
+          f"{kernel.median * 1e3:.1f} ms (CPU {kernel.cpu * 1e3:.1f} ms)")
     print(f"  plain-Python RK4          {t_py_60 * 1e3:9.1f} ms   (measured {t_py:.2f} s over "
           f"{args.python_span:g} s, scaled) RMS dev over that span {dev_py:.2e} rad "
           f"(engine: {dev_eng_span:.2e})")
