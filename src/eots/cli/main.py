@@ -9,16 +9,11 @@ app = typer.Typer(no_args_is_help=True, add_completion=False,
 
 
 def _register() -> None:
-    from eots.cli import commands  # noqa: F401  (registers run, list)
+    from eots.cli import bounds, campaign, commands, identify, reproduce, tune
 
-    for module in ("bounds", "identify", "reproduce", "tune", "campaign"):
-        try:
-            mod = __import__(f"eots.cli.{module}", fromlist=["register"])
-        except ModuleNotFoundError as exc:
-            if exc.name != f"eots.cli.{module}":
-                raise
-            continue
-        mod.register(app)
+    del commands  # registers `run` and `list` on import
+    for module in (bounds, identify, reproduce, tune, campaign):
+        module.register(app)
 
 
 _register()
