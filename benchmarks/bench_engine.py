@@ -9,7 +9,8 @@ scenario with a PID + friction feed-forward (BASELINES §2).
 Measured in one run, on one machine:
 - the engine through the public ``simulate(scenario)``: wall time (median of ``--runs``
   warm runs, logging every 1 ms), steps/s, and the RMS deviation of the angle from a
-  fine-step reference of the same engine (h = 1e-5 s), for a range of steps;
+  fine-step reference of the same engine (h = 1e-5 s), for a range of steps; also for
+  the NFTSM gains of the ``sim-sine`` preset as they currently stand;
 - a plain-Python RK4 of the same closed loop (``plain_model.py``, written from SPEC
   without the package's kernels) at the same step over a shorter span, scaled to 60 s;
 - ``scipy.integrate.solve_ivp(method="LSODA")`` on the same plain-Python equations.
@@ -52,6 +53,13 @@ SPEC_NFTSM = NFTSMGains(k1=10.0, k2=0.3, phi1=2.2, phi2=1.5, k3=5.0, k4=50.0,
                         boundary_layer={"kind": "tanh", "width": 1e-4})
 PID_FF = PIDGains(kp=2700.0, ki=27000.0, kd=90.0, coulomb_ff=4.78, viscous_ff=0.1432,
                   ff_width=1e-3)
+
+
+def preset_nftsm():
+    """The NFTSM gains of the ``sim-sine`` preset as they stand (they move when retuned)."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", StribeckWarning)
+        return load_scenario("sim-sine").controller
 
 
 def scenario(gains, step: float, duration: float = DURATION):
@@ -114,13 +122,17 @@ def main() -> None:
           "inflates wall times)")
 
     t0 = time.perf_counter()
-    simulate(scenario(SPEC_NFTSM, STEP, 0.01))
-    simulate(scenario(PID_FF, STEP, 0.01))
+    controllers = {"nftsm": SPEC_NFTSM, "pid": PID_FF, "nftsm-preset": preset_nftsm()}
+    sweeps = {"nftsm": [2e-3, 1e-3, 2.5e-4, 5e-5] if args.quick else
+              [2e-3, 1e-3, 5e-4, 2.5e-4, 1e-4, 5e-5, 2.5e-5],
+              "pid": [2e-3, 1e-3, 5e-4], "nftsm-preset": [1e-3, 5e-4, 2e-4, 1e-4]}
+    for gains in controllers.values():
+        simulate(scenario(gains, STEP, 0.01))
     print(f"first call (compile or load the numba cache): {time.perf_counter() - t0:.1f} s\n")
 
     # fine-step references of the same engine
     refs = {}
-    for name, gains in (("nftsm", SPEC_NFTSM), ("pid", PID_FF)):
+    for name, gains in controllers.items():
         timing = Timing(lambda g=gains: simulate(scenario(g, REFERENCE_STEP)), 1)
         refs[name] = timing.result
         print(f"reference {name}: h = {REFERENCE_STEP:g} s, {DURATION / REFERENCE_STEP:.0f} "
@@ -132,14 +144,14 @@ def main() -> None:
               f"{np.abs(finer.angle - refs['nftsm'].angle).max():.1e} rad")
 
     # the step sweep
-    steps = [2e-3, 1e-3, 2.5e-4, 5e-5] if args.quick else [2e-3, 1e-3, 5e-4, 2.5e-4, 1e-4,
-                                                            5e-5, 2.5e-5]
-    print(f"\n{'controller':10s} {'step [s]':>9s} {'steps':>9s} {'wall [ms]':>10s} "
+    print("\nnftsm: SPEC §3 starting gains; pid: PID + friction feed-forward; nftsm-preset: "
+          "the gains of the sim-sine preset")
+    print(f"\n{'controller':12s} {'step [s]':>9s} {'steps':>9s} {'wall [ms]':>10s} "
           f"{'(min)':>7s} {'cpu [ms]':>9s} {'steps/s':>10s} {'RMS dev [rad]':>14s} "
           f"{'max dev [rad]':>14s}  target")
     main_row = {}
-    for name, gains in (("nftsm", SPEC_NFTSM), ("pid", PID_FF)):
-        for h in (steps if name == "nftsm" else [2e-3, 1e-3, 5e-4]):
+    for name, gains in controllers.items():
+        for h in sweeps[name]:
             sc = scenario(gains, h)
             runs = args.runs if h >= 5e-4 else 3
             timing = Timing(lambda sc=sc: simulate(sc), runs)
@@ -148,7 +160,7 @@ def main() -> None:
             dev, worst = rms(r.angle, ref), float(np.abs(r.angle - ref).max())
             n = round(DURATION / h)
             ok = "met" if t <= TARGET_TIME and dev <= TARGET_DEVIATION else "-"
-            print(f"{name:10s} {h:9.2g} {n:9d} {t * 1e3:10.1f} {timing.min * 1e3:7.1f} "
+            print(f"{name:12s} {h:9.2g} {n:9d} {t * 1e3:10.1f} {timing.min * 1e3:7.1f} "
                   f"{timing.cpu * 1e3:9.1f} {n / t:10.3g} {dev:14.2e} {worst:14.2e}  {ok}")
             if name == "nftsm" and h == STEP:
                 main_row = {"timing": timing, "dev": dev, "result": r}
