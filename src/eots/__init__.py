@@ -6,6 +6,10 @@ Public entry points::
     result = simulate(load_scenario("sim-sine", controller="nftsm"))
 """
 
+from eots import _numba_cache
+
+_numba_cache.configure()  # before any kernel module is imported
+
 from eots.config.presets import ConfigError, load_axis, load_scenario
 from eots.config.scenario import Scenario
 from eots.control.stepper import DigitalController, Reference

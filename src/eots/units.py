@@ -43,8 +43,8 @@ def to_si(value: str | float | int, si_unit: str, *, what: str = "value") -> flo
         return float(quantity.to(si_unit).magnitude)
     except pint.errors.DimensionalityError:
         raise UnitError(
-            f"{what}: {value!r} has the wrong dimension; expected a quantity convertible to "
-            f"{si_unit}"
+            f"{what}: {value!r} (read as {quantity.units:~}, i.e. {quantity.units}) has the "
+            f"wrong dimension; expected a quantity convertible to {si_unit}"
         ) from None
 
 

@@ -73,7 +73,8 @@ def _resolve(kind: str, name_or_path: str | Path) -> Path:
         return path
     candidate = preset_root() / kind / f"{name_or_path}.toml"
     if not candidate.exists():
-        raise ConfigError(f"unknown {kind[:-1]} preset {str(name_or_path)!r}; "
+        what = {"axes": "axis", "scenarios": "scenario", "controllers": "gains"}[kind]
+        raise ConfigError(f"unknown {what} preset {str(name_or_path)!r}; "
                           f"valid: {', '.join(_names(kind))}")
     return candidate
 

@@ -24,11 +24,13 @@ class BackwardDifference(Model):
 
 
 class TrackingObserver(Model):
-    """Model-assisted second-order observer of (θ, ω) from the quantised angle.
+    """Third-order linear extended-state observer of (θ, ω, a) from the quantised angle.
 
-    θ̂' = ω̂ + 2ζω_b (θ_m − θ̂),  ω̂' = b U − (Kt Ke/(J R)) ω̂ + ω_b² (θ_m − θ̂),
-    advanced exactly over each sample. With ``use_model = false`` the b U terms are
-    dropped (a plain linear tracking differentiator).
+    e = θ_m − θ̂;  θ̂' = ω̂ + l1 e;  ω̂' = â + m (b U − (Kt Ke/(J R)) ω̂) + l2 e;  â' = l3 e,
+    with the error polynomial (s + ω_b)(s² + 2ζω_b s + ω_b²), ω_b = 2π·bandwidth,
+    ζ = ``damping`` (all poles at −ω_b for ζ = 1), and m = 1 when ``use_model``; advanced
+    by forward Euler once per sample (``eots.sim.rate_estimators``). â absorbs friction
+    and disturbance, so a constant torque leaves no rate bias.
     """
 
     kind: Literal["tracking-observer"] = "tracking-observer"
