@@ -68,7 +68,8 @@ BAD_AXES = {
     "unknown unit": (setter("friction", "sigma0", "473 N*m/degre"),
                      r"friction\.sigma0: unknown unit in '473 N\*m/degre'"),
     "wrong dimension": (setter("friction", "sigma0", "473 N*m/s"),
-                        r"friction\.sigma0: '473 N\*m/s' has the wrong dimension; expected a "
+                        r"friction\.sigma0: '473 N\*m/s' \(read as [^)]*\) has the wrong "
+                        r"dimension; expected a "
                         r"quantity convertible to N\*m/rad"),
     "bare number": (setter("friction", "sigma0", 473.0),
                     r"friction\.sigma0: needs a unit, e\.g\. \"473\.0 N\*m/rad\""),
@@ -95,7 +96,8 @@ def test_bad_scenario_override_names_the_field() -> None:
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", StribeckWarning)
         with pytest.raises(ConfigError, match=r"^scenario sim-sine: rig\.drive_limit: '24 m' "
-                                              "has the wrong dimension"):
+                                              r"\(read as m, i\.e\. meter\) has the wrong "
+                                              "dimension"):
             load_scenario("sim-sine", overrides={"rig": {"drive_limit": "24 m"}})
         with pytest.raises(ConfigError, match=r"rig: encoder_resolution and angle_noise_std "
                                               "apply to mode = 'rig' only"):
