@@ -39,6 +39,8 @@ def list_presets() -> None:
 def run(
     scenario: Annotated[str, typer.Argument(help="scenario id (see `eots list`) or TOML file")],
     controller: Annotated[str, typer.Option(help="controller id")] = "nftsm",
+    gains: Annotated[str | None, typer.Option(
+        help="gains family instead of the scenario's (see `eots list`)")] = None,
     config: Annotated[Path | None, typer.Option(help="TOML overriding scenario tables")] = None,
     save: Annotated[Path | None, typer.Option(help="trace file, .csv or .parquet")] = None,
     plot: Annotated[Path | None, typer.Option(help="figure file, .png")] = None,
@@ -53,7 +55,7 @@ def run(
         raise fail(f"unknown controller {controller!r}; valid: {', '.join(CONTROLLER_IDS)}")
     try:
         overrides = read_toml(config) if config else None
-        sc = load_scenario(scenario, controller, overrides=overrides)
+        sc = load_scenario(scenario, controller, gains=gains, overrides=overrides)
         result = simulate(sc)
     except (ConfigError, SimulationDiverged, ValueError) as exc:
         raise fail(str(exc)) from None

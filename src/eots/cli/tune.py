@@ -33,11 +33,12 @@ def tune(
     from eots.campaigns.gainsfile import write_outcomes
     from eots.campaigns.tuning import TUNABLE, Plan, validate
     from eots.campaigns.tuning import tune as run_tuning
-    from eots.config.presets import ConfigError, gains_families
+    from eots.config.presets import ConfigError, gains_families, tuning_info
 
-    families = gains_families()
+    # tunable families name the scenario their objective runs on ('paper' does not)
+    families = [f for f in gains_families() if "scenario" in tuning_info(f)]
     if family is not None and family not in families:
-        raise fail(f"unknown gains family {family!r}; valid: {', '.join(families)}")
+        raise fail(f"unknown or untunable gains family {family!r}; valid: {', '.join(families)}")
     if controller is not None and controller not in TUNABLE:
         raise fail(f"controller {controller!r} is not tuned (the ablations nftsm-nocomp and "
                    f"nftsm-fixed reuse the nftsm gains); valid: {', '.join(TUNABLE)}")

@@ -111,8 +111,12 @@ def tuning_info(family: str) -> dict[str, Any]:
     return dict(read_toml(_resolve("controllers", family)).get("tuning", {}))
 
 
-def scenario_data(name_or_path: str | Path, controller: str = "nftsm") -> dict[str, Any]:
-    """Raw scenario data with the axis and gains presets filled in."""
+def scenario_data(name_or_path: str | Path, controller: str = "nftsm",
+                  gains: str | None = None) -> dict[str, Any]:
+    """Raw scenario data with the axis and gains presets filled in.
+
+    ``gains`` names a gains family that replaces the scenario's own (``eots list``).
+    """
     path = _resolve("scenarios", name_or_path)
     data = read_toml(path)
     data = dict(data)
@@ -123,6 +127,9 @@ def scenario_data(name_or_path: str | Path, controller: str = "nftsm") -> dict[s
         axis_dict["friction"] = dict(axis_dict.get("friction", {})) | truth
     data["axis"] = axis_dict
     family = data.pop("gains", None)
+    if gains is not None:
+        family = gains
+        data.pop("controller", None)
     if "controller" not in data:
         if family is None:
             raise ConfigError(f"{path}: needs 'gains = <family>' or a [controller] table")
@@ -133,12 +140,15 @@ def scenario_data(name_or_path: str | Path, controller: str = "nftsm") -> dict[s
 
 
 def load_scenario(name_or_path: str | Path, controller: str = "nftsm", *,
+                  gains: str | None = None,
                   overrides: dict[str, Any] | None = None) -> Scenario:
     """A validated :class:`Scenario` from a preset id or file, for ``controller``.
 
-    ``overrides`` is merged table by table (e.g. ``{"rig": {"drive_limit": "24 V"}}``).
+    ``gains`` picks another gains family (e.g. ``"paper"``, the printed law's
+    configuration); ``overrides`` is merged table by table (e.g.
+    ``{"rig": {"drive_limit": "24 V"}}``).
     """
-    data = scenario_data(name_or_path, controller)
+    data = scenario_data(name_or_path, controller, gains)
     for key, value in (overrides or {}).items():
         if isinstance(value, dict) and isinstance(data.get(key), dict):
             data[key] = _merge(data[key], value)
