@@ -2,10 +2,20 @@
 
 from __future__ import annotations
 
+import warnings
+
 import typer
 
 app = typer.Typer(no_args_is_help=True, add_completion=False,
                   help="eots: precision pointing control of electro-optical targeting systems.")
+
+
+def _one_line_warning(message, category, filename, lineno, file=None, line=None) -> None:
+    """Warnings as ``warning: <text>`` on stderr, without source lines."""
+    typer.echo(f"warning: {message}", err=True)
+
+
+warnings.showwarning = _one_line_warning
 
 
 def _register() -> None:
