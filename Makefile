@@ -4,7 +4,7 @@ VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 
-.PHONY: venv test test-slow reproduce bench lint clean
+.PHONY: venv test reproduce bench lint clean
 
 $(STAMP): pyproject.toml constraints.txt
 	$(PYTHON) -m venv $(VENV)
@@ -15,9 +15,6 @@ venv: $(STAMP)
 
 test: $(STAMP)
 	$(BIN)/pytest -q -n 2
-
-test-slow: $(STAMP)
-	$(BIN)/pytest -q -m slow
 
 reproduce: $(STAMP)
 	$(BIN)/eots reproduce --out out

@@ -9,6 +9,7 @@ import math
 import numpy as np
 import pytest
 from scipy.integrate import quad, solve_ivp, trapezoid
+from scipy.special import hyp2f1
 from typer.testing import CliRunner
 
 from eots.analysis.bounds import (
@@ -80,8 +81,10 @@ def test_closed_form_equals_integrated_surface_dynamics(fraction: float) -> None
 def test_paper_printed_prefactor_is_wrong() -> None:
     """SPEC §8.6: the printed (19)/(49) prefactor φ2 |e1|^(1−1/φ2) / (k1 (φ2 − 1)) lacks
     k2^(1/φ2) and divides by k1; it gives 0.799 s where quadrature gives 0.24586 s."""
-    k1, k2, phi2 = EXAMPLE["k1"], EXAMPLE["k2"], EXAMPLE["phi2"]
-    printed = sliding_time(**EXAMPLE, e1_0=0.3) / (k1 * k2 ** (1 / phi2))
+    k1, phi1, phi2, e = EXAMPLE["k1"], EXAMPLE["phi1"], EXAMPLE["phi2"], 0.3
+    beta = (phi2 - 1) / ((phi1 - 1) * phi2)
+    printed = (phi2 * e ** (1 - 1 / phi2) / (k1 * (phi2 - 1))
+               * hyp2f1(1 / phi2, beta, 1 + beta, -k1 * e ** (phi1 - 1)))  # eq. 49 as printed
     assert printed == pytest.approx(0.799, abs=5e-3)
     assert sliding_time_quadrature(**EXAMPLE, e1_0=0.3) == pytest.approx(0.24586, abs=5e-6)
 

@@ -26,13 +26,23 @@ def fail(message: str) -> typer.Exit:
     return typer.Exit(code=2)
 
 
+def _check_output(path: Path | None, suffixes: tuple[str, ...], option: str) -> None:
+    """Refuse an output path before the run: wrong extension or missing folder."""
+    if path is None:
+        return
+    if path.suffix not in suffixes:
+        raise fail(f"{option} {path}: unknown extension {path.suffix!r}; use {', '.join(suffixes)}")
+    if not path.parent.is_dir():
+        raise fail(f"{option} {path}: folder {path.parent} does not exist")
+
+
 @app.command("list")
 def list_presets() -> None:
-    """Presets, scenarios and controllers."""
+    """Axis presets, scenarios, controllers and gain families."""
     typer.echo("axes:        " + ", ".join(axis_names()))
     typer.echo("scenarios:   " + ", ".join(scenario_names()))
     typer.echo("controllers: " + ", ".join(CONTROLLER_IDS))
-    typer.echo("gain sets:   " + ", ".join(gains_families()))
+    typer.echo("gain families: " + ", ".join(gains_families()))
 
 
 @app.command()
@@ -53,6 +63,8 @@ def run(
 
     if controller not in CONTROLLER_IDS:
         raise fail(f"unknown controller {controller!r}; valid: {', '.join(CONTROLLER_IDS)}")
+    _check_output(save, (".csv", ".parquet", ".pq"), "--save")
+    _check_output(plot, (".png", ".pdf", ".svg"), "--plot")
     try:
         overrides = read_toml(config) if config else None
         sc = load_scenario(scenario, controller, gains=gains, overrides=overrides)

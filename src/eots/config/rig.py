@@ -19,7 +19,7 @@ class BackwardDifference(Model):
     """ω̂ = (θ_k − θ_{k−N}) / (N Ts), then a first-order low-pass at ``cutoff``."""
 
     kind: Literal["backward-difference"] = "backward-difference"
-    window: int = Field(default=1, ge=1, le=1000)
+    window: int = Field(default=1, ge=1, le=1000)  # le = sim.rate_estimators.MAX_WINDOW
     cutoff: Dimensional("Hz") | None = Field(default=None, gt=0)
 
 

@@ -15,18 +15,14 @@ import numpy as np
 from numba import njit
 
 from eots.control.common import switch
-from eots.control.estimation import friction_estimate, nominal_relaxation
+from eots.control.estimation import compensation
 from eots.control.layout import (
     BL_KIND,
     BL_WIDTH,
     CHI,
-    COMPENSATION,
-    DELTAHAT,
     KE,
     KT,
     LAW,
-    SIGMA0,
-    SIGMA1,
     J,
     R,
 )
@@ -41,10 +37,7 @@ def aibsm_law(p: np.ndarray, x: np.ndarray, theta: float, omega: float, yd: floa
     alpha1 = yd1 - c1 * e1 - lam * x[CHI]
     alpha1_dot = yd2 - c1 * (omega - yd1) - lam * e1
     e2 = omega - alpha1
-    a = nominal_relaxation(p, omega)
-    kappa = p[SIGMA0] - p[SIGMA1] * a
-    f_hat = friction_estimate(p, x, omega, kappa)
-    d_hat = x[DELTAHAT] if p[COMPENSATION] != 0.0 else 0.0
-    bracket = (alpha1_dot + p[KT] * p[KE] / (p[J] * p[R]) * omega + (f_hat + d_hat) / p[J]
+    a, f_hat, feedforward = compensation(p, x, omega)
+    bracket = (alpha1_dot + p[KT] * p[KE] / (p[J] * p[R]) * omega + feedforward / p[J]
                - e1 - c2 * e2 - k * switch(e2, p[BL_KIND], p[BL_WIDTH]))
     return bracket * p[J] * p[R] / p[KT], e2, e2, f_hat, a

@@ -1,18 +1,10 @@
-"""Small numba helpers shared by the laws: sig^a, switching functions, saturation."""
+"""Small numba helpers shared by the laws: switching functions, saturation, anti-windup."""
 
 from __future__ import annotations
 
 import math
 
 from numba import njit
-
-
-@njit(cache=True, inline="always")
-def sig(x: float, a: float) -> float:
-    """sig^a(x) = |x|^a sgn(x) (SPEC §2)."""
-    if x == 0.0:
-        return 0.0
-    return math.copysign(abs(x) ** a, x)
 
 
 @njit(cache=True, inline="always")

@@ -59,6 +59,15 @@ def friction_estimate(p: np.ndarray, x: np.ndarray, omega: float, kappa: float) 
 
 
 @njit(cache=True, inline="always")
+def compensation(p: np.ndarray, x: np.ndarray, omega: float):
+    """(|ω|/g(ω), F̂, F̂ + Δ̂): what NFTSM and AIBSM feed forward (0 without compensation)."""
+    a = nominal_relaxation(p, omega)
+    f_hat = friction_estimate(p, x, omega, p[SIGMA0] - p[SIGMA1] * a)
+    d_hat = x[DELTAHAT] if p[COMPENSATION] != 0.0 else 0.0
+    return a, f_hat, f_hat + d_hat
+
+
+@njit(cache=True, inline="always")
 def _project(rate: float, value: float, low: float, high: float) -> float:
     """Projection operator: no motion further out of [low, high]."""
     if value >= high and rate > 0.0:

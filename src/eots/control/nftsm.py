@@ -16,17 +16,13 @@ import numpy as np
 from numba import njit
 
 from eots.control.common import switch
-from eots.control.estimation import friction_estimate, nominal_relaxation
+from eots.control.estimation import compensation
 from eots.control.layout import (
     BL_KIND,
     BL_WIDTH,
-    COMPENSATION,
-    DELTAHAT,
     KE,
     KT,
     LAW,
-    SIGMA0,
-    SIGMA1,
     J,
     R,
 )
@@ -50,14 +46,11 @@ def nftsm_law(p: np.ndarray, x: np.ndarray, theta: float, omega: float, yd: floa
     e1 = theta - yd
     e2 = omega - yd1
     s, rho, p1, p2 = nftsm_surface(e1, e2, k1, k2, phi1, phi2)
-    a = nominal_relaxation(p, omega)
-    kappa = p[SIGMA0] - p[SIGMA1] * a
-    f_hat = friction_estimate(p, x, omega, kappa)
-    d_hat = x[DELTAHAT] if p[COMPENSATION] != 0.0 else 0.0
+    a, f_hat, feedforward = compensation(p, x, omega)
     # sig^(2−φ2)(e2) = e2 / |e2|^(φ2−1), 0 at e2 = 0
     sig_e2 = e2 / p2 if e2 != 0.0 else 0.0
     shaping = sig_e2 * (1.0 + k1 * phi1 * p1) / (k2 * phi2)
-    bracket = (yd2 + p[KT] * p[KE] / (p[J] * p[R]) * omega + (f_hat + d_hat) / p[J]
+    bracket = (yd2 + p[KT] * p[KE] / (p[J] * p[R]) * omega + feedforward / p[J]
                - shaping - k3 * switch(s, p[BL_KIND], p[BL_WIDTH]) - k4 * s)
     u = bracket * p[J] * p[R] / p[KT]
     return u, s, rho * s, f_hat, a

@@ -14,7 +14,6 @@ from eots.config.plant import Axis
 from eots.model.friction import relaxation_rate
 
 J, KT, KE, R, SIGMA0, SIGMA1, SIGMA2, FC, FS, OMEGA_S, MU, NU = range(12)
-PLANT_SIZE = 12
 
 
 def plant_vector(axis: Axis, *, nominal: bool = False) -> np.ndarray:
@@ -31,17 +30,6 @@ def plant_vector(axis: Axis, *, nominal: bool = False) -> np.ndarray:
 def motor_torque(u: float, omega: float, P: np.ndarray) -> float:
     """T_m = Kt (U − Ke ω) / R (eq. 1)."""
     return P[KT] * (u - P[KE] * omega) / P[R]
-
-
-@njit(cache=True, inline="always")
-def axis_rates(z: float, omega: float, u: float, delta: float, P: np.ndarray):
-    """(ω', z', F_f, |ω|/g(ω)): J ω' = T_m − F_f − Δ, z' = ω − |ω| z/g(ω) (eq. 1, 3, 5)."""
-    a = relaxation_rate(omega, P[SIGMA0], P[FC], P[FS], P[OMEGA_S])
-    zdot = omega - a * z
-    ff = P[MU] * (P[SIGMA0] * z + P[SIGMA1] * zdot) + P[NU] * P[SIGMA2] * omega
-    domega = (motor_torque(u, omega, P) - ff - delta) / P[J]
-    return domega, zdot, ff, a
-
 
 
 @njit(cache=True, inline="always")
@@ -69,3 +57,10 @@ def momentum_rates(z: float, omega: float, u: float, delta: float, P: np.ndarray
     ff = P[MU] * (P[SIGMA0] * z + P[SIGMA1] * zdot) + P[NU] * P[SIGMA2] * omega
     pdot = motor_torque(u, omega, P) - P[MU] * P[SIGMA0] * z - P[NU] * P[SIGMA2] * omega - delta
     return pdot, zdot, ff, a
+
+
+@njit(cache=True, inline="always")
+def axis_rates(z: float, omega: float, u: float, delta: float, P: np.ndarray):
+    """(ω', z', F_f, |ω|/g(ω)): J ω' = T_m − F_f − Δ, z' = ω − |ω| z/g(ω) (eq. 1, 3, 5)."""
+    pdot, zdot, ff, a = momentum_rates(z, omega, u, delta, P)
+    return (pdot - P[MU] * P[SIGMA1] * zdot) / P[J], zdot, ff, a

@@ -31,7 +31,7 @@ def _lawson_step(X, h, torque, P):
     """One Lawson-RK4 step of X = [θ, ω, z]; z's relaxation rate a is frozen at the start.
 
     The z-slopes k = z' + a z are the non-relaxing part, so the exp(−a h) factors carry
-    the stiff decay exactly (the same scheme as ``eots.sim.engine``).
+    the stiff decay exactly (the engine's former scheme; adequate at presliding speeds).
     """
     th, om, z = X[0], X[1], X[2]
     k1w, dz, _, a = axis_rates(z, om, torque, 0.0, P)

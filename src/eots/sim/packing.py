@@ -21,7 +21,7 @@ from eots.config.signals import (
 from eots.control.layout import KIND_CODES, controller_vector, initial_state
 from eots.io.tables import read_columns
 from eots.model.axis import plant_vector
-from eots.sim.rate_estimators import BACKWARD_DIFFERENCE, ESO, MAX_WINDOW
+from eots.sim.rate_estimators import BACKWARD_DIFFERENCE, ESO
 from eots.sim.waveforms import REF_RAMP, REF_SINE, REF_STEP, REF_TABLE
 
 EMPTY_REF_TABLE = np.zeros((0, 4))
@@ -66,7 +66,7 @@ def pack_reference(ref, duration: float) -> tuple[int, np.ndarray, np.ndarray]:
 
 def band_limited_noise(std: float, bandwidth: float, duration: float, seed: int) -> np.ndarray:
     """Rows [t, Δ]: white Gaussian noise through a 2nd-order Butterworth at ``bandwidth``,
-    rescaled to standard deviation ``std``, on a grid 20× finer than the bandwidth."""
+    rescaled to standard deviation ``std``, sampled at max(20 × bandwidth, 100 Hz)."""
     fs = max(20.0 * bandwidth, 100.0)
     n = math.ceil(duration * fs) + 2
     rng = np.random.default_rng(seed)
@@ -103,8 +103,6 @@ def pack_rate_estimator(rig: Rig, scenario: Scenario) -> tuple[int, np.ndarray]:
     est = rig.rate_estimator
     ts = rig.sample_period
     if isinstance(est, BackwardDifference):
-        if est.window > MAX_WINDOW:
-            raise ValueError(f"rate_estimator.window must be ≤ {MAX_WINDOW}")
         alpha = 0.0 if est.cutoff is None else 1.0 - math.exp(-2 * math.pi * est.cutoff * ts)
         return BACKWARD_DIFFERENCE, np.array([float(est.window), alpha])
     if isinstance(est, TrackingObserver):

@@ -56,7 +56,7 @@ def simulate(scenario: Scenario) -> Result:
         substeps = max(1, math.ceil(ts / solver.step - 1e-9))
         n = _steps(scenario.duration, ts, "duration / rig.sample_period")
         h = ts / substeps
-        every = max(1, round(solver.log_period / h))
+        every = max(1, _steps(solver.log_period, h, "solver.log_period / plant step"))
         _warn_coarse_encoder(scenario)
         noise = np.random.default_rng(rig.seed).normal(0.0, rig.angle_noise_std, n) \
             if rig.angle_noise_std > 0 else np.zeros(n)
