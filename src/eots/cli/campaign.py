@@ -144,14 +144,16 @@ def _run(cases, dask: str | None, local_cluster: int | None, processes: int,
 
     console = Console()
     with _client(dask, local_cluster) as client, Progress(console=console) as progress, \
-            warnings.catch_warnings():
-        warnings.simplefilter("ignore", UserWarning)
+            warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", UserWarning)
         task = progress.add_task("runs", total=len(cases))
         try:
             frame = run_cases(cases, client=client, processes=processes,
                               on_done=lambda: progress.advance(task))
         except ValueError as exc:
             raise fail(str(exc)) from None
+    for message in sorted({str(w.message) for w in caught}):  # once each, not per run
+        console.print(f"warning: {message}", markup=False)
     if out:
         out.parent.mkdir(parents=True, exist_ok=True)
         frame.to_csv(out, index=False)

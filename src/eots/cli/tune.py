@@ -63,8 +63,9 @@ def tune(
                       f"({plan.duration}), rig check {plan.check_scenario or '—'}, "
                       f"{plan.trials} trials, seed {plan.seed}")
         outcomes = []
-        with Progress(*columns, console=console) as progress, warnings.catch_warnings():
-            warnings.simplefilter("ignore", UserWarning)
+        with Progress(*columns, console=console) as progress, \
+                warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always", UserWarning)
             for name in controllers:
                 task = progress.add_task(f"{plan.family}/{name}", total=plan.trials, best="—")
 
@@ -79,6 +80,8 @@ def tune(
                     raise fail(str(exc)) from None
                 validate(plan, outcome)
                 outcomes.append(outcome)
+        for message in sorted({str(w.message) for w in caught}):  # once each, not per trial
+            console.print(f"warning: {message}", markup=False)
         for outcome in outcomes:
             _print_outcome(console, outcome)
         if write:
