@@ -10,7 +10,7 @@ from typing import Annotated
 
 import typer
 
-from eots.cli.commands import fail
+from eots.cli.commands import check_controller, fail, number_or_quantity
 
 campaign = typer.Typer(no_args_is_help=True, help="Many runs of one scenario: Monte Carlo, grid.")
 
@@ -82,10 +82,9 @@ def grid(
 
 
 def _scenario(scenario: str, controller: str, duration: str | None):
-    from eots.config.presets import CONTROLLER_IDS, ConfigError, load_scenario
+    from eots.config.presets import ConfigError, load_scenario
 
-    if controller not in CONTROLLER_IDS:
-        raise fail(f"unknown controller {controller!r}; valid: {', '.join(CONTROLLER_IDS)}")
+    check_controller(controller)
     try:
         return load_scenario(scenario, controller,
                              overrides={"duration": duration} if duration else None)
@@ -107,14 +106,7 @@ def _assignment(text: str) -> tuple[str, list[float | str]]:
     path, sep, values = text.partition("=")
     if not sep or not path or not values:
         raise fail(f"--set takes PATH=V1,V2,...; got {text!r}")
-    return path.strip(), [_value(v.strip()) for v in values.split(",")]
-
-
-def _value(text: str) -> float | str:
-    try:
-        return float(text)
-    except ValueError:
-        return text
+    return path.strip(), [number_or_quantity(v.strip()) for v in values.split(",")]
 
 
 @contextmanager

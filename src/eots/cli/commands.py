@@ -26,6 +26,20 @@ def fail(message: str) -> typer.Exit:
     return typer.Exit(code=2)
 
 
+def number_or_quantity(text: str) -> float | str:
+    """A CLI value: a bare number (SI) as float, anything else (``"24 V"``) as text."""
+    try:
+        return float(text)
+    except ValueError:
+        return text
+
+
+def check_controller(controller: str) -> None:
+    """Refuse an unknown controller id, listing the valid ones."""
+    if controller not in CONTROLLER_IDS:
+        raise fail(f"unknown controller {controller!r}; valid: {', '.join(CONTROLLER_IDS)}")
+
+
 def _check_output(path: Path | None, suffixes: tuple[str, ...], option: str) -> None:
     """Refuse an output path before the run: wrong extension or missing folder."""
     if path is None:
@@ -61,8 +75,7 @@ def run(
     from eots.config.presets import read_toml
     from eots.sim.simulate import SimulationDiverged, simulate
 
-    if controller not in CONTROLLER_IDS:
-        raise fail(f"unknown controller {controller!r}; valid: {', '.join(CONTROLLER_IDS)}")
+    check_controller(controller)
     _check_output(save, (".csv", ".parquet", ".pq"), "--save")
     _check_output(plot, (".png", ".pdf", ".svg"), "--plot")
     try:

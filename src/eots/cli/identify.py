@@ -11,7 +11,7 @@ from typing import Annotated, Any
 import typer
 from pydantic import ValidationError
 
-from eots.cli.commands import fail
+from eots.cli.commands import fail, number_or_quantity
 from eots.config._base import first_error_line
 from eots.config.presets import ConfigError, load_axis
 
@@ -215,11 +215,7 @@ def _assignments(items: list[str]) -> dict[str, Any]:
         key, sep, value = item.partition("=")
         if not sep:
             raise fail(f"--friction {item!r}: expected NAME=VALUE, e.g. 'coulomb=1.5 N*m'")
-        value = value.strip()
-        try:
-            changes[key.strip()] = float(value)
-        except ValueError:
-            changes[key.strip()] = value
+        changes[key.strip()] = number_or_quantity(value.strip())
     return changes
 
 
