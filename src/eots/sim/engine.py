@@ -91,9 +91,16 @@ def _phi(z):
 
 
 @njit(cache=True, inline="always")
-def _signals_at(rkind, rp, rtab, dp, dtab, t):
-    """(yd, yd', yd'', Δ) at time t: everything the stage rates need from outside."""
-    yd, yd1, yd2 = reference_at(rkind, rp, rtab, t)
+def _signals_at(ideal, rkind, rp, rtab, dp, dtab, t):
+    """(yd, yd', yd'', Δ) at time t: everything the stage rates need from outside.
+
+    The reference only where the law runs inside the step (ideal mode); the rig's plant
+    substeps need Δ alone, and its loop evaluates yd at the sample and for logged rows.
+    """
+    if ideal:
+        yd, yd1, yd2 = reference_at(rkind, rp, rtab, t)
+    else:
+        yd = yd1 = yd2 = 0.0
     return yd, yd1, yd2, disturbance_at(dp, dtab, t)
 
 
@@ -140,7 +147,7 @@ def _start(X, t, ideal, u_hold, P, kind, cp, rkind, rp, rtab, dp, dtab, W, xc, d
     W[_Y, 1] = momentum(X[1], X[2], P)
     for i in range(n):
         W[_XS, i] = W[_Y, i]
-    sig = _signals_at(rkind, rp, rtab, dp, dtab, t)
+    sig = _signals_at(ideal, rkind, rp, rtab, dp, dtab, t)
     _rates(W, ideal, u_hold, P, kind, cp, sig, xc, dxc, rlc, out)
 
 
@@ -185,7 +192,7 @@ def _advance(X, t, h, ideal, u_hold, P, kind, cp, rkind, rp, rtab, dp, dtab, W, 
     RK4. Stages 2 and 3 share the reference and disturbance.
     """
     n = N_STATE if ideal else N_PLANT
-    sig = _signals_at(rkind, rp, rtab, dp, dtab, t + 0.5 * h)
+    sig = _signals_at(ideal, rkind, rp, rtab, dp, dtab, t + 0.5 * h)
     for i in range(n):
         _etd_weights(W, i, h)
         W[_K1, i] = W[_F, i] + W[_L0, i] * W[_Y, i]
@@ -194,7 +201,7 @@ def _advance(X, t, h, ideal, u_hold, P, kind, cp, rkind, rp, rtab, dp, dtab, W, 
     # stages 2–4 in one loop, so that the law is compiled (inlined) once, not three times
     for stage in range(2, 5):
         if stage == 4:
-            sig = _signals_at(rkind, rp, rtab, dp, dtab, t + h)
+            sig = _signals_at(ideal, rkind, rp, rtab, dp, dtab, t + h)
         _rates(W, ideal, u_hold, P, kind, cp, sig, xc, dxc, rlc, tmp)
         for i in range(n):
             slope = W[_F, i] + W[_L0, i] * W[_XS, i]
@@ -329,6 +336,7 @@ def _rig_loop(X, P, kind, cp, rkind, rp, rtab, dp, dtab, ts, substeps, n_samples
             _start(Xp, tj, False, u_apply, P, kind, cp, rkind, rp, rtab, dp, dtab, W, xc,
                    dxc, rlc, out)
             if step % log_every == 0 and row < logs.shape[1]:
+                out[5], out[6], out[7] = reference_at(rkind, rp, rtab, tj)
                 _log(logs, row, tj, Xp, xlog, out, angle, rate)
                 row += 1
             _advance(Xp, tj, h, False, u_apply, P, kind, cp, rkind, rp, rtab, dp, dtab, W,
