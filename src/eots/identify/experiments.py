@@ -39,8 +39,9 @@ DEG = math.pi / 180.0
 IDENTIFICATION_RIG = Rig(mode="rig", sample_period=1e-3, encoder_resolution=0.01 * DEG,
                          rate_estimator=TrackingObserver(bandwidth=50.0), drive_limit=24.0,
                          computation_delay=True)
-#: Largest h·|ω|/g(ω) for the engine's frozen-relaxation step (accuracy of the bristle state).
-RELAXATION_STEP = 0.2
+#: Plant steps per sample, as in the rig scenarios (the engine is exact in steady sliding
+#: at any h·|ω|/g(ω), docs/numerics.md).
+PLANT_SUBSTEPS = 10
 #: Noise stream of the presliding test (the static runs use streams 0, 1, …).
 PRESLIDING_STREAM = 1_000_000
 
@@ -121,17 +122,14 @@ def _static_run(axis: Axis, rig: Rig, design: StaticExperiment, omega: float, st
                 ) -> tuple[float, float, float, float]:
     """(velocity, torque, duration, saturated fraction) of one constant-speed run."""
     ts, q = rig.sample_period, rig.encoder_resolution
-    f = axis.friction
     settle = min(design.max_time, max(design.min_settle, design.settle_angle / abs(omega)))
     window = min(design.max_time, max(design.min_window, design.window_counts * q / abs(omega)))
     samples = math.ceil((settle + window) / ts)
-    relax = abs(omega) * f.sigma0 / min(f.coulomb, f.stiction)  # largest |ω|/g(ω)
-    substeps = max(4, math.ceil(ts * relax / RELAXATION_STEP))
     scenario = Scenario(
         name=f"static {omega:+.4g} rad/s", axis=axis, controller=design.gains(),
         controller_id="pid", reference=RampReference(rate=omega), initial_rate=omega,
         rig=rig.model_copy(update={"seed": _seed(rig.seed, stream)}),
-        solver=Solver(step=ts / substeps, log_period=ts, max_rate=max(50.0, 4 * abs(omega))),
+        solver=Solver(step=ts / PLANT_SUBSTEPS, log_period=ts, max_rate=max(50.0, 4 * abs(omega))),
         duration=samples * ts)
     result = simulate(scenario)
     steady = result.t >= samples * ts - window - 0.5 * ts
