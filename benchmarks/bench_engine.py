@@ -1,17 +1,17 @@
 """Engine benchmark (issue 2 item 7): 60 s of closed loop on ``paper-2019``, run by ``make bench``.
 
 Scenario: ``sim-sine`` (1° sine at 0.3 Hz, true μ = 1.2, ν = 0.8, Δ = 0.5 N m, ideal
-loop) with NFTSM at the SPEC §3 starting gains (k1 = 10, k2 = 0.3, φ1 = 2.2, φ2 = 1.5,
+loop) with NFTSM at the docs/model.md §3 starting gains (k1 = 10, k2 = 0.3, φ1 = 2.2, φ2 = 1.5,
 k3 = 5, k4 = 50, γ = 1, η = 1000/100/100, tanh layer 1e-4), fixed here so that the
 figures do not move when the presets are retuned; and, for a smooth law, the same
-scenario with a PID + friction feed-forward (BASELINES §2).
+scenario with a PID + friction feed-forward (docs/baselines.md §2).
 
 Measured in one run, on one machine:
 - the engine through the public ``simulate(scenario)``: wall time (median of ``--runs``
   warm runs, logging every 1 ms), steps/s, and the RMS deviation of the angle from a
   fine-step reference of the same engine (h = 1e-5 s), for a range of steps; also for
   the NFTSM gains of the ``sim-sine`` preset as they currently stand;
-- a plain-Python RK4 of the same closed loop (``plain_model.py``, written from SPEC
+- a plain-Python RK4 of the same closed loop (``plain_model.py``, written from docs/model.md
   without the package's kernels) at the same step over a shorter span, scaled to 60 s;
 - ``scipy.integrate.solve_ivp(method="LSODA")`` on the same plain-Python equations.
 
@@ -144,8 +144,8 @@ def main() -> None:
               f"{np.abs(finer.angle - refs['nftsm'].angle).max():.1e} rad")
 
     # the step sweep
-    print("\nnftsm: SPEC §3 starting gains; pid: PID + friction feed-forward; nftsm-preset: "
-          "the gains of the sim-sine preset")
+    print("\nnftsm: docs/model.md §3 starting gains; pid: PID + friction feed-forward; "
+          "nftsm-preset: the gains of the sim-sine preset")
     print(f"\n{'controller':12s} {'step [s]':>9s} {'steps':>9s} {'wall [ms]':>10s} "
           f"{'(min)':>7s} {'cpu [ms]':>9s} {'steps/s':>10s} {'RMS dev [rad]':>14s} "
           f"{'max dev [rad]':>14s}  target")

@@ -1,7 +1,7 @@
-"""The benchmark's closed loop written again in plain Python floats, from SPEC §1–3.
+"""The benchmark's closed loop written again in plain Python floats, from docs/model.md §1–3.
 
 The same model as the engine runs for ``sim-sine`` with NFTSM (convention e1 = y − yd,
-observer and adaptive laws of SPEC §3, tanh boundary layer, no projection, no drive
+observer and adaptive laws of docs/model.md §3, tanh boundary layer, no projection, no drive
 limit, modified LuGre plant), but none of the package's kernels: it is the slow, readable
 path the compiled one is measured against. State x = [θ, ω, z, ẑ, μ̂, ν̂, Δ̂].
 """
@@ -70,7 +70,7 @@ class PlainLoop:
         return [0.0, 0.0, 0.0, 0.0, 1.0, 1.0, 0.0]
 
     def rates(self, t: float, x) -> list[float]:
-        """x' of the closed loop (SPEC §1 plant, §2 surface, §3 law and estimator)."""
+        """x' of the closed loop (docs/model.md §1 plant, §2 surface, §3 law and estimator)."""
         theta, omega, z, zh, muh, nuh, dh = x
         yd = self.amplitude * math.sin(self.w_ref * t)
         yd1 = self.amplitude * self.w_ref * math.cos(self.w_ref * t)

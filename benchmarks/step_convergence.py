@@ -1,9 +1,10 @@
-"""Step-size convergence of the engine (SPEC §3a.5): `python benchmarks/step_convergence.py`.
+"""Step-size convergence of the engine (docs/model.md §3a.5):
+`python benchmarks/step_convergence.py`.
 
 For each scenario, runs the same engine at decreasing steps and prints the largest and
 RMS angle deviation from a run at a much finer step, on a common 1 ms log, and the RMS
 tracking error of each run. In the ideal loop the trajectory converges (velocity
-reversals and the infinite slope of ρ at e2 = 0 limit the order, SPEC §3a.5). On the
+reversals and the infinite slope of ρ at e2 = 0 limit the order, docs/model.md §3a.5). On the
 rig the step only refines the plant between samples, and the quantiser makes the loop
 a discontinuous map: a change of one encoder count moves the trajectory, so only the
 metrics converge, not the trajectory.

@@ -1,4 +1,4 @@
-"""Finite-time bounds (SPEC §4): closed forms vs quadrature, ODE integration and the
+"""Finite-time bounds (docs/model.md §4): closed forms vs quadrature, ODE integration and the
 closed loop; out-of-range parameters; the ``eots bounds`` command."""
 
 from __future__ import annotations
@@ -38,7 +38,7 @@ def random_surfaces(n: int, seed: int = 4):
 
 
 def surface_dynamics(k1, k2, phi1, phi2):
-    """e1' on s = 0 (SPEC §4)."""
+    """e1' on s = 0 (docs/model.md §4)."""
     def rhs(_t, y):
         e = abs(y[0])
         return [-math.copysign(((e + k1 * e**phi1) / k2) ** (1 / phi2), y[0])]
@@ -79,7 +79,7 @@ def test_closed_form_equals_integrated_surface_dynamics(fraction: float) -> None
 
 
 def test_paper_printed_prefactor_is_wrong() -> None:
-    """SPEC §8.6: the printed (19)/(49) prefactor φ2 |e1|^(1−1/φ2) / (k1 (φ2 − 1)) lacks
+    """docs/model.md §8.6: the printed (19)/(49) prefactor φ2 |e1|^(1−1/φ2) / (k1 (φ2 − 1)) lacks
     k2^(1/φ2) and divides by k1; it gives 0.799 s where quadrature gives 0.24586 s."""
     k1, phi1, phi2, e = EXAMPLE["k1"], EXAMPLE["phi1"], EXAMPLE["phi2"], 0.3
     beta = (phi2 - 1) / ((phi1 - 1) * phi2)

@@ -16,7 +16,7 @@ DEG = math.pi / 180
 
 
 def test_paper_preset_is_table_1_in_si() -> None:
-    """SPEC §1 Table 1, converted once with pint (degrees → radians)."""
+    """docs/model.md §1 Table 1, converted once with pint (degrees → radians)."""
     with pytest.warns(StribeckWarning):
         axis = load_axis("paper-2019")
     m, f = axis.motor, axis.friction

@@ -1,4 +1,5 @@
-"""The compiled laws equal an independent sympy transcription of SPEC §3 / BASELINES §1–2.
+"""The compiled laws equal an independent sympy transcription of docs/model.md §3 /
+docs/baselines.md §1–2.
 
 The sympy expressions below are written from the specification text, not from the
 kernels, then ``lambdify``'d and evaluated at random states (including e2 = 0 and
@@ -46,12 +47,12 @@ COMMON = (J, Kt, Ke, R, S0, S1, S2, Fc, Fs, ws, theta, omega, yd, yd1, yd2,
 
 
 def sig(x, a):
-    """sig^a(x) = |x|^a sgn(x) (SPEC §2)."""
+    """sig^a(x) = |x|^a sgn(x) (docs/model.md §2)."""
     return sp.Abs(x) ** a * sp.sign(x)
 
 
 def switching(x, kind: str):
-    """sgn(x), sat(x/width) or tanh(x/width) (SPEC §3 options)."""
+    """sgn(x), sat(x/width) or tanh(x/width) (docs/model.md §3 options)."""
     return {"none": sp.sign(x), "sat": sp.Max(-1, sp.Min(1, x / width)),
             "tanh": sp.tanh(x / width)}[kind]
 
@@ -73,7 +74,7 @@ def magnitude(expr):
 
 
 def estimator(q):
-    """Observer and adaptive laws driven by q (ρ s for NFTSM, e2 for AIBSM), SPEC §3."""
+    """Observer and adaptive laws driven by q (ρ s for NFTSM, e2 for AIBSM), docs/model.md §3."""
     return (omega - sp.Abs(omega) * zh / g - gam * (q / J) * kappa,
             -eta2 * (q / J) * (zh * kappa + S1 * omega),
             -eta3 * (q / J) * S2 * omega,
@@ -81,7 +82,7 @@ def estimator(q):
 
 
 def nftsm_expressions(kind: str):
-    """(U, s, ẑ', μ̂', ν̂', Δ̂') of SPEC §2–3, e1 = y − yd."""
+    """(U, s, ẑ', μ̂', ν̂', Δ̂') of docs/model.md §2–3, e1 = y − yd."""
     e1, e2 = theta - yd, omega - yd1
     s = e1 + k1 * sig(e1, phi1) + k2 * sig(e2, phi2)
     rho = k2 * phi2 * sp.Abs(e2) ** (phi2 - 1)
@@ -93,7 +94,7 @@ def nftsm_expressions(kind: str):
 
 
 def aibsm_expressions(kind: str):
-    """(U, e2, ẑ', μ̂', ν̂', Δ̂', χ') of BASELINES §1."""
+    """(U, e2, ẑ', μ̂', ν̂', Δ̂', χ') of docs/baselines.md §1."""
     e1 = theta - yd
     alpha1 = yd1 - c1 * e1 - lam * chi
     e2 = omega - alpha1
@@ -104,7 +105,7 @@ def aibsm_expressions(kind: str):
 
 
 def pid_expression():
-    """U of BASELINES §2."""
+    """U of docs/baselines.md §2."""
     e1, e2 = theta - yd, omega - yd1
     return (R / Kt) * (J * (yd2 - kp * e1 - ki * chi - kd * e2) + Kt * Ke / R * omega
                        + fc_ff * sp.tanh(omega / eps) + s2_ff * omega)
@@ -226,7 +227,7 @@ def test_law_and_estimator_rates_match_spec(controller: str, kind: str, paper_ax
     for j, name in enumerate(names):
         bad = np.flatnonzero(err[:, j] > RTOL * scale[:, j])
         assert bad.size == 0, (f"{name}: {bad.size} states differ, first {got[bad[0], j]!r} "
-                               f"vs SPEC {want[bad[0], j]!r}")
+                               f"vs docs/model.md {want[bad[0], j]!r}")
     assert np.sum(np.abs(states["omega"] - states["yd1"]) < 1e-5) > N_STATES // 5
 
 

@@ -3,9 +3,9 @@ bounded (issue 3, item 4), for NFTSM and AIBSM.
 
 Scenario: ``sim-sine`` (paper-2019 axis, 1° at 0.3 Hz, Δ = 0.5 N m, ideal loop, h = 1e-4
 s), started 0.01 rad off the reference, 10 s. Gains are fixed here, not read from the
-presets (which the tuning rewrites): NFTSM is SPEC §3's feasible starting point, AIBSM
+presets (which the tuning rewrites): NFTSM is docs/model.md §3's feasible starting point, AIBSM
 pole placement at 30 rad/s (c1 = c2 = 30, λ = 100, k = 0.05), both with tanh boundary
-layers (1e-4 in s, 1e-3 rad/s in e2) and γ = 0.01 (SPEC §3a.1; with γ = 1 AIBSM's
+layers (1e-4 in s, 1e-3 rad/s in e2) and γ = 0.01 (docs/model.md §3a.1; with γ = 1 AIBSM's
 fixed-step loop diverges from this initial error at 1e-4 s).
 
 "Bounded" is checked against the bound the proof gives: V(t) ≤ V(0) (with any odd

@@ -1,4 +1,4 @@
-"""The closed-loop engine (SPEC §1 "Numerics"): accuracy against an independent solver,
+"""The closed-loop engine (docs/model.md §1 "Numerics"): accuracy against an independent solver,
 stability at slew speed, the rig's sampling, and divergence reporting."""
 
 from __future__ import annotations
@@ -31,8 +31,8 @@ def reference_signals(kind: str):
 
 
 def closed_loop_rhs(axis: Axis, gains: PIDGains, yd):
-    """SPEC §1 plant + BASELINES §2 PD with tanh feed-forward, in plain Python floats,
-    written from the equations without any package kernel."""
+    """docs/model.md §1 plant + docs/baselines.md §2 PD with tanh feed-forward, in plain
+    Python floats, written from the equations without any package kernel."""
     m, f = axis.motor, axis.friction
     J, Kt, Ke, R = m.inertia, m.torque_constant, m.back_emf_constant, m.resistance
 

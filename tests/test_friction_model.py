@@ -1,4 +1,5 @@
-"""LuGre friction model (SPEC §1, paper eq. 3–5, 7): steady state, presliding, breakaway."""
+"""LuGre friction model (docs/model.md §1, paper eq. 3–5, 7):
+steady state, presliding, breakaway."""
 
 from __future__ import annotations
 
@@ -82,7 +83,7 @@ def test_stribeck_g_is_eq4_across_the_exp_underflow(paper_axis: Axis) -> None:
 
 def torque_scenario(axis: Axis, torque_csv, duration: float) -> Scenario:
     """The axis driven by an external torque only: a PID with zero gains and no
-    feed-forward outputs U = Ke ω, which cancels the back-EMF exactly (BASELINES §2), so
+    feed-forward outputs U = Ke ω, which cancels the back-EMF exactly (docs/baselines.md §2), so
     the motor torque is 0 and J ω' = −F_f − Δ with Δ(t) from ``torque_csv``."""
     return Scenario(axis=axis, controller=PIDGains(kp=0.0, ki=0.0, kd=0.0),
                     reference={"kind": "ramp", "rate": 0.0},

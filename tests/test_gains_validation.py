@@ -1,6 +1,6 @@
-"""Gains outside the theory's ranges are errors naming the gain (SPEC §2–3, BASELINES):
-k1..k4 > 0, 1 < φ2 < 2, φ1 > φ2; c1, c2, λ, k > 0; γ, η1..η3 > 0; a boundary layer
-needs a width > 0; PID gains ≥ 0."""
+"""Gains outside the theory's ranges are errors naming the gain (docs/model.md §2–3,
+docs/baselines.md): k1..k4 > 0, 1 < φ2 < 2, φ1 > φ2; c1, c2, λ, k > 0; γ, η1..η3 > 0;
+a boundary layer needs a width > 0; PID gains ≥ 0."""
 
 from __future__ import annotations
 

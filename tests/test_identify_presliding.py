@@ -1,4 +1,4 @@
-"""Open-loop presliding model and the dynamic fit (SPEC §5, eq. 11–15)."""
+"""Open-loop presliding model and the dynamic fit (docs/model.md §5, eq. 11–15)."""
 
 from __future__ import annotations
 

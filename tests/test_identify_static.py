@@ -1,4 +1,4 @@
-"""Static Stribeck fit (SPEC §5, eq. 7–10) on synthetic data with known parameters."""
+"""Static Stribeck fit (docs/model.md §5, eq. 7–10) on synthetic data with known parameters."""
 
 from __future__ import annotations
 

@@ -1,11 +1,11 @@
-"""V(t) of SPEC §3 (NFTSM) and BASELINES §1 (AIBSM) is non-increasing along a run.
+"""V(t) of docs/model.md §3 (NFTSM) and docs/baselines.md §1 (AIBSM) is non-increasing along a run.
 
 Conditions of the proof: ideal (continuous) loop, the controller's nominal friction has
 the plant's structure (same σ's, Fc, Fs, ωs; true μ = 1.2, ν = 0.8 unknown to it),
 constant Δ = 0.5 N m, sgn(·) without boundary layer, no projection, no drive limit.
 Fixed-step engine (ETDRK4) at h = 1e-4 s, then 5e-5 s: any rise of V must be integration
 error, so it must shrink with the step. The observer gain is the paper's γ = 1 for NFTSM;
-AIBSM uses γ = 0.01 (SPEC §3a.1), because with γ = 1 its (e2, ẑ) loop is outside the
+AIBSM uses γ = 0.01 (docs/model.md §3a.1), because with γ = 1 its (e2, ẑ) loop is outside the
 fixed step's stability region at 1e-4 s from this initial error (it needs h ≤ 1e-5 s).
 """
 

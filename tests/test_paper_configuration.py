@@ -1,4 +1,4 @@
-"""The printed law on a sampled rig (SPEC §3a.1–2), through the `paper` gains family.
+"""The printed law on a sampled rig (docs/model.md §3a.1–2), through the `paper` gains family.
 
 sgn(s), observer gain γ = 1 and no projection: fine in the ideal loop, a full-drive
 limit cycle with runaway estimates on the 1 kHz, 0.01° rig — the reason the rig

@@ -20,7 +20,7 @@ IDEAL = ["t", "yd", "yd_rate", "yd_accel", "angle", "rate", "bristle", "voltage"
 
 @pytest.fixture(scope="module")
 def result(request) -> Result:
-    """0.3 s of NFTSM (SPEC §3 starting gains) in rig mode: every signal is non-trivial."""
+    """0.3 s of NFTSM (docs/model.md §3 starting gains) in rig mode: every signal is non-trivial."""
     axis: Axis = request.getfixturevalue("swapped_axis").with_friction(mu=1.2, nu=0.8)
     gains = NFTSMGains(k1=10.0, k2=0.3, phi1=2.2, phi2=1.5, k3=5.0, k4=50.0,
                        estimation={"gamma": 0.01, "projection": True},

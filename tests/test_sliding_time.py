@@ -1,6 +1,6 @@
-"""The sliding time measured in closed loop matches SPEC §4's closed form within 2 %.
+"""The sliding time measured in closed loop matches docs/model.md §4's closed form within 2 %.
 
-Each run starts on s = 0 (yd ≡ 0, e2(0) = −((e1 + k1 e1^φ1)/k2)^(1/φ2)), with the SPEC
+Each run starts on s = 0 (yd ≡ 0, e2(0) = −((e1 + k1 e1^φ1)/k2)^(1/φ2)), with the docs/model.md
 §4 example surface (k1 = 2, k2 = 0.05, φ1 = 2.2, φ2 = 1.6), k3 = 5, k4 = 50, sgn(s),
 the paper's adaptive law, and a plant the controller does not know exactly (μ = 1.2,
 ν = 0.8, Δ = 0.5 N m): the sgn term keeps s at 0, so e1 follows the sliding dynamics.

@@ -1,4 +1,4 @@
-"""Finite-time bounds of the NFTSM controller (SPEC §4, corrected paper eq. 47–49).
+"""Finite-time bounds of the NFTSM controller (docs/model.md §4, corrected paper eq. 47–49).
 
 Sliding phase: on s = 0 the error obeys e1' = −sgn(e1) ((|e1| + k1|e1|^φ1)/k2)^(1/φ2),
 and reaches 0 in the closed-form time of :func:`sliding_time` (``scipy.special.hyp2f1``);
@@ -27,7 +27,7 @@ def _positive(**values: float) -> None:
 
 
 def check_surface(k1: float, k2: float, phi1: float, phi2: float) -> None:
-    """The surface's theory ranges (SPEC §2): k1, k2 > 0, 1 < φ2 < 2, φ1 > φ2."""
+    """The surface's theory ranges (docs/model.md §2): k1, k2 > 0, 1 < φ2 < 2, φ1 > φ2."""
     _positive(k1=k1, k2=k2)
     if not 1.0 < phi2 < 2.0:
         raise ValueError(f"phi2 must lie in (1, 2); got {phi2}")
@@ -36,7 +36,7 @@ def check_surface(k1: float, k2: float, phi1: float, phi2: float) -> None:
 
 
 def _primitive(k1: float, k2: float, phi1: float, phi2: float, e: float) -> float:
-    """Time from |e1| = e to 0 on s = 0 (SPEC §4 closed form)."""
+    """Time from |e1| = e to 0 on s = 0 (docs/model.md §4 closed form)."""
     if e == 0.0:
         return 0.0
     beta = (phi2 - 1.0) / ((phi1 - 1.0) * phi2)
@@ -55,7 +55,7 @@ def _error_range(e1_0: float, e1_end: float) -> tuple[float, float]:
 
 def sliding_time(k1: float, k2: float, phi1: float, phi2: float, e1_0: float,
                  e1_end: float = 0.0) -> float:
-    """Time (s) on s = 0 for |e1| to fall from |e1_0| to ``e1_end`` (rad), SPEC §4:
+    """Time (s) on s = 0 for |e1| to fall from |e1_0| to ``e1_end`` (rad), docs/model.md §4:
 
     Ts = φ2 k2^(1/φ2) |e1|^(1−1/φ2)/(φ2 − 1) · 2F1(1/φ2, β; 1 + β; −k1|e1|^(φ1−1)),
     β = (φ2 − 1)/((φ1 − 1) φ2), taken between the two errors (``e1_end = 0``: to rest).
@@ -86,7 +86,7 @@ def sliding_time_quadrature(k1: float, k2: float, phi1: float, phi2: float, e1_0
 
 
 def reaching_time_bound(k3: float, k4: float, s0: float, rho_min: float) -> float:
-    """Upper bound (s) on the time to reach s = 0 from s(0) = ``s0`` (SPEC §4, Lemma 1):
+    """Upper bound (s) on the time to reach s = 0 from s(0) = ``s0`` (docs/model.md §4, Lemma 1):
 
     Tr ≤ (2/τ1) ln((τ1 Vs(0)^½ + τ2)/τ2),  Vs(0) = s0²/2, τ1 = 2 k4 ρmin, τ2 = √2 k3 ρmin.
 
@@ -100,7 +100,7 @@ def reaching_time_bound(k3: float, k4: float, s0: float, rho_min: float) -> floa
 
 
 def rho(e2: np.ndarray | float, k2: float, phi2: float) -> np.ndarray | float:
-    """ρ(e2) = k2 φ2 |e2|^(φ2−1) (SPEC §2): the factor in every s-driven rate."""
+    """ρ(e2) = k2 φ2 |e2|^(φ2−1) (docs/model.md §2): the factor in every s-driven rate."""
     return k2 * phi2 * np.abs(e2) ** (phi2 - 1.0)
 
 

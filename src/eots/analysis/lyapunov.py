@@ -1,4 +1,4 @@
-"""Lyapunov functions of the adaptive laws along a run (SPEC §3, BASELINES §1).
+"""Lyapunov functions of the adaptive laws along a run (docs/model.md §3, docs/baselines.md §1).
 
 With true μ, ν and a constant Δ, and z̃ = z − ẑ, μ̃ = μ − μ̂, ν̃ = ν − ν̂, Δ̃ = Δ − Δ̂:
 
@@ -35,7 +35,7 @@ def _truth(scenario: dict[str, Any], mu: float | None, nu: float | None,
 
 
 def _sliding_variable(gains: dict[str, Any], signals: dict[str, np.ndarray]) -> np.ndarray:
-    """s of eq. 24 (SPEC §2) from the true errors e1 = y − yd, e2 = ω − yd'."""
+    """s of eq. 24 (docs/model.md §2) from the true errors e1 = y − yd, e2 = ω − yd'."""
     e1 = signals["angle"] - signals["yd"]
     e2 = signals["rate"] - signals["yd_rate"]
     return (e1 + gains["k1"] * np.abs(e1) ** gains["phi1"] * np.sign(e1)
@@ -73,7 +73,7 @@ def lyapunov_terms(result: Result, *, mu: float | None = None, nu: float | None 
 
 def lyapunov(result: Result, *, mu: float | None = None, nu: float | None = None,
              delta: float | None = None) -> np.ndarray:
-    """V(t) of SPEC §3 (NFTSM) or BASELINES §1 (AIBSM) along ``result``."""
+    """V(t) of docs/model.md §3 (NFTSM) or docs/baselines.md §1 (AIBSM) along ``result``."""
     return sum(lyapunov_terms(result, mu=mu, nu=nu, delta=delta).values())
 
 

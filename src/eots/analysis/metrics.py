@@ -1,4 +1,4 @@
-"""Tracking metrics of a closed-loop run (issue 4 item 2; SPEC §6 "Percentage").
+"""Tracking metrics of a closed-loop run (issue 4 item 2; docs/model.md §6 "Percentage").
 
 Pure functions on time series (SI in, SI out) and :func:`summary`, which applies them
 to a :class:`~eots.sim.result.Result` and reports angles in degrees, as the paper does.

@@ -1,7 +1,7 @@
 """Seeded Monte Carlo perturbations of the true plant, for robustness studies.
 
 Each run draws the true friction scales μ, ν (uniform, by default over the axis's
-stated bounds — the range the adaptive law of SPEC §3 claims to handle), the inertia J
+stated bounds — the range the adaptive law of docs/model.md §3 claims to handle), the inertia J
 and the disturbance amplitudes (uniform relative spreads), and fresh seeds for the
 disturbance noise and the rig's sensor noise. The controller keeps its nominal model
 (:func:`eots.campaigns.cases.freeze_nominal`). The same ``seed`` gives the same cases.

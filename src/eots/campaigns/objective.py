@@ -1,4 +1,4 @@
-"""What one campaign run measures, and the tuning score built from it (BASELINES §4).
+"""What one campaign run measures, and the tuning score built from it (docs/baselines.md §4).
 
 Every measure is computed from the logged signals of a :class:`~eots.sim.result.Result`
 (1 ms log), in the units an engineer reads: degrees, volts, seconds; RMS and total

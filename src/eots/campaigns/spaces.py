@@ -1,9 +1,9 @@
 """Tuning search spaces, one per controller, inside the ranges the theory allows.
 
-NFTSM (SPEC §2): 1 < φ2 < 2 and φ1 > φ2 hold by construction (φ1 = φ2 + Δφ, Δφ > 0).
-PID (BASELINES §2): the feedback-linearised error obeys e''' + Kd e'' + Kp e' + Ki e = 0,
+NFTSM (docs/model.md §2): 1 < φ2 < 2 and φ1 > φ2 hold by construction (φ1 = φ2 + Δφ, Δφ > 0).
+PID (docs/baselines.md §2): the feedback-linearised error obeys e''' + Kd e'' + Kp e' + Ki e = 0,
 Hurwitz iff Kd·Kp > Ki > 0, so Ki is drawn as a fraction r < 1 of Kd·Kp. NFTSM and
-AIBSM share the observer and adaptive gains γ, η1..η3 and their ranges (SPEC §3a.1:
+AIBSM share the observer and adaptive gains γ, η1..η3 and their ranges (docs/model.md §3a.1:
 γ ≲ 1e-2 was needed at 1 kHz, so γ spans 1e-4..1). Every gain is searched on a log
 scale except the exponents. Each space has a ``start``: the hand-chosen point of
 docs/gains.md, enqueued as the first trial so every controller starts from its own
@@ -89,7 +89,7 @@ SPACES: dict[str, Space] = {
                 Param("phi1_minus_phi2", 0.05, 1.5, log=False),
                 Param("k3", 1e-2, 100.0), Param("k4", 1.0, 1e4),
                 Param("width", 1e-6, 1e-2), *ESTIMATION),
-        # SPEC §3 feasible starting point, γ = 0.01 (SPEC §3a.1)
+        # docs/model.md §3 feasible starting point, γ = 0.01 (docs/model.md §3a.1)
         start={"k1": 10.0, "k2": 0.3, "phi2": 1.5, "phi1_minus_phi2": 0.7, "k3": 5.0,
                "k4": 50.0, "width": 1e-4, **ESTIMATION_START},
         build=_nftsm),

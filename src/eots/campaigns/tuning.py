@@ -1,4 +1,5 @@
-"""Fair tuning (BASELINES §4): one procedure, one objective, one budget for every controller.
+"""Fair tuning (docs/baselines.md §4):
+one procedure, one objective, one budget for every controller.
 
 For a gains family the ``[tuning]`` table of ``presets/controllers/<family>.toml`` is
 the plan: the scenario the objective is measured on (shortened to ``duration``; the
@@ -9,7 +10,7 @@ the ``seed``, the fixed options (projection, boundary-layer kind) and the rig ch
 Each controller gets an Optuna study (multivariate TPE, seeded, SQLite storage) whose
 first trial is its hand-chosen start (:mod:`eots.campaigns.spaces`).
 
-Rig check (SPEC §3a): every trial's gains also run on the rig variant of the scenario
+Rig check (docs/model.md §3a): every trial's gains also run on the rig variant of the scenario
 for the same duration; a trial is infeasible (Optuna constraints, never chosen as best)
 if either run diverges or if, over the second half of the rig run, the drive is
 saturated more than ``rig_max_late_saturation`` of the time (a full-drive limit

@@ -1,4 +1,4 @@
-"""``eots bounds``: the NFTSM finite-time bounds of SPEC §4 from the command line."""
+"""``eots bounds``: the NFTSM finite-time bounds of docs/model.md §4 from the command line."""
 
 from __future__ import annotations
 
@@ -43,7 +43,7 @@ def bounds(
     if as_json:
         typer.echo(json.dumps(out))
         return
-    typer.echo(f"sliding time (SPEC §4, |e1(0)| = {abs(e1):g} rad): "
+    typer.echo(f"sliding time (docs/model.md §4, |e1(0)| = {abs(e1):g} rad): "
                f"{out['sliding_time_s']:.6g} s")
     if given:
         typer.echo(f"reaching time bound (s(0) = {s0:g}): {out['reaching_time_bound_s']:.6g} s")

@@ -1,4 +1,4 @@
-"""``eots identify static|presliding|experiment``: friction identification (SPEC §5)."""
+"""``eots identify static|presliding|experiment``: friction identification (docs/model.md §5)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""``eots tune``: rerun the fair tuning of BASELINES §4 with a progress bar."""
+"""``eots tune``: rerun the fair tuning of docs/baselines.md §4 with a progress bar."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Controller gains, validated against the theory's ranges (SPEC §2–3, BASELINES).
+"""Controller gains, validated against the theory's ranges (docs/model.md §2–3, docs/baselines.md).
 
 Gains are in SI (radians). A gain outside the range the stability proof needs is an
 error, not a warning. Defaults are *not* the paper's (it gives none): presets state
@@ -28,12 +28,12 @@ class BoundaryLayer(Model):
 
 
 class Estimation(Model):
-    """Friction observer and adaptive laws shared by NFTSM and AIBSM (SPEC §3, §3a).
+    """Friction observer and adaptive laws shared by NFTSM and AIBSM (docs/model.md §3, §3a).
 
     ``compensation = false`` removes the observer and all estimates (ablation);
     ``adaptation = false`` freezes μ̂, ν̂, Δ̂ at their initial values (ablation).
     ``projection`` keeps μ̂, ν̂ within the axis's bounds, |Δ̂| ≤ delta_bound and
-    |ẑ| ≤ max(Fs, Fc)/σ0 (SPEC §3a.2).
+    |ẑ| ≤ max(Fs, Fc)/σ0 (docs/model.md §3a.2).
     """
 
     gamma: float = Field(default=1.0, gt=0, description="observer gain γ")
@@ -50,7 +50,7 @@ class Estimation(Model):
 
 
 class NFTSMGains(Model):
-    """Robust adaptive NFTSM (SPEC §2–3): surface k1, k2, φ1, φ2; reaching law k3, k4."""
+    """Robust adaptive NFTSM (docs/model.md §2–3): surface k1, k2, φ1, φ2; reaching law k3, k4."""
 
     kind: Literal["nftsm"] = "nftsm"
     k1: float = Field(gt=0)
@@ -72,7 +72,7 @@ class NFTSMGains(Model):
 
 
 class AIBSMGains(Model):
-    """AIBSM baseline derived after [3] (BASELINES §1): c1, c2, λ, k > 0."""
+    """AIBSM baseline derived after [3] (docs/baselines.md §1): c1, c2, λ, k > 0."""
 
     kind: Literal["aibsm"] = "aibsm"
     c1: float = Field(gt=0)
@@ -84,7 +84,7 @@ class AIBSMGains(Model):
 
 
 class PIDGains(Model):
-    """PID with friction feed-forward and anti-windup (BASELINES §2).
+    """PID with friction feed-forward and anti-windup (docs/baselines.md §2).
 
     ``coulomb_ff`` (F̂c, N m) and ``viscous_ff`` (σ̂2, N m s/rad) come from
     identification; 0 gives a plain PID. ``ff_width`` is ε of tanh(ω/ε), rad/s.

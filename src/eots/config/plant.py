@@ -1,4 +1,4 @@
-"""Axis and friction parameters (SPEC §1, paper Table 1), validated and in SI radians."""
+"""Axis and friction parameters (docs/model.md §1, paper Table 1), validated and in SI radians."""
 
 from __future__ import annotations
 
@@ -11,7 +11,7 @@ from eots.config._base import Dimensional, Model
 
 
 class StribeckWarning(UserWarning):
-    """Stiction below Coulomb friction: the Stribeck curve has no dip (SPEC §1)."""
+    """Stiction below Coulomb friction: the Stribeck curve has no dip (docs/model.md §1)."""
 
 
 class Motor(Model):
@@ -24,7 +24,7 @@ class Motor(Model):
 
     @property
     def input_gain(self) -> float:
-        """b = Kt / (J R): rad/s² per volt (SPEC §3)."""
+        """b = Kt / (J R): rad/s² per volt (docs/model.md §3)."""
         return self.torque_constant / (self.inertia * self.resistance)
 
 
@@ -69,7 +69,7 @@ class Friction(Model):
         return self
 
     def warn_if_no_stribeck_dip(self, source: str = "friction") -> None:
-        """Warn (do not fix) when Fs < Fc, as in the published Table 1 (SPEC §1)."""
+        """Warn (do not fix) when Fs < Fc, as in the published Table 1 (docs/model.md §1)."""
         if self.stiction < self.coulomb:
             warnings.warn(
                 f"{source}: stiction Fs = {self.stiction:g} N m is below Coulomb Fc = "
@@ -81,7 +81,7 @@ class Friction(Model):
 
     @property
     def bristle_bound(self) -> float:
-        """max(Fs, Fc)/σ0: the largest physical bristle deflection (SPEC §3a.2)."""
+        """max(Fs, Fc)/σ0: the largest physical bristle deflection (docs/model.md §3a.2)."""
         return max(self.stiction, self.coulomb) / self.sigma0
 
     @field_validator("stribeck_velocity")

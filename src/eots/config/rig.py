@@ -1,4 +1,4 @@
-"""How the loop is closed (DESIGN "Rig"; SPEC §6 and §3a.6).
+"""How the loop is closed (DESIGN "Rig"; docs/model.md §6 and §3a.6).
 
 ``ideal``: continuous controller integrated with the plant. ``rig``: the controller
 runs at ``sample_period`` with zero-order hold, reads an encoder quantised to
@@ -65,7 +65,7 @@ class Rig(Model):
 
 
 class Solver(Model):
-    """Fixed-step integration settings (SPEC §1 "Numerics")."""
+    """Fixed-step integration settings (docs/model.md §1 "Numerics")."""
 
     step: Dimensional("s") = Field(default=1e-4, gt=0, le=1e-2)
     log_period: Dimensional("s") = Field(default=1e-3, gt=0)

@@ -1,4 +1,4 @@
-"""AIBSM baseline derived after [3] (BASELINES §1): adaptive integral backstepping SMC.
+"""AIBSM baseline derived after [3] (docs/baselines.md §1): adaptive integral backstepping SMC.
 
 χ = ∫e1, α1 = yd' − c1 e1 − λχ, e2 = ω − α1 (the sliding variable),
 α1' = yd'' − c1 (ω − yd') − λ e1, and

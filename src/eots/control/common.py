@@ -9,7 +9,7 @@ from numba import njit
 
 @njit(cache=True, inline="always")
 def switch(x: float, kind: float, width: float) -> float:
-    """sgn(x) (kind 0), sat(x/width) (1) or tanh(x/width) (2) (SPEC §3 options)."""
+    """sgn(x) (kind 0), sat(x/width) (1) or tanh(x/width) (2) (docs/model.md §3 options)."""
     if kind == 0.0:
         if x > 0.0:
             return 1.0

@@ -1,9 +1,9 @@
-"""One controller sample, as on the DSP (SPEC §3a; issue "step-by-step API").
+"""One controller sample, as on the DSP (docs/model.md §3a; issue "step-by-step API").
 
 The engine's rig mode and :class:`eots.control.stepper.DigitalController` both call
 ``sample_update``, so they give the same numbers. Estimator states advance by
 exponential Euler over the sample period: exact for the ẑ relaxation with the rest of
-its rate frozen (SPEC §3a.3), forward Euler for the others.
+its rate frozen (docs/model.md §3a.3), forward Euler for the others.
 """
 
 from __future__ import annotations

@@ -1,4 +1,5 @@
-"""Friction observer and adaptive laws shared by NFTSM and AIBSM (SPEC §3, BASELINES §1).
+"""Friction observer and adaptive laws shared by NFTSM and AIBSM
+(docs/model.md §3, docs/baselines.md §1).
 
 Both laws drive the same estimator with a scalar "sliding factor" q: q = ρ s for
 NFTSM (corrected eq. 37–41), q = e2 for AIBSM. With κ = σ0 − σ1|ω|/g(ω):
@@ -7,7 +8,7 @@ NFTSM (corrected eq. 37–41), q = e2 for AIBSM. With κ = σ0 − σ1|ω|/g(ω)
     μ̂' = −η2 q (ẑ κ + σ1 ω)/J,  ν̂' = −η3 q σ2 ω / J,  Δ̂' = −η1 q / J
 
 The relaxation |ω|/g(ω) of ẑ is returned separately so the engine can advance it
-exactly (SPEC §3a.3).
+exactly (docs/model.md §3a.3).
 """
 
 from __future__ import annotations
@@ -80,7 +81,7 @@ def _project(rate: float, value: float, low: float, high: float) -> float:
 @njit(cache=True, inline="always")
 def estimation_rates(p: np.ndarray, x: np.ndarray, omega: float, a: float, q: float,
                      dx: np.ndarray, relax: np.ndarray) -> None:
-    """Fill dx[ẑ, μ̂, ν̂, Δ̂] and relax[ẑ] (SPEC §3 corrected eq. 37–41); a = |ω|/g(ω)."""
+    """Fill dx[ẑ, μ̂, ν̂, Δ̂] and relax[ẑ] (docs/model.md §3 corrected eq. 37–41); a = |ω|/g(ω)."""
     if p[COMPENSATION] == 0.0:
         dx[ZHAT] = dx[MUHAT] = dx[NUHAT] = dx[DELTAHAT] = 0.0
         relax[ZHAT] = 0.0
@@ -104,7 +105,7 @@ def estimation_rates(p: np.ndarray, x: np.ndarray, omega: float, a: float, q: fl
 
 @njit(cache=True, inline="always")
 def clamp_estimates(p: np.ndarray, x: np.ndarray) -> None:
-    """After a step, put projected estimates back inside their bounds (SPEC §3a.2)."""
+    """After a step, put projected estimates back inside their bounds (docs/model.md §3a.2)."""
     if p[PROJECTION] == 0.0 or p[COMPENSATION] == 0.0:
         return
     x[ZHAT] = min(p[Z_BOUND], max(-p[Z_BOUND], x[ZHAT]))

@@ -2,7 +2,7 @@
 
 Every controller shares the same layout so that one engine serves all of them
 (DESIGN "Layers"): the nominal model the controller knows, the drive limit, the
-estimation options (SPEC §3, §3a), then the law's own gains from ``LAW``.
+estimation options (docs/model.md §3, §3a), then the law's own gains from ``LAW``.
 State vector: [ẑ, μ̂, ν̂, Δ̂, χ] (χ = ∫e1 for AIBSM and PID).
 """
 
@@ -64,7 +64,10 @@ def controller_vector(gains: Gains, nominal: Axis, drive_limit: float | None) ->
 
 
 def initial_state(gains: Gains) -> np.ndarray:
-    """ẑ = 0, μ̂ = μ0, ν̂ = ν0, Δ̂ = Δ0, χ = 0 (SPEC §3a.7); zero estimates without compensation."""
+    """ẑ = 0, μ̂ = μ0, ν̂ = ν0, Δ̂ = Δ0, χ = 0 (docs/model.md §3a.7).
+
+    Zero estimates without compensation.
+    """
     x = np.zeros(STATE_SIZE)
     if isinstance(gains, NFTSMGains | AIBSMGains) and gains.estimation.compensation:
         x[MUHAT], x[NUHAT], x[DELTAHAT] = (gains.estimation.mu0, gains.estimation.nu0,

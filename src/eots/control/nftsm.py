@@ -1,4 +1,4 @@
-"""Robust adaptive nonsingular fast terminal sliding mode control (SPEC §2–3).
+"""Robust adaptive nonsingular fast terminal sliding mode control (docs/model.md §2–3).
 
 Convention: e1 = y − yd, e2 = ω − yd' (paper §III). Surface (eq. 24)
 s = e1 + k1 sig^φ1(e1) + k2 sig^φ2(e2), ρ = k2 φ2 |e2|^(φ2−1), and the corrected law
@@ -30,7 +30,7 @@ from eots.control.layout import (
 
 @njit(cache=True, inline="always")
 def nftsm_surface(e1: float, e2: float, k1: float, k2: float, phi1: float, phi2: float):
-    """(s, ρ, |e1|^(φ1−1), |e2|^(φ2−1)) of eq. 24 and SPEC §2, with one power per error."""
+    """(s, ρ, |e1|^(φ1−1), |e2|^(φ2−1)) of eq. 24 and docs/model.md §2, with one power per error."""
     p1 = abs(e1) ** (phi1 - 1.0)
     p2 = abs(e2) ** (phi2 - 1.0)
     s = e1 + k1 * e1 * p1 + k2 * e2 * p2

@@ -1,4 +1,4 @@
-"""Industrial PID with friction feed-forward (BASELINES §2).
+"""Industrial PID with friction feed-forward (docs/baselines.md §2).
 
 U = (R/Kt)[J (yd'' − Kp e1 − Ki χ − Kd e2) + (Kt Ke/R) ω + F̂c tanh(ω/ε) + σ̂2 ω],
 χ = ∫e1 with conditional-integration anti-windup (``common.integrator_rate``).

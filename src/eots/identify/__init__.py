@@ -1,4 +1,4 @@
-"""Friction identification (SPEC §5, paper §II-C): static Stribeck and presliding fits.
+"""Friction identification (docs/model.md §5, paper §II-C): static Stribeck and presliding fits.
 
 >>> static = StaticFrictionFit("both").fit(velocity, torque)      # eq. 7–10
 >>> axis = axis.with_friction(**static.friction_fields())

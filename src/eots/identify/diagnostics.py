@@ -1,4 +1,4 @@
-"""Errors and warnings of friction identification (SPEC §5).
+"""Errors and warnings of friction identification (docs/model.md §5).
 
 Errors stop a fit and name the data source and the row or column at fault; warnings
 flag data that can be fitted but whose result a servo engineer should not trust.

@@ -1,4 +1,4 @@
-"""The presliding test's torque profile (SPEC §5: "torque ramps below breakaway").
+"""The presliding test's torque profile (docs/model.md §5: "torque ramps below breakaway").
 
 Three parts, each scaled by a reference torque F_ref = min(Fc, Fs) (the smallest steady
 friction: a torque below it cannot sustain sliding whatever the speed):

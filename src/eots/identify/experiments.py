@@ -1,4 +1,4 @@
-"""Simulated identification tests on the project's own rig (SPEC §5, issue 5).
+"""Simulated identification tests on the project's own rig (docs/model.md §5, issue 5).
 
 Static test: one closed-loop run per speed ω_j through the engine (rig mode: sampled,
 quantised, noisy angle, estimated rate, drive limit), a PID position loop on the ramp
@@ -35,7 +35,8 @@ from eots.model.open_loop import run_open_loop, torque_driven
 from eots.sim.simulate import simulate
 
 DEG = math.pi / 180.0
-#: The rig of the paper's experiments (SPEC §6) with a rate observer suited to a speed loop.
+#: The rig of the paper's experiments (docs/model.md §6) with a rate observer suited to a speed
+#: loop.
 IDENTIFICATION_RIG = Rig(mode="rig", sample_period=1e-3, encoder_resolution=0.01 * DEG,
                          rate_estimator=TrackingObserver(bandwidth=50.0), drive_limit=24.0,
                          computation_delay=True)

@@ -1,4 +1,4 @@
-"""Dynamic friction identification from a presliding test: σ0, σ1 (SPEC §5, eq. 11–15).
+"""Dynamic friction identification from a presliding test: σ0, σ1 (docs/model.md §5, eq. 11–15).
 
 First guess: σ0' = ΔT/Δθ (eq. 11), taken as the inverse least-squares slope of angle on
 torque over the record (the errors are in the angle, so the angle is the regressand);

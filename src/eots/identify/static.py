@@ -1,4 +1,5 @@
-"""Static friction identification: the Stribeck curve of eq. 7 fitted to {ωj, Tmj} (SPEC §5).
+"""Static friction identification: the Stribeck curve of eq. 7 fitted to {ωj, Tmj}
+(docs/model.md §5).
 
 Bounded nonlinear least squares of eq. 9–10: ``scipy.optimize.curve_fit`` with bounds,
 which runs ``least_squares`` (trust-region reflective) on the residuals

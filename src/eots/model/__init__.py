@@ -1,4 +1,4 @@
-"""Axis and friction dynamics (SPEC §1)."""
+"""Axis and friction dynamics (docs/model.md §1)."""
 
 from eots.model.friction import (
     bristle_rate,

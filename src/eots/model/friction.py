@@ -1,4 +1,4 @@
-"""Modified LuGre friction (paper eq. 2–5, 7; SPEC §1) as scalar numba kernels.
+"""Modified LuGre friction (paper eq. 2–5, 7; docs/model.md §1) as scalar numba kernels.
 
 Arguments are plain floats in SI radians so that the plant and the controllers' nominal
 models share one implementation. ``stribeck_g`` has units of rad.

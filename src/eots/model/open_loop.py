@@ -1,4 +1,4 @@
-"""Open-loop axis driven by a sampled torque history (presliding tests, SPEC §5).
+"""Open-loop axis driven by a sampled torque history (presliding tests, docs/model.md §5).
 
 A current-mode drive: the commanded motor torque T_k is held (zero-order hold) over
 [t_k, t_k+1), as a DSP writing a current command does; the current loop rejects the

@@ -1,8 +1,8 @@
 """The assumptions behind each run, read from the presets, as rows for the report.
 
 The paper gives neither the rig (sample rate, drive limit, rate estimator, disturbance)
-nor the gains (SPEC §6, BASELINES §4): the report prints what eots assumed, from the
-validated scenarios themselves, so the printed values are the simulated ones. Why
+nor the gains (docs/model.md §6, docs/baselines.md §4): the report prints what eots assumed,
+from the validated scenarios themselves, so the printed values are the simulated ones. Why
 those values were chosen is in ``docs/assumptions.md``.
 """
 

@@ -11,8 +11,8 @@ import jinja2
 
 PROSE = {
     "intro": (
-        "The equations simulated are SPEC.md's corrected set; the AIBSM controller is a "
-        "baseline derived after [3] (BASELINES §1), not the controller of [3], whose equations "
+        "The equations simulated are the corrected set of docs/model.md; the AIBSM controller is a "
+        "baseline derived after [3] (docs/baselines.md §1), not the controller of [3], whose equations "
         "and gains are not published. The paper gives no rig, disturbance or gains: eots's "
         "assumptions are printed below, and every verdict holds only under them."),
     "rules": (

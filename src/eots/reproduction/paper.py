@@ -1,9 +1,9 @@
-"""The numbers the paper reports (SPEC §6), which the reproduction sets beside its own.
+"""The numbers the paper reports (docs/model.md §6), which the reproduction sets beside its own.
 
 Experiment B (Table 2, ``sine``), experiment C (Table 3, ``multisine``), experiment A
 (Fig. 6 text, ``step``). "This paper" is the proposed NFTSM controller, "[3]" the
 AIBSM controller of the paper's reference [3]; eots compares them with its ``nftsm``
-and its AIBSM baseline derived after [3] (BASELINES §1).
+and its AIBSM baseline derived after [3] (docs/baselines.md §1).
 """
 
 from __future__ import annotations

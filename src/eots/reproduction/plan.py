@@ -1,4 +1,4 @@
-"""What ``eots reproduce`` runs: the paper's scenarios (SPEC §6) × every controller.
+"""What ``eots reproduce`` runs: the paper's scenarios (docs/model.md §6) × every controller.
 
 Each experiment of the paper exists as a rig scenario (sampled, quantised, saturated:
 the experiment-like loop) and as its ``-ideal`` variant (continuous loop, same plant,

@@ -1,11 +1,11 @@
-"""The closed-loop engine: one numba kernel for every controller (SPEC §1 "Numerics").
+"""The closed-loop engine: one numba kernel for every controller (docs/model.md §1 "Numerics").
 
 State X = [θ, ω, z, ẑ, μ̂, ν̂, Δ̂, χ]. A fixed step h advances it by an exponential RK4
 (Cox & Matthews' ETDRK4, :func:`_advance`) in the variables Y = [θ, p, z, ẑ, …], where
 the generalized momentum p = J ω + μ σ1 z replaces ω. The linear bristle relaxation
 −|ω|/g(ω)·z of the plant (and of the observer's ẑ) is frozen at the step's start and
 integrated exactly, the rest to fourth order. Both choices matter at slew speed, where
-z relaxes at a = |ω|/g(ω) ≫ 1/h (SPEC §1):
+z relaxes at a = |ω|/g(ω) ≫ 1/h (docs/model.md §1):
 
 - in (θ, ω, z) the damping term σ1 z' of eq. 5 turns into an impulse inside each step
   that RK stage samples cannot integrate: an integrating-factor RK4 there is unstable

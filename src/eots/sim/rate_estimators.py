@@ -1,4 +1,4 @@
-"""Rate estimation from the quantised angle in rig mode (SPEC §3a.6).
+"""Rate estimation from the quantised angle in rig mode (docs/model.md §3a.6).
 
 - kind 0, backward difference: ω̂ = (θ_k − θ_{k−N})/(N Ts) (shorter window at start-up),
   optionally low-passed: ω̂ ← ω̂ + α (ω_raw − ω̂), α = 1 − exp(−2π f_c Ts).

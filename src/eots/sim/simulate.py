@@ -23,7 +23,8 @@ class SimulationDiverged(RuntimeError):
 
 
 class CoarseEncoderWarning(UserWarning):
-    """One encoder count per sample reads as a rate larger than the reference's (SPEC §3a.6)."""
+    """One encoder count per sample reads as a rate larger than the reference's
+    (docs/model.md §3a.6)."""
 
 
 def _steps(span: float, step: float, what: str) -> int:
@@ -95,7 +96,7 @@ def _warn_coarse_encoder(scenario: Scenario) -> None:
         warnings.warn(
             f"one encoder count per sample reads as {count_rate:.3g} rad/s, more than the "
             f"reference's peak rate {peak:.3g} rad/s: the rate estimate is mostly quantisation "
-            "noise (SPEC §3a.6); the rate estimator choice matters",
+            "noise (docs/model.md §3a.6); the rate estimator choice matters",
             CoarseEncoderWarning, stacklevel=3)
 
 
