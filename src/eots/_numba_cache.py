@@ -2,8 +2,10 @@
 
 numba's ``cache=True`` keys a cached kernel on its own file only, so a kernel that
 inlines functions from other modules keeps running their old code after those are
-edited. Keying the cache folder on a hash of every source file of the package makes a
-stale cache impossible. ``NUMBA_CACHE_DIR`` set by the user wins.
+edited. Keying the cache folder on a hash of every source file of the packages that hold
+kernels (``KERNEL_PACKAGES``) makes a stale cache impossible, and leaves the cache valid
+across edits of the rest (CLI, report, identification). ``NUMBA_CACHE_DIR`` set by the
+user wins.
 """
 
 from __future__ import annotations
@@ -14,10 +16,22 @@ import sys
 from pathlib import Path
 
 
+#: Every numba kernel lives in these subpackages (a test checks it).
+KERNEL_PACKAGES = ("control", "model", "sim")
+
+
+def kernel_sources(root: Path) -> list[Path]:
+    """The ``.py`` files that compiled kernels can be built from, sorted."""
+    files = [root / "_numba_cache.py"]
+    for package in KERNEL_PACKAGES:
+        files += (root / package).rglob("*.py") if (root / package).is_dir() else []
+    return sorted(files)
+
+
 def source_digest(root: Path) -> str:
-    """SHA-1 over the paths and contents of every ``.py`` file below ``root``."""
+    """SHA-1 over the paths and contents of :func:`kernel_sources` below ``root``."""
     digest = hashlib.sha1(usedforsecurity=False)
-    for path in sorted(root.rglob("*.py")):
+    for path in kernel_sources(root):
         digest.update(str(path.relative_to(root)).encode())
         digest.update(path.read_bytes())
     return digest.hexdigest()[:16]
