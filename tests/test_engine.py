@@ -198,3 +198,19 @@ def test_non_finite_state_raises(paper_axis: Axis) -> None:
         simulate(sc)
     assert 0.0 < e.value.time < 1.0
     assert not all(math.isfinite(v) for v in e.value.state.values())
+
+
+def test_throw_false_returns_the_partial_run(paper_axis: Axis) -> None:
+    """``simulate(..., throw=False)``: the rows up to the failure, success False, a message."""
+    sc = Scenario(axis=paper_axis, controller=PD_TANH, reference={"kind": "ramp", "rate": 1.0},
+                  duration=1.0, solver={"step": 1e-4, "log_period": 1e-3, "max_rate": 0.5})
+    with pytest.raises(SimulationDiverged) as e:
+        simulate(sc)
+    r = simulate(sc, throw=False)
+    assert not r.success and r.meta["status"] == "diverged"
+    assert r.message == str(e.value)
+    assert 0 < len(r.t) < 1001 and r.t[-1] <= e.value.time
+    assert np.all(np.abs(r.rate) <= 0.5)  # the logged rows precede the failure
+    ok = simulate(sc.with_(duration=0.1, solver={"step": 1e-4, "log_period": 1e-3}),
+                  throw=False)
+    assert ok.success and ok.message == "" and len(ok.t) == 101

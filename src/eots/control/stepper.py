@@ -17,6 +17,7 @@ import numpy as np
 from eots.config.controllers import Gains
 from eots.config.plant import Axis
 from eots.control.discrete import sample_update
+from eots.control.dispatch import evaluate
 from eots.control.layout import (
     KIND_CODES,
     STATE_NAMES,
@@ -60,6 +61,36 @@ class DigitalController:
     def state(self) -> dict[str, float]:
         """The controller's internal states by name."""
         return dict(zip(STATE_NAMES, map(float, self._state), strict=True))
+
+    @property
+    def state_names(self) -> tuple[str, ...]:
+        """Names of the entries of :attr:`state_vector`, in order."""
+        return tuple(STATE_NAMES)
+
+    @property
+    def state_vector(self) -> np.ndarray:
+        """A copy of the internal states, ordered as :attr:`state_names`."""
+        return self._state.copy()
+
+    def set_state(self, values) -> None:
+        """Replace the internal states (ordered as :attr:`state_names`)."""
+        values = np.asarray(values, dtype=float)
+        if values.shape != self._state.shape:
+            raise ValueError(f"expected {self._state.size} states {self.state_names}; "
+                             f"got shape {values.shape}")
+        self._state = values.copy()
+
+    def derivatives(self, angle: float, rate: float,
+                    reference: Reference | tuple[float, float, float]) -> tuple[float, np.ndarray]:
+        """The continuous-time law at the current states: (U saturated, d(states)/dt).
+
+        What the engine's ideal mode integrates; the states are not changed.
+        """
+        yd, yd1, yd2 = reference
+        u, _u_raw, _s, _f_hat = evaluate(self._kind, self._params, self._state.copy(),
+                                         float(angle), float(rate), float(yd), float(yd1),
+                                         float(yd2), self._dx, self._relax)
+        return float(u), self._dx.copy()
 
     def update(self, t: float, angle_meas: float, rate_meas: float,
                reference: Reference | tuple[float, float, float]) -> float:

@@ -35,11 +35,18 @@ class Result:
     disturbance, angle_meas, rate_meas`` and the controller's internals ``sliding``
     (s for NFTSM, e2 for AIBSM, e1 for PID), ``friction_est`` (F̂), ``zhat, muhat,
     nuhat, deltahat, integral``; ``error`` = angle − yd.
+
+    A run that diverged under ``simulate(..., throw=False)`` has ``success = False``,
+    a ``message`` with the time and state of failure, and the signals up to that time
+    (python-control's ``TimeResponseData.success``/``message``).
     """
 
     signals: dict[str, np.ndarray]
     scenario: dict[str, Any] = field(default_factory=dict)
     meta: dict[str, Any] = field(default_factory=dict)
+    #: False when the run stopped early (``simulate(..., throw=False)``); ``message`` says why
+    success: bool = True
+    message: str = ""
 
     def __post_init__(self) -> None:
         if "error" not in self.signals and {"angle", "yd"} <= self.signals.keys():

@@ -34,10 +34,12 @@ def _steps(span: float, step: float, what: str) -> int:
     return round(n)
 
 
-def simulate(scenario: Scenario) -> Result:
+def simulate(scenario: Scenario, *, throw: bool = True) -> Result:
     """Run ``scenario`` on the compiled engine and return its :class:`Result`.
 
-    Raises :class:`SimulationDiverged` with the time and state of failure.
+    A diverging run raises :class:`SimulationDiverged` with the time and state of
+    failure; with ``throw=False`` it returns the partial :class:`Result` instead, with
+    ``success = False`` and the same text in ``message`` (diffrax's ``throw=False``).
     """
     k = pack(scenario)
     X = np.zeros(N_STATE)
@@ -68,22 +70,25 @@ def simulate(scenario: Scenario) -> Result:
                                       ts, substeps, n, every, solver.max_rate,
                                       rig.encoder_resolution, noise, est_kind, ep,
                                       rig.computation_delay, logs)
+    message = ""
     if status != OK:
         names = ("angle", "rate", "bristle", "zhat", "muhat", "nuhat", "deltahat", "integral")
         state = dict(zip(names, map(float, X), strict=True))
         why = (f"|rate| exceeded solver.max_rate = {solver.max_rate:g} rad/s"
                if status == TOO_FAST else "the state became non-finite")
-        raise SimulationDiverged(
-            f"scenario {scenario.name!r} ({scenario.controller.kind}) diverged at t = "
-            f"{t_end:.6g} s: {why}; state: "
-            + ", ".join(f"{n}={v:.4g}" for n, v in state.items()), t_end, state)
+        message = (f"scenario {scenario.name!r} ({scenario.controller.kind}) diverged at t = "
+                   f"{t_end:.6g} s: {why}; state: "
+                   + ", ".join(f"{n}={v:.4g}" for n, v in state.items()))
+        if throw:
+            raise SimulationDiverged(message, t_end, state)
     signals = dict(zip(LOG_COLUMNS, logs[:, :rows], strict=True))  # contiguous rows, no copy
     if rig.mode == "ideal":
         signals.pop("angle_meas")
         signals.pop("rate_meas")
     return Result(signals, scenario.model_dump(mode="json"),
                   {"step_s": h, "mode": rig.mode, "controller": scenario.controller_id
-                   or scenario.controller.kind})
+                   or scenario.controller.kind, "status": "diverged" if status != OK else "ok"},
+                  success=status == OK, message=message)
 
 
 def _warn_coarse_encoder(scenario: Scenario) -> None:
