@@ -15,7 +15,6 @@ import os
 import sys
 from pathlib import Path
 
-
 #: Every numba kernel lives in these subpackages (a test checks it).
 KERNEL_PACKAGES = ("control", "model", "sim")
 
