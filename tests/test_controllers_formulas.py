@@ -16,17 +16,19 @@ import pytest
 import sympy as sp
 
 from eots.config.controllers import AIBSMGains, BoundaryLayer, Estimation, NFTSMGains, PIDGains
-from eots.control.dispatch import evaluate
-from eots.control.layout import (
-    CHI,
-    DELTAHAT,
-    KIND_CODES,
-    MUHAT,
-    NUHAT,
-    STATE_SIZE,
-    ZHAT,
-    controller_vector,
-)
+from eots.control.registry import controller_kind
+from eots.control.states import STANDARD_STATES, S
+from eots.sim.kernels import kernels_for
+
+STATE_SIZE = len(STANDARD_STATES)
+ZHAT, MUHAT, NUHAT, DELTAHAT, CHI = S
+
+
+def evaluate(gains, axis, drive_limit, x, theta, omega, yd, yd1, yd2, dx, relax):
+    """The compiled law of ``gains``' kind (the engine's own ``evaluate`` entry point)."""
+    kind = controller_kind(gains.kind)
+    return kernels_for(kind).evaluate(kind.inputs(gains, axis, drive_limit), x, theta, omega,
+                                      yd, yd1, yd2, dx, relax)
 
 N_STATES = 1200
 RTOL = 1e-9
@@ -183,13 +185,12 @@ def law_values(gains) -> list[float]:
 
 def compiled(gains, axis, state: dict[str, float]):
     """(U, U before saturation, s, dx) from the kernels."""
-    p = controller_vector(gains, axis, None)
     x = np.zeros(STATE_SIZE)
     x[ZHAT], x[MUHAT], x[NUHAT], x[DELTAHAT], x[CHI] = (state["zhat"], state["muhat"],
                                                         state["nuhat"], state["deltahat"],
                                                         state["chi"])
     dx, relax = np.zeros(STATE_SIZE), np.zeros(STATE_SIZE)
-    u, u_raw, s, _ = evaluate(KIND_CODES[gains.kind], p, x, state["theta"], state["omega"],
+    u, u_raw, s, _ = evaluate(gains, axis, None, x, state["theta"], state["omega"],
                               state["yd"], state["yd1"], state["yd2"], dx, relax)
     return u, u_raw, s, dx
 
@@ -245,11 +246,10 @@ def test_pid_matches_baselines(paper_axis) -> None:
 
 def test_drive_limit_clips_and_reports_the_raw_value(paper_axis) -> None:
     gains = NFTSMGains(k1=10.0, k2=0.3, phi1=2.2, phi2=1.5, k3=5.0, k4=50.0)
-    p = controller_vector(gains, paper_axis, 24.0)
     x = np.array([0.0, 1.0, 1.0, 0.0, 0.0])
     dx, relax = np.zeros(STATE_SIZE), np.zeros(STATE_SIZE)
     for theta_, sign in ((0.5, -1.0), (-0.5, 1.0)):
-        u, u_raw, _, _ = evaluate(KIND_CODES["nftsm"], p, x, theta_, 0.0, 0.0, 0.0, 0.0, dx,
+        u, u_raw, _, _ = evaluate(gains, paper_axis, 24.0, x, theta_, 0.0, 0.0, 0.0, 0.0, dx,
                                   relax)
         assert abs(u_raw) > 24.0
         assert u == sign * 24.0

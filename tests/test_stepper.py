@@ -16,7 +16,7 @@ import pytest
 
 from eots.config.plant import StribeckWarning
 from eots.config.presets import CONTROLLER_IDS, load_scenario
-from eots.control.layout import STATE_NAMES
+from eots.control.states import STANDARD_STATES as STATE_NAMES
 from eots.control.stepper import DigitalController, Reference
 from eots.sim.simulate import simulate
 

@@ -30,7 +30,7 @@ from typing import Any
 import optuna
 
 from eots.campaigns.objective import Objective, evaluate
-from eots.campaigns.spaces import SPACES
+from eots.campaigns.spaces import SPACES, tunable
 from eots.config.presets import (
     ConfigError,
     load_scenario,
@@ -41,7 +41,13 @@ from eots.config.presets import (
 )
 from eots.config.scenario import Scenario
 
-TUNABLE = ("nftsm", "aibsm", "pid")
+
+def __getattr__(name: str):
+    if name == "TUNABLE":  # every registered controller with a search space
+        return tunable()
+    raise AttributeError(name)
+
+
 PLAN_KEYS = ("scenario", "duration", "error_measure", "chatter_weight", "trials", "seed",
              "projection", "boundary_layer")
 CHECK_KEYS = ("rig_max_late_saturation", "rig_max_late_rms_error",
@@ -119,9 +125,9 @@ def tune(plan: Plan, controller: str, storage: Path,
          on_trial: Callable[[optuna.Study, optuna.trial.FrozenTrial], None] | None = None
          ) -> Outcome:
     """Run ``plan`` for ``controller``; the study (replaced if present) goes to ``storage``."""
-    if controller not in TUNABLE:
+    if controller not in tunable():
         raise ValueError(f"controller {controller!r} is not tuned (ablations reuse the "
-                         f"nftsm gains); tunable: {', '.join(TUNABLE)}")
+                         f"nftsm gains); tunable: {', '.join(tunable())}")
     scored = plan.scenario_for(controller, plan.scenario)
     rig = plan.scenario_for(controller, plan.check_scenario) if plan.check_scenario else None
     space = SPACES[scored.controller.kind]

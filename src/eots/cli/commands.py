@@ -11,7 +11,6 @@ import typer
 
 from eots.cli.main import app
 from eots.config.presets import (
-    CONTROLLER_IDS,
     ConfigError,
     axis_names,
     gains_families,
@@ -36,8 +35,10 @@ def number_or_quantity(text: str) -> float | str:
 
 def check_controller(controller: str) -> None:
     """Refuse an unknown controller id, listing the valid ones."""
-    if controller not in CONTROLLER_IDS:
-        raise fail(f"unknown controller {controller!r}; valid: {', '.join(CONTROLLER_IDS)}")
+    from eots.control.registry import controller_ids
+
+    if controller not in controller_ids():
+        raise fail(f"unknown controller {controller!r}; valid: {', '.join(controller_ids())}")
 
 
 def _check_output(path: Path | None, suffixes: tuple[str, ...], option: str) -> None:
@@ -55,7 +56,9 @@ def list_presets() -> None:
     """Axis presets, scenarios, controllers and gain families."""
     typer.echo("axes:        " + ", ".join(axis_names()))
     typer.echo("scenarios:   " + ", ".join(scenario_names()))
-    typer.echo("controllers: " + ", ".join(CONTROLLER_IDS))
+    from eots.control.registry import controller_ids
+
+    typer.echo("controllers: " + ", ".join(controller_ids()))
     typer.echo("gain families: " + ", ".join(gains_families()))
 
 

@@ -110,3 +110,28 @@ class PIDGains(Model):
 
 
 Gains = NFTSMGains | AIBSMGains | PIDGains
+
+#: gains models by ``kind``; :func:`eots.control.registry.register` adds new kinds here
+_GAINS_MODELS: dict[str, type[Model]] = {"nftsm": NFTSMGains, "aibsm": AIBSMGains,
+                                         "pid": PIDGains}
+
+
+def register_gains(model: type[Model]) -> bool:
+    """Make ``model`` (a gains model with a ``kind`` literal) acceptable in a Scenario;
+    True if that changed anything."""
+    field = model.model_fields.get("kind")
+    if field is None or not isinstance(field.default, str):
+        raise TypeError(f"{model.__name__} needs a field `kind: Literal[...] = \"<name>\"`")
+    changed = _GAINS_MODELS.get(field.default) is not model
+    _GAINS_MODELS[field.default] = model
+    return changed
+
+
+def unregister_gains(kind: str) -> bool:
+    """Stop accepting gains of ``kind``; True if it was accepted."""
+    return _GAINS_MODELS.pop(kind, None) is not None
+
+
+def gains_models() -> tuple[type[Model], ...]:
+    """Every accepted gains model."""
+    return tuple(_GAINS_MODELS.values())

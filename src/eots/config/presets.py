@@ -18,12 +18,6 @@ from eots.config._base import first_error_line
 from eots.config.plant import Axis
 from eots.config.scenario import Scenario
 
-CONTROLLER_IDS = ("nftsm", "aibsm", "pid", "nftsm-nocomp", "nftsm-fixed")
-ABLATIONS = {
-    "nftsm-nocomp": ("nftsm", {"compensation": False}),
-    "nftsm-fixed": ("nftsm", {"adaptation": False}),
-}
-
 
 class ConfigError(ValueError):
     """A configuration file or preset that cannot be used, in one line."""
@@ -92,18 +86,27 @@ def load_axis(name_or_path: str | Path, *, warn: bool = True) -> Axis:
     return axis
 
 
+def __getattr__(name: str):
+    if name == "CONTROLLER_IDS":  # every registered controller id (eots.control.registry)
+        from eots.control.registry import controller_ids
+
+        return controller_ids()
+    raise AttributeError(name)
+
+
 def gains_data(family: str, controller: str) -> dict[str, Any]:
-    """The gains table of ``controller`` in family ``family`` (ablations derived)."""
-    if controller not in CONTROLLER_IDS:
-        raise ConfigError(f"unknown controller {controller!r}; valid: {', '.join(CONTROLLER_IDS)}")
+    """The gains table of ``controller`` in family ``family`` (variants derived: the
+    ablations are the nftsm table with its registered changes)."""
+    from eots.control.registry import resolve_id
+
+    try:
+        kind, change = resolve_id(controller)
+    except ValueError as exc:
+        raise ConfigError(str(exc)) from None
     data = read_toml(_resolve("controllers", family))
-    base, change = ABLATIONS.get(controller, (controller, {}))
-    if base not in data:
-        raise ConfigError(f"gains family {family!r} has no [{base}] table")
-    table = dict(data[base])
-    if change:
-        table["estimation"] = dict(table.get("estimation", {})) | change
-    return table
+    if kind.name not in data:
+        raise ConfigError(f"gains family {family!r} has no [{kind.name}] table")
+    return _merge(dict(data[kind.name]), dict(change))
 
 
 def tuning_info(family: str) -> dict[str, Any]:

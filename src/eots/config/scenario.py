@@ -2,12 +2,12 @@
 
 from __future__ import annotations
 
-from typing import Annotated
+from typing import Annotated, Union
 
 from pydantic import Field, model_validator
 
 from eots.config._base import Dimensional, Model
-from eots.config.controllers import AIBSMGains, NFTSMGains, PIDGains
+from eots.config.controllers import gains_models
 from eots.config.plant import Axis
 from eots.config.rig import Rig, Solver
 from eots.config.signals import (
@@ -18,7 +18,13 @@ from eots.config.signals import (
     TableReference,
 )
 
-GainsField = Annotated[NFTSMGains | AIBSMGains | PIDGains, Field(discriminator="kind")]
+
+def _gains_union():
+    models = gains_models()
+    return models[0] if len(models) == 1 else Union[models]  # noqa: UP007
+
+
+GainsField = Annotated[_gains_union(), Field(discriminator="kind")]
 ReferenceField = Annotated[SineReference | StepReference | RampReference | TableReference,
                            Field(discriminator="kind")]
 
@@ -60,6 +66,12 @@ class Scenario(Model):
         if self.nominal is not None:
             return self.nominal
         return self.axis.with_friction(mu=1.0, nu=1.0)
+
+    @classmethod
+    def refresh_controllers(cls) -> None:
+        """Accept every registered gains model (after :func:`register_gains`)."""
+        cls.model_fields["controller"].annotation = _gains_union()
+        cls.model_rebuild(force=True)
 
     def with_(self, **changes) -> Scenario:
         """A validated copy with top-level fields replaced."""

@@ -14,30 +14,26 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from eots.control.common import switch
-from eots.control.estimation import compensation
-from eots.control.layout import (
-    BL_KIND,
-    BL_WIDTH,
-    CHI,
-    KE,
-    KT,
-    LAW,
-    J,
-    R,
-)
+from eots.control.common import integrator_rate, switch
+from eots.control.estimation import compensation, estimation_rates
+from eots.control.states import S
 
 
 @njit(cache=True, inline="always")
-def aibsm_law(p: np.ndarray, x: np.ndarray, theta: float, omega: float, yd: float,
-              yd1: float, yd2: float):
-    """Return (U, s = e2, q = e2, F̂, |ω|/g(ω))."""
-    c1, c2, lam, k = p[LAW], p[LAW + 1], p[LAW + 2], p[LAW + 3]
+def aibsm_law(p, x: np.ndarray, theta: float, omega: float, yd: float, yd1: float,
+              yd2: float, dx: np.ndarray, relax: np.ndarray):
+    """(U, s = e2, F̂); the estimator rates (q = e2) and χ' (with anti-windup) into dx."""
+    c1, c2, lam, k = p.c1, p.c2, p.lam, p.k
     e1 = theta - yd
-    alpha1 = yd1 - c1 * e1 - lam * x[CHI]
+    alpha1 = yd1 - c1 * e1 - lam * x[S.integral]
     alpha1_dot = yd2 - c1 * (omega - yd1) - lam * e1
     e2 = omega - alpha1
     a, f_hat, feedforward = compensation(p, x, omega)
-    bracket = (alpha1_dot + p[KT] * p[KE] / (p[J] * p[R]) * omega + feedforward / p[J]
-               - e1 - c2 * e2 - k * switch(e2, p[BL_KIND], p[BL_WIDTH]))
-    return bracket * p[J] * p[R] / p[KT], e2, e2, f_hat, a
+    bracket = (alpha1_dot + p.torque_constant * p.back_emf_constant
+               / (p.inertia * p.resistance) * omega + feedforward / p.inertia
+               - e1 - c2 * e2 - k * switch(e2, p.bl_kind, p.bl_width))
+    u = bracket * p.inertia * p.resistance / p.torque_constant
+    estimation_rates(p, x, omega, a, e2, dx, relax)
+    dx[S.integral] = integrator_rate(e1, u, p.umax)
+    return u, e2, f_hat
+

@@ -1,9 +1,10 @@
-"""One controller sample, as on the DSP (docs/model.md §3a; issue "step-by-step API").
+"""Advancing controller states over one sample, as on the DSP (docs/model.md §3a).
 
-The engine's rig mode and :class:`eots.control.stepper.DigitalController` both call
-``sample_update``, so they give the same numbers. Estimator states advance by
-exponential Euler over the sample period: exact for the ẑ relaxation with the rest of
-its rate frozen (docs/model.md §3a.3), forward Euler for the others.
+The engine's ``sample_update`` (used by its rig mode and by
+:class:`eots.control.stepper.DigitalController`) evaluates the law, then calls these:
+estimator states advance by exponential Euler over the sample period, exact for the ẑ
+relaxation with the rest of its rate frozen (docs/model.md §3a.3), forward Euler for the
+others; then they are clamped into their bounds.
 """
 
 from __future__ import annotations
@@ -12,8 +13,6 @@ import math
 
 import numpy as np
 from numba import njit
-
-from eots.control.dispatch import clamp_states, evaluate
 
 
 @njit(cache=True)
@@ -28,15 +27,9 @@ def exponential_euler(x: np.ndarray, dx: np.ndarray, relax: np.ndarray, h: float
             x[i] += h * dx[i]
 
 
-@njit(cache=True)
-def sample_update(kind: int, p: np.ndarray, x: np.ndarray, theta: float, omega: float,
-                  yd: float, yd1: float, yd2: float, ts: float, dx: np.ndarray,
-                  relax: np.ndarray):
-    """Compute U from the measurements, then advance the controller's states by ``ts``.
+@njit(cache=True, inline="always")
+def clamp(x: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> None:
+    """Put the states back into [lower, upper] after a step (projection, docs/model.md §3a.2)."""
+    for i in range(x.size):
+        x[i] = min(upper[i], max(lower[i], x[i]))
 
-    Returns (U saturated, U before saturation, sliding variable, friction estimate).
-    """
-    u, u_raw, s, f_hat = evaluate(kind, p, x, theta, omega, yd, yd1, yd2, dx, relax)
-    exponential_euler(x, dx, relax, ts)
-    clamp_states(kind, p, x)
-    return u, u_raw, s, f_hat

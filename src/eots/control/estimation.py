@@ -16,55 +16,30 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from eots.control.layout import (
-    ADAPTATION,
-    COMPENSATION,
-    DELTA_BOUND,
-    DELTAHAT,
-    ETA1,
-    ETA2,
-    ETA3,
-    FC,
-    FS,
-    GAMMA,
-    MU_HI,
-    MU_LO,
-    MUHAT,
-    NU_HI,
-    NU_LO,
-    NUHAT,
-    OMEGA_S,
-    PROJECTION,
-    SIGMA0,
-    SIGMA1,
-    SIGMA2,
-    Z_BOUND,
-    ZHAT,
-    J,
-)
+from eots.control.states import S
 from eots.model.friction import relaxation_rate
 
 
 @njit(cache=True, inline="always")
-def nominal_relaxation(p: np.ndarray, omega: float) -> float:
+def nominal_relaxation(p, omega: float) -> float:
     """|ω|/g(ω) with the controller's nominal friction."""
-    return relaxation_rate(omega, p[SIGMA0], p[FC], p[FS], p[OMEGA_S])
+    return relaxation_rate(omega, p.sigma0, p.coulomb, p.stiction, p.stribeck_velocity)
 
 
 @njit(cache=True, inline="always")
-def friction_estimate(p: np.ndarray, x: np.ndarray, omega: float, kappa: float) -> float:
+def friction_estimate(p, x: np.ndarray, omega: float, kappa: float) -> float:
     """F̂ = μ̂ ẑ κ + (μ̂ σ1 + ν̂ σ2) ω: the friction the law compensates (0 if off)."""
-    if p[COMPENSATION] == 0.0:
+    if p.compensation == 0.0:
         return 0.0
-    return x[MUHAT] * x[ZHAT] * kappa + (x[MUHAT] * p[SIGMA1] + x[NUHAT] * p[SIGMA2]) * omega
+    return x[S.muhat] * x[S.zhat] * kappa + (x[S.muhat] * p.sigma1 + x[S.nuhat] * p.sigma2) * omega
 
 
 @njit(cache=True, inline="always")
-def compensation(p: np.ndarray, x: np.ndarray, omega: float):
+def compensation(p, x: np.ndarray, omega: float):
     """(|ω|/g(ω), F̂, F̂ + Δ̂): what NFTSM and AIBSM feed forward (0 without compensation)."""
     a = nominal_relaxation(p, omega)
-    f_hat = friction_estimate(p, x, omega, p[SIGMA0] - p[SIGMA1] * a)
-    d_hat = x[DELTAHAT] if p[COMPENSATION] != 0.0 else 0.0
+    f_hat = friction_estimate(p, x, omega, p.sigma0 - p.sigma1 * a)
+    d_hat = x[S.deltahat] if p.compensation != 0.0 else 0.0
     return a, f_hat, f_hat + d_hat
 
 
@@ -79,36 +54,26 @@ def _project(rate: float, value: float, low: float, high: float) -> float:
 
 
 @njit(cache=True, inline="always")
-def estimation_rates(p: np.ndarray, x: np.ndarray, omega: float, a: float, q: float,
+def estimation_rates(p, x: np.ndarray, omega: float, a: float, q: float,
                      dx: np.ndarray, relax: np.ndarray) -> None:
     """Fill dx[ẑ, μ̂, ν̂, Δ̂] and relax[ẑ] (docs/model.md §3 corrected eq. 37–41); a = |ω|/g(ω)."""
-    if p[COMPENSATION] == 0.0:
-        dx[ZHAT] = dx[MUHAT] = dx[NUHAT] = dx[DELTAHAT] = 0.0
-        relax[ZHAT] = 0.0
+    if p.compensation == 0.0:
+        dx[S.zhat] = dx[S.muhat] = dx[S.nuhat] = dx[S.deltahat] = 0.0
+        relax[S.zhat] = 0.0
         return
-    kappa = p[SIGMA0] - p[SIGMA1] * a
-    w = q / p[J]
-    relax[ZHAT] = a
-    dx[ZHAT] = omega - a * x[ZHAT] - p[GAMMA] * w * kappa
-    if p[ADAPTATION] != 0.0:
-        dx[MUHAT] = -p[ETA2] * w * (x[ZHAT] * kappa + p[SIGMA1] * omega)
-        dx[NUHAT] = -p[ETA3] * w * p[SIGMA2] * omega
-        dx[DELTAHAT] = -p[ETA1] * w
+    kappa = p.sigma0 - p.sigma1 * a
+    w = q / p.inertia
+    relax[S.zhat] = a
+    dx[S.zhat] = omega - a * x[S.zhat] - p.gamma * w * kappa
+    if p.adaptation != 0.0:
+        dx[S.muhat] = -p.eta2 * w * (x[S.zhat] * kappa + p.sigma1 * omega)
+        dx[S.nuhat] = -p.eta3 * w * p.sigma2 * omega
+        dx[S.deltahat] = -p.eta1 * w
     else:
-        dx[MUHAT] = dx[NUHAT] = dx[DELTAHAT] = 0.0
-    if p[PROJECTION] != 0.0:
-        dx[ZHAT] = _project(dx[ZHAT], x[ZHAT], -p[Z_BOUND], p[Z_BOUND])
-        dx[MUHAT] = _project(dx[MUHAT], x[MUHAT], p[MU_LO], p[MU_HI])
-        dx[NUHAT] = _project(dx[NUHAT], x[NUHAT], p[NU_LO], p[NU_HI])
-        dx[DELTAHAT] = _project(dx[DELTAHAT], x[DELTAHAT], -p[DELTA_BOUND], p[DELTA_BOUND])
+        dx[S.muhat] = dx[S.nuhat] = dx[S.deltahat] = 0.0
+    if p.projection != 0.0:
+        dx[S.zhat] = _project(dx[S.zhat], x[S.zhat], -p.z_bound, p.z_bound)
+        dx[S.muhat] = _project(dx[S.muhat], x[S.muhat], p.mu_lo, p.mu_hi)
+        dx[S.nuhat] = _project(dx[S.nuhat], x[S.nuhat], p.nu_lo, p.nu_hi)
+        dx[S.deltahat] = _project(dx[S.deltahat], x[S.deltahat], -p.delta_bound, p.delta_bound)
 
-
-@njit(cache=True, inline="always")
-def clamp_estimates(p: np.ndarray, x: np.ndarray) -> None:
-    """After a step, put projected estimates back inside their bounds (docs/model.md §3a.2)."""
-    if p[PROJECTION] == 0.0 or p[COMPENSATION] == 0.0:
-        return
-    x[ZHAT] = min(p[Z_BOUND], max(-p[Z_BOUND], x[ZHAT]))
-    x[MUHAT] = min(p[MU_HI], max(p[MU_LO], x[MUHAT]))
-    x[NUHAT] = min(p[NU_HI], max(p[NU_LO], x[NUHAT]))
-    x[DELTAHAT] = min(p[DELTA_BOUND], max(-p[DELTA_BOUND], x[DELTAHAT]))

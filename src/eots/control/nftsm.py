@@ -16,16 +16,7 @@ import numpy as np
 from numba import njit
 
 from eots.control.common import switch
-from eots.control.estimation import compensation
-from eots.control.layout import (
-    BL_KIND,
-    BL_WIDTH,
-    KE,
-    KT,
-    LAW,
-    J,
-    R,
-)
+from eots.control.estimation import compensation, estimation_rates
 
 
 @njit(cache=True, inline="always")
@@ -38,11 +29,10 @@ def nftsm_surface(e1: float, e2: float, k1: float, k2: float, phi1: float, phi2:
 
 
 @njit(cache=True, inline="always")
-def nftsm_law(p: np.ndarray, x: np.ndarray, theta: float, omega: float, yd: float,
-              yd1: float, yd2: float):
-    """Return (U, s, q = ρ s, F̂, |ω|/g(ω)) for the corrected eq. 36."""
-    k1, k2, phi1, phi2, k3, k4 = p[LAW], p[LAW + 1], p[LAW + 2], p[LAW + 3], p[LAW + 4], \
-        p[LAW + 5]
+def nftsm_law(p, x: np.ndarray, theta: float, omega: float, yd: float, yd1: float,
+              yd2: float, dx: np.ndarray, relax: np.ndarray):
+    """(U, s, F̂) of the corrected eq. 36; the estimator rates (q = ρ s) into dx, relax."""
+    k1, k2, phi1, phi2, k3, k4 = p.k1, p.k2, p.phi1, p.phi2, p.k3, p.k4
     e1 = theta - yd
     e2 = omega - yd1
     s, rho, p1, p2 = nftsm_surface(e1, e2, k1, k2, phi1, phi2)
@@ -50,7 +40,10 @@ def nftsm_law(p: np.ndarray, x: np.ndarray, theta: float, omega: float, yd: floa
     # sig^(2−φ2)(e2) = e2 / |e2|^(φ2−1), 0 at e2 = 0
     sig_e2 = e2 / p2 if e2 != 0.0 else 0.0
     shaping = sig_e2 * (1.0 + k1 * phi1 * p1) / (k2 * phi2)
-    bracket = (yd2 + p[KT] * p[KE] / (p[J] * p[R]) * omega + feedforward / p[J]
-               - shaping - k3 * switch(s, p[BL_KIND], p[BL_WIDTH]) - k4 * s)
-    u = bracket * p[J] * p[R] / p[KT]
-    return u, s, rho * s, f_hat, a
+    bracket = (yd2 + p.torque_constant * p.back_emf_constant / (p.inertia * p.resistance)
+               * omega + feedforward / p.inertia
+               - shaping - k3 * switch(s, p.bl_kind, p.bl_width) - k4 * s)
+    u = bracket * p.inertia * p.resistance / p.torque_constant
+    estimation_rates(p, x, omega, a, rho * s, dx, relax)
+    return u, s, f_hat
+

@@ -11,17 +11,21 @@ import math
 import numpy as np
 from numba import njit
 
-from eots.control.layout import CHI, KE, KT, LAW, J, R
+from eots.control.common import integrator_rate
+from eots.control.states import S
 
 
 @njit(cache=True, inline="always")
-def pid_law(p: np.ndarray, x: np.ndarray, theta: float, omega: float, yd: float,
-            yd1: float, yd2: float):
-    """Return (U, s = e1, q = 0, F̂ = feed-forward friction, 0)."""
-    kp, ki, kd, fc_ff, s2_ff, eps = p[LAW], p[LAW + 1], p[LAW + 2], p[LAW + 3], p[LAW + 4], \
-        p[LAW + 5]
+def pid_law(p, x: np.ndarray, theta: float, omega: float, yd: float, yd1: float,
+            yd2: float, dx: np.ndarray, relax: np.ndarray):
+    """(U, s = e1, F̂ = feed-forward friction); χ' (with anti-windup) into dx."""
+    kp, ki, kd, fc_ff, s2_ff, eps = p.kp, p.ki, p.kd, p.coulomb_ff, p.viscous_ff, p.ff_width
     e1 = theta - yd
     e2 = omega - yd1
     f_ff = fc_ff * math.tanh(omega / eps) + s2_ff * omega
-    torque = p[J] * (yd2 - kp * e1 - ki * x[CHI] - kd * e2) + p[KT] * p[KE] / p[R] * omega + f_ff
-    return torque * p[R] / p[KT], e1, 0.0, f_ff, 0.0
+    torque = (p.inertia * (yd2 - kp * e1 - ki * x[S.integral] - kd * e2)
+              + p.torque_constant * p.back_emf_constant / p.resistance * omega + f_ff)
+    u = torque * p.resistance / p.torque_constant
+    dx[S.integral] = integrator_rate(e1, u, p.umax)
+    return u, e1, f_ff
+

@@ -4,8 +4,9 @@
 >>> ctl.reset()
 >>> u = ctl.update(t, angle_meas, rate_meas, Reference(yd, yd_rate, yd_accel))
 
-``update`` calls the same compiled ``sample_update`` as the engine's rig mode, so a
-full run reproduces the engine's voltages exactly.
+``update`` calls the same compiled ``sample_update`` as the engine's rig mode (the
+controller's kind is looked up in :mod:`eots.control.registry`), so a full run
+reproduces the engine's voltages exactly.
 """
 
 from __future__ import annotations
@@ -16,15 +17,7 @@ import numpy as np
 
 from eots.config.controllers import Gains
 from eots.config.plant import Axis
-from eots.control.discrete import sample_update
-from eots.control.dispatch import evaluate
-from eots.control.layout import (
-    KIND_CODES,
-    STATE_NAMES,
-    STATE_SIZE,
-    controller_vector,
-    initial_state,
-)
+from eots.control.registry import controller_kind
 
 
 class Reference(NamedTuple):
@@ -42,17 +35,21 @@ class DigitalController:
                  drive_limit: float | None = None) -> None:
         if not sample_period > 0:
             raise ValueError(f"sample_period must be > 0 s; got {sample_period}")
+        from eots.sim.kernels import kernels_for  # compiled on first use
+
         self.gains = gains
         self.sample_period = float(sample_period)
-        self._kind = KIND_CODES[gains.kind]
-        self._params = controller_vector(gains, nominal, drive_limit)
-        self._dx = np.zeros(STATE_SIZE)
-        self._relax = np.zeros(STATE_SIZE)
+        self.kind = controller_kind(gains.kind)
+        self._kernels = kernels_for(self.kind)
+        self._params = self.kind.inputs(gains, nominal, drive_limit)
+        n = len(self.kind.states)
+        self._dx = np.zeros(n)
+        self._relax = np.zeros(n)
         self.reset()
 
     def reset(self) -> None:
-        """Back to the initial estimates (ẑ = 0, μ̂ = μ0, ν̂ = ν0, Δ̂ = Δ0, χ = 0)."""
-        self._state = initial_state(self.gains)
+        """Back to the initial states (built-ins: ẑ = 0, μ̂ = μ0, ν̂ = ν0, Δ̂ = Δ0, χ = 0)."""
+        self._state = self.kind.initial(self.gains)
         self.last_sliding = 0.0
         self.last_friction_estimate = 0.0
         self.last_unsaturated = 0.0
@@ -60,12 +57,12 @@ class DigitalController:
     @property
     def state(self) -> dict[str, float]:
         """The controller's internal states by name."""
-        return dict(zip(STATE_NAMES, map(float, self._state), strict=True))
+        return dict(zip(self.kind.states, map(float, self._state), strict=True))
 
     @property
     def state_names(self) -> tuple[str, ...]:
         """Names of the entries of :attr:`state_vector`, in order."""
-        return tuple(STATE_NAMES)
+        return tuple(self.kind.states)
 
     @property
     def state_vector(self) -> np.ndarray:
@@ -87,9 +84,9 @@ class DigitalController:
         What the engine's ideal mode integrates; the states are not changed.
         """
         yd, yd1, yd2 = reference
-        u, _u_raw, _s, _f_hat = evaluate(self._kind, self._params, self._state.copy(),
-                                         float(angle), float(rate), float(yd), float(yd1),
-                                         float(yd2), self._dx, self._relax)
+        u, _u_raw, _s, _f_hat = self._kernels.evaluate(
+            self._params, self._state.copy(), float(angle), float(rate), float(yd),
+            float(yd1), float(yd2), self._dx, self._relax)
         return float(u), self._dx.copy()
 
     def update(self, t: float, angle_meas: float, rate_meas: float,
@@ -99,9 +96,8 @@ class DigitalController:
         ``t`` is accepted for logging symmetry with the DSP loop; the law is time-invariant.
         """
         yd, yd1, yd2 = reference
-        u, u_raw, s, f_hat = sample_update(self._kind, self._params, self._state,
-                                           float(angle_meas), float(rate_meas), float(yd),
-                                           float(yd1), float(yd2), self.sample_period, self._dx,
-                                           self._relax)
+        u, u_raw, s, f_hat = self._kernels.sample_update(
+            self._params, self._state, float(angle_meas), float(rate_meas), float(yd),
+            float(yd1), float(yd2), self.sample_period, self._dx, self._relax)
         self.last_sliding, self.last_friction_estimate, self.last_unsaturated = s, f_hat, u_raw
         return float(u)

@@ -38,8 +38,9 @@ from eots.identify.diagnostics import (
     UndeterminedWarning,
 )
 from eots.identify.validation import ARRAYS, Where, check_presliding
-from eots.model.axis import SIGMA0, SIGMA1, plant_vector
+from eots.model.axis import plant_vector
 from eots.model.open_loop import run_open_loop, torque_driven
+from eots.model.records import with_fields
 
 PARAMETERS = ("sigma0", "sigma1")
 UNITS = {"sigma0": "N*m/rad", "sigma1": "N*m*s/rad"}
@@ -86,8 +87,7 @@ class PreslidingFit:
     def simulate(self, time, torque, sigma0: float, sigma1: float,
                  initial_angle: float = 0.0) -> np.ndarray:
         """Model angle (rad) under ``torque`` held between samples, from rest at T(0)."""
-        plant = self._plant.copy()
-        plant[SIGMA0], plant[SIGMA1] = sigma0, sigma1
+        plant = with_fields(self._plant, sigma0=sigma0, sigma1=sigma1)
         time, torque = np.asarray(time, dtype=float), np.asarray(torque, dtype=float)
         start = np.array([initial_angle, 0.0, torque[0] / sigma0])
         return run_open_loop(plant, time, torque, start, self.substeps)[:, 0]

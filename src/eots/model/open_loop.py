@@ -16,14 +16,13 @@ import math
 import numpy as np
 from numba import njit
 
-from eots.model.axis import KE, KT, R, axis_rates
+from eots.model.axis import axis_rates
+from eots.model.records import with_fields
 
 
-def torque_driven(P: np.ndarray) -> np.ndarray:
-    """A copy of plant vector ``P`` whose drive input is the motor torque (Kt = R = 1, Ke = 0)."""
-    Q = P.copy()
-    Q[KT], Q[R], Q[KE] = 1.0, 1.0, 0.0
-    return Q
+def torque_driven(P: np.void) -> np.void:
+    """A copy of plant record ``P`` whose drive input is the motor torque (Kt = R = 1, Ke = 0)."""
+    return with_fields(P, torque_constant=1.0, resistance=1.0, back_emf_constant=0.0)
 
 
 @njit(cache=True)
@@ -53,11 +52,11 @@ def _lawson_step(X, h, torque, P):
 
 
 @njit(cache=True)
-def run_open_loop(P: np.ndarray, time: np.ndarray, torque: np.ndarray, X0: np.ndarray,
+def run_open_loop(P: np.void, time: np.ndarray, torque: np.ndarray, X0: np.ndarray,
                   substeps: int) -> np.ndarray:
     """States [θ, ω, z] at every ``time[k]`` under torque ``torque[k]`` held to ``time[k+1]``.
 
-    ``P`` is a plant vector (see :func:`torque_driven`), ``X0`` the state at ``time[0]``.
+    ``P`` is a plant record (see :func:`torque_driven`), ``X0`` the state at ``time[0]``.
     Returns an array of shape (len(time), 3); rows after a non-finite state are NaN.
     """
     n = time.size

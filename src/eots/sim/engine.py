@@ -1,6 +1,7 @@
 """The closed-loop engine: one numba kernel for every controller (docs/model.md §1 "Numerics").
 
-State X = [θ, ω, z, ẑ, μ̂, ν̂, Δ̂, χ]. A fixed step h advances it by an exponential RK4
+State X = [θ, ω, z, controller states…] (the controller's states are named by its
+:class:`~eots.control.registry.ControllerKind`). A fixed step h advances it by an exponential RK4
 (Cox & Matthews' ETDRK4, :func:`_advance`) in the variables Y = [θ, p, z, ẑ, …], where
 the generalized momentum p = J ω + μ σ1 z replaces ω. The linear bristle relaxation
 −|ω|/g(ω)·z of the plant (and of the observer's ẑ) is frozen at the step's start and
@@ -26,8 +27,15 @@ Modes:
 
 A logged row at time t holds the state at t and the values computed from it; in rig mode
 the controller states logged over [t_k, t_k+1) are those the held U was computed from.
-``logs`` has one row per name in ``LOG_COLUMNS`` and one column per logged time.
-Status: 0 ok, 1 non-finite state, 2 |ω| too large.
+``logs`` has one row per name in ``LOG_COLUMNS`` followed by one per controller state,
+and one column per logged time. Status: 0 ok, 1 non-finite state, 2 |ω| too large.
+
+Inputs are the namedtuples of :mod:`eots.sim.inputs`. The controller's compiled law is
+the module global ``LAW``: this module is a template, and :mod:`eots.sim.kernels` writes
+one copy of it per controller kind with ``LAW`` bound to that kind's law, so numba
+compiles and caches the engine once per kind with the law inlined. (numba cannot cache
+kernels that pass a law along as a function argument.) Entry points: ``run_ideal``,
+``run_rig``, ``sample_update`` and ``evaluate``.
 
 Performance: the stepping kernels run without the Numba runtime (see the note above
 :func:`_start`), work arrays are allocated once per run, the reference and disturbance
@@ -38,25 +46,25 @@ are skipped where the relaxation rate is zero.
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 from numba import njit
 
-from eots.control.discrete import sample_update
-from eots.control.dispatch import clamp_states, evaluate
-from eots.control.layout import STATE_SIZE
+from eots.control.common import saturate
+from eots.control.discrete import clamp, exponential_euler
 from eots.model.axis import momentum, momentum_rates, rate_from_momentum
 from eots.sim.rate_estimators import MEMORY, estimate_rate
 from eots.sim.waveforms import disturbance_at, reference_at
 
+LAW: Any = None  # <bound per controller kind by eots.sim.kernels>
 N_PLANT = 3  # θ, ω, z
-N_STATE = N_PLANT + STATE_SIZE
+PLANT_STATES = ("angle", "rate", "bristle")
 LOG_COLUMNS = (
     "t", "yd", "yd_rate", "yd_accel", "angle", "rate", "bristle", "voltage", "friction",
     "disturbance", "angle_meas", "rate_meas", "sliding", "friction_est",
-    "zhat", "muhat", "nuhat", "deltahat", "integral",
 )
-N_LOG = len(LOG_COLUMNS)
+N_LOG = len(LOG_COLUMNS)  # then one row per controller state
 OK, NONFINITE, TOO_FAST = 0, 1, 2
 
 # rows of the work array W (all in Y = [θ, p, z, …]): rates, relaxation rates, frozen
@@ -91,21 +99,54 @@ def _phi(z):
 
 
 @njit(cache=True, inline="always")
-def _signals_at(ideal, rkind, rp, rtab, dp, dtab, t):
+def _signals_at(ideal, signals, t):
     """(yd, yd', yd'', Δ) at time t: everything the stage rates need from outside.
 
     The reference only where the law runs inside the step (ideal mode); the rig's plant
     substeps need Δ alone, and its loop evaluates yd at the sample and for logged rows.
     """
     if ideal:
-        yd, yd1, yd2 = reference_at(rkind, rp, rtab, t)
+        yd, yd1, yd2 = reference_at(signals.ref_kind, signals.ref_params, signals.ref_table, t)
     else:
         yd = yd1 = yd2 = 0.0
-    return yd, yd1, yd2, disturbance_at(dp, dtab, t)
+    return yd, yd1, yd2, disturbance_at(signals.dist_params, signals.dist_table, t)
 
 
 @njit(cache=True, inline="always")
-def _rates(W, ideal, u_hold, P, kind, cp, sig, xc, dxc, rlc, out):
+def _evaluate(p, x, theta, omega, yd, yd1, yd2, dx, relax):
+    """(U saturated, U before saturation, sliding variable, F̂) of ``LAW``; fills dx, relax.
+
+    ``dx`` and ``relax`` are zeroed first: a law sets only the rates of its own states.
+    """
+    for i in range(dx.size):
+        dx[i] = 0.0
+        relax[i] = 0.0
+    u_raw, s, f_hat = LAW(p, x, theta, omega, yd, yd1, yd2, dx, relax)
+    return saturate(u_raw, p.umax), u_raw, s, f_hat
+
+
+@njit(cache=True)
+def evaluate(cp, x, theta, omega, yd, yd1, yd2, dx, relax):
+    """The continuous-time law at one instant (:func:`_evaluate`); ``cp`` the
+    :class:`~eots.control.params.ControllerInputs`."""
+    return _evaluate(cp.params, x, theta, omega, yd, yd1, yd2, dx, relax)
+
+
+@njit(cache=True)
+def sample_update(cp, x, theta, omega, yd, yd1, yd2, ts, dx, relax):
+    """One controller sample: U from the measurements, then the states advanced by ``ts``
+    (exponential Euler) and clamped into their bounds (docs/model.md §3a.2–3).
+
+    Returns (U saturated, U before saturation, sliding variable, friction estimate).
+    """
+    u, u_raw, s, f_hat = _evaluate(cp.params, x, theta, omega, yd, yd1, yd2, dx, relax)
+    exponential_euler(x, dx, relax, ts)
+    clamp(x, cp.lower, cp.upper)
+    return u, u_raw, s, f_hat
+
+
+@njit(cache=True, inline="always")
+def _rates(W, ideal, u_hold, P, cp, sig, xc, dxc, rlc, out):
     """W[_F] = Y', W[_RL] = relaxation rates at Y = W[_XS]; out = [U, F_f, Δ, s, F̂, yd, …].
 
     ``sig`` = (yd, yd', yd'', Δ) at the stage time; ``xc`` receives a copy of the
@@ -115,12 +156,12 @@ def _rates(W, ideal, u_hold, P, kind, cp, sig, xc, dxc, rlc, out):
     theta, z = W[_XS, 0], W[_XS, 2]
     omega = rate_from_momentum(W[_XS, 1], z, P)
     if ideal:
-        for i in range(STATE_SIZE):
-            xc[i] = W[_XS, 3 + i]
-        u, _, s, f_hat = evaluate(kind, cp, xc, theta, omega, yd, yd1, yd2, dxc, rlc)
-        for i in range(STATE_SIZE):
-            W[_F, 3 + i] = dxc[i]
-            W[_RL, 3 + i] = rlc[i]
+        for i in range(xc.size):
+            xc[i] = W[_XS, N_PLANT + i]
+        u, _, s, f_hat = _evaluate(cp.params, xc, theta, omega, yd, yd1, yd2, dxc, rlc)
+        for i in range(xc.size):
+            W[_F, N_PLANT + i] = dxc[i]
+            W[_RL, N_PLANT + i] = rlc[i]
         out[3], out[4] = s, f_hat
     else:
         u = u_hold  # rig mode: X holds the plant only
@@ -137,18 +178,17 @@ def _rates(W, ideal, u_hold, P, kind, cp, sig, xc, dxc, rlc, out):
 # more than half the run time. They must not allocate (the compiler refuses if they do);
 # run_ideal / run_rig allocate the work arrays and call the loops.
 @njit(cache=True, inline="always")
-def _start(X, t, ideal, u_hold, P, kind, cp, rkind, rp, rtab, dp, dtab, W, xc, dxc, rlc,
-           out):
+def _start(X, t, ideal, u_hold, P, cp, signals, W, xc, dxc, rlc, out):
     """Stage 1 of a step: Y = X with p for ω into W[_Y], rates at (t, Y), start-of-step
-    values into ``out``."""
-    n = N_STATE if ideal else N_PLANT  # a compile-time constant: ``ideal`` is a literal
+    values into ``out``. X is the whole state (ideal) or the plant's alone (rig)."""
+    n = X.size
     for i in range(n):
         W[_Y, i] = X[i]
     W[_Y, 1] = momentum(X[1], X[2], P)
     for i in range(n):
         W[_XS, i] = W[_Y, i]
-    sig = _signals_at(ideal, rkind, rp, rtab, dp, dtab, t)
-    _rates(W, ideal, u_hold, P, kind, cp, sig, xc, dxc, rlc, out)
+    sig = _signals_at(ideal, signals, t)
+    _rates(W, ideal, u_hold, P, cp, sig, xc, dxc, rlc, out)
 
 
 @njit(cache=True, inline="always")
@@ -174,8 +214,7 @@ def _etd_weights(W, i, h):
 
 
 @njit(cache=True, inline="always")
-def _advance(X, t, h, ideal, u_hold, P, kind, cp, rkind, rp, rtab, dp, dtab, W, xc, dxc,
-             rlc, tmp):
+def _advance(X, t, h, ideal, u_hold, P, cp, signals, W, xc, dxc, rlc, tmp):
     """Finish the ETDRK4 step of size h begun by :func:`_start`: stages 2–4, then X.
 
     Cox & Matthews' exponential time differencing RK4 (J. Comput. Phys. 176, 2002) with
@@ -191,8 +230,8 @@ def _advance(X, t, h, ideal, u_hold, P, kind, cp, rkind, rp, rtab, dp, dtab, W, 
     bristle deflection settles at g(ω) sgn(ω) at any a h. Where L0 = 0 it is classical
     RK4. Stages 2 and 3 share the reference and disturbance.
     """
-    n = N_STATE if ideal else N_PLANT
-    sig = _signals_at(ideal, rkind, rp, rtab, dp, dtab, t + 0.5 * h)
+    n = X.size
+    sig = _signals_at(ideal, signals, t + 0.5 * h)
     for i in range(n):
         _etd_weights(W, i, h)
         W[_K1, i] = W[_F, i] + W[_L0, i] * W[_Y, i]
@@ -201,8 +240,8 @@ def _advance(X, t, h, ideal, u_hold, P, kind, cp, rkind, rp, rtab, dp, dtab, W, 
     # stages 2–4 in one loop, so that the law is compiled (inlined) once, not three times
     for stage in range(2, 5):
         if stage == 4:
-            sig = _signals_at(ideal, rkind, rp, rtab, dp, dtab, t + h)
-        _rates(W, ideal, u_hold, P, kind, cp, sig, xc, dxc, rlc, tmp)
+            sig = _signals_at(ideal, signals, t + h)
+        _rates(W, ideal, u_hold, P, cp, sig, xc, dxc, rlc, tmp)
         for i in range(n):
             slope = W[_F, i] + W[_L0, i] * W[_XS, i]
             if stage == 2:
@@ -229,120 +268,117 @@ def _check(X, max_rate):
 
 @njit(cache=True, _nrt=False)
 def _log(logs, row, t, X, xc, out, angle_meas, rate_meas):
-    """Write column ``row`` of ``logs`` (one row per name in ``LOG_COLUMNS``, so that each
-    signal is contiguous): plant state X[0:3], controller states xc."""
+    """Write column ``row`` of ``logs`` (one row per name in ``LOG_COLUMNS``, then one per
+    controller state, so that each signal is contiguous): plant state X[0:3], states xc."""
     logs[0, row] = t
     logs[1, row], logs[2, row], logs[3, row] = out[5], out[6], out[7]
     logs[4, row], logs[5, row], logs[6, row] = X[0], X[1], X[2]
     logs[7, row], logs[8, row], logs[9, row] = out[0], out[1], out[2]
     logs[10, row], logs[11, row] = angle_meas, rate_meas
     logs[12, row], logs[13, row] = out[3], out[4]
-    for i in range(STATE_SIZE):
-        logs[14 + i, row] = xc[i]
+    for i in range(xc.size):
+        logs[N_LOG + i, row] = xc[i]
 
 
 @njit(cache=True, _nrt=False)
-def _clamp(kind, cp, X, xc):
+def _clamp(cp, X, xc):
     """Projection of the controller states held in X[3:] (via the work copy xc)."""
-    for i in range(STATE_SIZE):
-        xc[i] = X[3 + i]
-    clamp_states(kind, cp, xc)
-    for i in range(STATE_SIZE):
-        X[3 + i] = xc[i]
+    for i in range(xc.size):
+        xc[i] = X[N_PLANT + i]
+    clamp(xc, cp.lower, cp.upper)
+    for i in range(xc.size):
+        X[N_PLANT + i] = xc[i]
 
 
 @njit(cache=True)
-def run_ideal(X, P, kind, cp, rkind, rp, rtab, dp, dtab, h, n_steps, log_every, max_rate,
-              logs):
+def run_ideal(X, P, cp, signals, steps, logs):
     """Continuous controller (ideal mode). Returns (rows logged, status, time reached)."""
-    return _ideal_loop(X, P, kind, cp, rkind, rp, rtab, dp, dtab, h, n_steps, log_every,
-                       max_rate, logs, np.zeros((_W_ROWS, N_STATE)), np.zeros(STATE_SIZE),
-                       np.zeros(STATE_SIZE), np.zeros(STATE_SIZE), np.zeros(_OUT_SIZE),
-                       np.zeros(_OUT_SIZE))
+    n_ctrl = X.size - N_PLANT
+    return _ideal_loop(X, P, cp, signals, steps, logs,
+                       np.zeros((_W_ROWS, X.size)), np.zeros(n_ctrl), np.zeros(n_ctrl),
+                       np.zeros(n_ctrl), np.zeros(_OUT_SIZE), np.zeros(_OUT_SIZE))
 
 
 @njit(cache=True, _nrt=False)
-def _ideal_loop(X, P, kind, cp, rkind, rp, rtab, dp, dtab, h, n_steps, log_every, max_rate,
-                logs, W, xc, dxc, rlc, out, tmp):
+def _ideal_loop(X, P, cp, signals, steps, logs, W, xc, dxc, rlc, out, tmp):
     """The time loop of :func:`run_ideal` over its preallocated work arrays."""
+    h, n_steps, log_every = steps.h, steps.count, steps.log_every
     row = 0
     for k in range(n_steps + 1):
         t = k * h
         logging = k % log_every == 0 and row < logs.shape[1]
         if logging or k < n_steps:
-            _start(X, t, True, 0.0, P, kind, cp, rkind, rp, rtab, dp, dtab, W, xc, dxc, rlc,
-                   out)
+            _start(X, t, True, 0.0, P, cp, signals, W, xc, dxc, rlc, out)
         if logging:
             _log(logs, row, t, X, xc, out, X[0], X[1])
             row += 1
         if k == n_steps:
             break
-        _advance(X, t, h, True, 0.0, P, kind, cp, rkind, rp, rtab, dp, dtab, W, xc, dxc,
-                 rlc, tmp)
-        _clamp(kind, cp, X, xc)
-        status = _check(X, max_rate)
+        _advance(X, t, h, True, 0.0, P, cp, signals, W, xc, dxc, rlc, tmp)
+        _clamp(cp, X, xc)
+        status = _check(X, steps.max_rate)
         if status != OK:
             return row, status, t + h
     return row, OK, n_steps * h
 
 
 @njit(cache=True)
-def run_rig(X, P, kind, cp, rkind, rp, rtab, dp, dtab, ts, substeps, n_samples, log_every,
-            max_rate, resolution, noise, est_kind, ep, delay, logs):
+def run_rig(X, P, cp, signals, steps, rig, logs):
     """Sampled controller with ZOH (rig mode). Returns (rows logged, status, failure time)."""
-    return _rig_loop(X, P, kind, cp, rkind, rp, rtab, dp, dtab, ts, substeps, n_samples,
-                     log_every, max_rate, resolution, noise, est_kind, ep, delay, logs,
-                     np.zeros((_W_ROWS, N_PLANT)), np.zeros(N_PLANT), np.zeros(STATE_SIZE),
-                     np.zeros(STATE_SIZE), np.zeros(STATE_SIZE), np.zeros(STATE_SIZE),
+    n_ctrl = X.size - N_PLANT
+    return _rig_loop(X, P, cp, signals, steps, rig, logs,
+                     np.zeros((_W_ROWS, N_PLANT)), np.zeros(N_PLANT), np.zeros(n_ctrl),
+                     np.zeros(n_ctrl), np.zeros(n_ctrl), np.zeros(n_ctrl),
                      np.zeros(MEMORY), np.zeros(_OUT_SIZE), np.zeros(_OUT_SIZE))
 
 
 @njit(cache=True, _nrt=False)
-def _rig_loop(X, P, kind, cp, rkind, rp, rtab, dp, dtab, ts, substeps, n_samples, log_every,
-              max_rate, resolution, noise, est_kind, ep, delay, logs, W, Xp, xc, xlog, dxc,
-              rlc, est, out, tmp):
+def _rig_loop(X, P, cp, signals, steps, rig, logs, W, Xp, xc, xlog, dxc, rlc,
+              est, out, tmp):
     """The sample loop of :func:`run_rig` over its preallocated work arrays: ``xc`` the
     controller states (advanced once per sample), ``xlog`` the states the held U was
-    computed from, ``est`` the rate estimator's memory."""
-    for i in range(STATE_SIZE):
+    computed from, ``est`` the rate estimator's memory. ``steps.count`` is the number of
+    samples, ``steps.h`` the plant step ts / substeps."""
+    for i in range(xc.size):
         xc[i] = X[N_PLANT + i]
     for i in range(N_PLANT):
         Xp[i] = X[i]
+    ts, substeps, resolution = rig.ts, rig.substeps, rig.resolution
     h = ts / substeps
+    rkind, rp, rtab = signals.ref_kind, signals.ref_params, signals.ref_table
     u_apply = 0.0  # voltage applied over the current interval
     u_pending = 0.0  # computed, waiting one sample (computation_delay)
     row = 0
     step = 0
     status = OK
+    n_samples = steps.count
     t_end = n_samples * ts
     for k in range(n_samples):
         t = k * ts
-        angle = Xp[0] + noise[k]
+        angle = Xp[0] + rig.noise[k]
         if resolution > 0.0:
             angle = resolution * math.floor(angle / resolution + 0.5)
-        rate = estimate_rate(est_kind, ep, est, k, angle, ts, u_apply)
+        rate = estimate_rate(rig.est_kind, rig.est_params, est, k, angle, ts, u_apply)
         yd, yd1, yd2 = reference_at(rkind, rp, rtab, t)
-        for i in range(STATE_SIZE):
+        for i in range(xc.size):
             xlog[i] = xc[i]
-        u_new, _u_raw, s, f_hat = sample_update(kind, cp, xc, angle, rate, yd, yd1, yd2, ts, dxc,
-                                               rlc)
-        if delay:
+        u_new, _u_raw, s, f_hat = sample_update(cp, xc, angle, rate, yd, yd1, yd2, ts, dxc,
+                                                rlc)
+        if rig.delay:
             u_apply, u_pending = u_pending, u_new
         else:
             u_apply = u_new
         out[3], out[4] = s, f_hat
         for j in range(substeps):
             tj = t + j * h
-            _start(Xp, tj, False, u_apply, P, kind, cp, rkind, rp, rtab, dp, dtab, W, xc,
-                   dxc, rlc, out)
-            if step % log_every == 0 and row < logs.shape[1]:
+            _start(Xp, tj, False, u_apply, P, cp, signals, W, xc, dxc, rlc, out)
+            if step % steps.log_every == 0 and row < logs.shape[1]:
                 out[5], out[6], out[7] = reference_at(rkind, rp, rtab, tj)
                 _log(logs, row, tj, Xp, xlog, out, angle, rate)
                 row += 1
-            _advance(Xp, tj, h, False, u_apply, P, kind, cp, rkind, rp, rtab, dp, dtab, W,
-                     xc, dxc, rlc, tmp)
+            _advance(Xp, tj, h, False, u_apply, P, cp, signals, W, xc, dxc, rlc, tmp)
             step += 1
-            status = _check(Xp, max_rate)
+            status = _check(Xp, steps.max_rate)
             if status != OK:
                 t_end = tj + h
                 break
@@ -350,6 +386,6 @@ def _rig_loop(X, P, kind, cp, rkind, rp, rtab, dp, dtab, ts, substeps, n_samples
             break
     for i in range(N_PLANT):
         X[i] = Xp[i]
-    for i in range(STATE_SIZE):
+    for i in range(xc.size):
         X[N_PLANT + i] = xc[i]
     return row, status, t_end

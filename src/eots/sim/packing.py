@@ -18,9 +18,10 @@ from eots.config.signals import (
     StepReference,
     TableReference,
 )
-from eots.control.layout import KIND_CODES, controller_vector, initial_state
+from eots.control.registry import ControllerKind, controller_kind
 from eots.io.tables import read_columns
 from eots.model.axis import plant_vector
+from eots.sim.inputs import ControllerInputs, RigInputs, Signals, Steps
 from eots.sim.rate_estimators import BACKWARD_DIFFERENCE, ESO
 from eots.sim.waveforms import REF_RAMP, REF_SINE, REF_STEP, REF_TABLE
 
@@ -30,17 +31,14 @@ EMPTY_DIST_TABLE = np.zeros((0, 2))
 
 @dataclass(frozen=True)
 class Packed:
-    """Kernel arguments for one scenario."""
+    """Kernel arguments for one scenario: plant record, controller kind, its parameter
+    record and initial states, reference and disturbance."""
 
-    plant: np.ndarray
-    kind: int
-    controller: np.ndarray
+    plant: np.void
+    kind: ControllerKind
+    controller: ControllerInputs
     state0: np.ndarray
-    ref_kind: int
-    ref_params: np.ndarray
-    ref_table: np.ndarray
-    dist_params: np.ndarray
-    dist_table: np.ndarray
+    signals: Signals
 
 
 def pack_reference(ref, duration: float) -> tuple[int, np.ndarray, np.ndarray]:
@@ -114,15 +112,33 @@ def pack_rate_estimator(rig: Rig, scenario: Scenario) -> tuple[int, np.ndarray]:
     raise TypeError(f"unknown rate estimator {type(est).__name__}")
 
 
+def pack_rig(scenario: Scenario, substeps: int, n_samples: int) -> RigInputs:
+    """The sampled loop's inputs, with the seeded angle noise of every sample."""
+    rig = scenario.rig
+    noise = (np.random.default_rng(rig.seed).normal(0.0, rig.angle_noise_std, n_samples)
+             if rig.angle_noise_std > 0 else np.zeros(n_samples))
+    est_kind, ep = pack_rate_estimator(rig, scenario)
+    return RigInputs(ts=rig.sample_period, substeps=substeps,
+                     resolution=rig.encoder_resolution, noise=noise, est_kind=est_kind,
+                     est_params=ep, delay=bool(rig.computation_delay))
+
+
+def pack_steps(h: float, count: int, log_every: int, max_rate: float) -> Steps:
+    return Steps(h=float(h), count=int(count), log_every=int(log_every),
+                 max_rate=float(max_rate))
+
+
 def pack(scenario: Scenario) -> Packed:
-    """All kernel arrays of ``scenario``."""
+    """All kernel inputs of ``scenario`` but the time grid."""
     rk, rp, rt = pack_reference(scenario.reference, scenario.duration)
     dp, dt = pack_disturbance(scenario.disturbance, scenario.duration)
     gains = scenario.controller
+    kind = controller_kind(gains.kind)
     return Packed(
         plant=plant_vector(scenario.axis),
-        kind=KIND_CODES[gains.kind],
-        controller=controller_vector(gains, scenario.controller_model, scenario.rig.drive_limit),
-        state0=initial_state(gains),
-        ref_kind=rk, ref_params=rp, ref_table=rt, dist_params=dp, dist_table=dt,
+        kind=kind,
+        controller=kind.inputs(gains, scenario.controller_model, scenario.rig.drive_limit),
+        state0=kind.initial(gains),
+        signals=Signals(ref_kind=rk, ref_params=rp, ref_table=rt, dist_params=dp,
+                        dist_table=dt),
     )

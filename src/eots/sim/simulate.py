@@ -8,8 +8,9 @@ import warnings
 import numpy as np
 
 from eots.config.scenario import Scenario
-from eots.sim.engine import LOG_COLUMNS, N_LOG, N_STATE, OK, TOO_FAST, run_ideal, run_rig
-from eots.sim.packing import pack, pack_rate_estimator
+from eots.sim.engine import LOG_COLUMNS, N_LOG, N_PLANT, OK, PLANT_STATES, TOO_FAST
+from eots.sim.kernels import kernels_for
+from eots.sim.packing import pack, pack_rig, pack_steps
 from eots.sim.result import Result
 
 
@@ -42,18 +43,19 @@ def simulate(scenario: Scenario, *, throw: bool = True) -> Result:
     ``success = False`` and the same text in ``message`` (diffrax's ``throw=False``).
     """
     k = pack(scenario)
-    X = np.zeros(N_STATE)
+    states = k.kind.states
+    X = np.zeros(N_PLANT + len(states))
     X[0], X[1] = scenario.initial_angle, scenario.initial_rate
-    X[3:] = k.state0
+    X[N_PLANT:] = k.state0
     solver, rig = scenario.solver, scenario.rig
+    kernels = kernels_for(k.kind)
     if rig.mode == "ideal":
         h = solver.step
         n = _steps(scenario.duration, h, "duration / solver.step")
         every = max(1, _steps(solver.log_period, h, "solver.log_period / solver.step"))
-        logs = np.empty((N_LOG, n // every + 1))
-        rows, status, t_end = run_ideal(X, k.plant, k.kind, k.controller, k.ref_kind,
-                                        k.ref_params, k.ref_table, k.dist_params, k.dist_table,
-                                        h, n, every, solver.max_rate, logs)
+        logs = np.empty((N_LOG + len(states), n // every + 1))
+        rows, status, t_end = kernels.run_ideal(X, k.plant, k.controller, k.signals,
+                                                pack_steps(h, n, every, solver.max_rate), logs)
     else:
         ts = rig.sample_period
         substeps = max(1, math.ceil(ts / solver.step - 1e-9))
@@ -61,18 +63,13 @@ def simulate(scenario: Scenario, *, throw: bool = True) -> Result:
         h = ts / substeps
         every = max(1, _steps(solver.log_period, h, "solver.log_period / plant step"))
         _warn_coarse_encoder(scenario)
-        noise = np.random.default_rng(rig.seed).normal(0.0, rig.angle_noise_std, n) \
-            if rig.angle_noise_std > 0 else np.zeros(n)
-        est_kind, ep = pack_rate_estimator(rig, scenario)
-        logs = np.empty((N_LOG, n * substeps // every + 1))
-        rows, status, t_end = run_rig(X, k.plant, k.kind, k.controller, k.ref_kind,
-                                      k.ref_params, k.ref_table, k.dist_params, k.dist_table,
-                                      ts, substeps, n, every, solver.max_rate,
-                                      rig.encoder_resolution, noise, est_kind, ep,
-                                      rig.computation_delay, logs)
+        logs = np.empty((N_LOG + len(states), n * substeps // every + 1))
+        rows, status, t_end = kernels.run_rig(X, k.plant, k.controller, k.signals,
+                                              pack_steps(h, n, every, solver.max_rate),
+                                              pack_rig(scenario, substeps, n), logs)
     message = ""
     if status != OK:
-        names = ("angle", "rate", "bristle", "zhat", "muhat", "nuhat", "deltahat", "integral")
+        names = (*PLANT_STATES, *states)
         state = dict(zip(names, map(float, X), strict=True))
         why = (f"|rate| exceeded solver.max_rate = {solver.max_rate:g} rad/s"
                if status == TOO_FAST else "the state became non-finite")
@@ -81,7 +78,8 @@ def simulate(scenario: Scenario, *, throw: bool = True) -> Result:
                    + ", ".join(f"{n}={v:.4g}" for n, v in state.items()))
         if throw:
             raise SimulationDiverged(message, t_end, state)
-    signals = dict(zip(LOG_COLUMNS, logs[:, :rows], strict=True))  # contiguous rows, no copy
+    # contiguous rows, no copy
+    signals = dict(zip((*LOG_COLUMNS, *states), logs[:, :rows], strict=True))
     if rig.mode == "ideal":
         signals.pop("angle_meas")
         signals.pop("rate_meas")

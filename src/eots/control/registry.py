@@ -1,0 +1,162 @@
+"""One registry of controller kinds (DESIGN "One registry").
+
+A controller is its law module (a compiled ``law`` function), one
+:func:`register` call and its gains presets. Every consumer finds it here: the scenario
+validator (its gains model), the engine and :class:`~eots.DigitalController` (its
+compiled law, parameter record and states), ``eots list`` / ``eots run`` (its ids and
+variants), tuning (its search space) and the report (its label).
+
+The law's contract (all SI, numba-compiled, no allocation)::
+
+    law(p, x, theta, omega, yd, yd1, yd2, dx, relax) -> (U before saturation, s, F̂)
+
+fills ``dx`` with d(states)/dt and ``relax`` with the linear decay rate of each state
+(integrated exactly by the engine, docs/model.md §3a.3; 0 if none); ``dx`` and ``relax``
+arrive zeroed. After each step the engine clamps the states into ``state_bounds(p)``
+(projection, docs/model.md §3a.2). ``p`` is the record of :mod:`eots.control.params`;
+``s`` is whatever the law calls its sliding variable. (One function argument only: numba
+cannot cache a kernel that takes two.)
+"""
+
+from __future__ import annotations
+
+import importlib
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
+from functools import cached_property
+from typing import Any
+
+import numpy as np
+
+from eots.config.controllers import register_gains, unregister_gains
+from eots.control.params import ControllerInputs, controller_params, param_dtype
+from eots.control.search_space import SearchSpace
+from eots.control.states import (
+    STANDARD_STATES,
+    STANDARD_UNITS,
+    standard_bounds,
+    standard_initial_state,
+)
+
+BUILTIN_MODULES = ("eots.control.builtin",)
+
+
+@dataclass(frozen=True)
+class ControllerKind:
+    """Everything the package needs to know about one kind of controller."""
+
+    name: str
+    label: str
+    gains: type
+    law: Any
+    gain_fields: tuple[str, ...]
+    states: tuple[str, ...] = STANDARD_STATES
+    state_units: Mapping[str, str] = field(default_factory=lambda: dict(STANDARD_UNITS))
+    initial_state: Callable[[Any], np.ndarray] = standard_initial_state
+    #: (lower, upper) arrays of the states from the parameter record (±inf: unbounded)
+    state_bounds: Callable[[np.void], tuple[np.ndarray, np.ndarray]] = standard_bounds
+    #: other controller ids run with this law: id -> changes merged into the gains table
+    variants: Mapping[str, Mapping[str, Any]] = field(default_factory=dict)
+    search_space: SearchSpace | None = None
+
+    @cached_property
+    def dtype(self) -> np.dtype:
+        """The parameter record's dtype."""
+        return param_dtype(self.gain_fields)
+
+    def params(self, gains, nominal, drive_limit: float | None) -> np.void:
+        """The parameter record of ``gains`` with the ``nominal`` axis and drive limit."""
+        return controller_params(self.dtype, gains, nominal, drive_limit)
+
+    def inputs(self, gains, nominal, drive_limit: float | None) -> ControllerInputs:
+        """The kernels' controller input: parameter record and state bounds."""
+        params = self.params(gains, nominal, drive_limit)
+        lower, upper = (np.ascontiguousarray(b, dtype=float) for b in self.state_bounds(params))
+        n = len(self.states)
+        if lower.shape != (n,) or upper.shape != (n,):
+            raise ValueError(f"controller {self.name!r}: state_bounds must give two arrays of "
+                             f"{n} values")
+        return ControllerInputs(params, lower, upper)
+
+    def initial(self, gains) -> np.ndarray:
+        """The states at t = 0, checked against :attr:`states`."""
+        x = np.asarray(self.initial_state(gains), dtype=float)
+        if x.shape != (len(self.states),):
+            raise ValueError(f"controller {self.name!r}: initial_state gave shape {x.shape}, "
+                             f"expected ({len(self.states)},) for states {self.states}")
+        return x
+
+
+_KINDS: dict[str, ControllerKind] = {}
+_loaded = False
+
+
+def register(kind: ControllerKind, *, replace: bool = False) -> ControllerKind:
+    """Add ``kind`` (its name and variants become controller ids); returns it."""
+    _load_builtins()
+    ids = (kind.name, *kind.variants)
+    taken = [i for i in ids if i in controller_ids() and not (replace and i in _ids_of(kind.name))]
+    if taken:
+        raise ValueError(f"controller ids {taken} are already registered")
+    kind.dtype  # noqa: B018  (fail now on a gain name clash)
+    _KINDS[kind.name] = kind
+    if register_gains(kind.gains):
+        _refresh_scenario()
+    return kind
+
+
+def unregister(name: str) -> None:
+    """Remove a kind registered by :func:`register` (for tests and plugins)."""
+    if _KINDS.pop(name, None) is not None and unregister_gains(name):
+        _refresh_scenario()
+
+
+def _refresh_scenario() -> None:
+    from eots.config.scenario import Scenario
+
+    Scenario.refresh_controllers()
+
+
+def _ids_of(name: str) -> tuple[str, ...]:
+    kind = _KINDS.get(name)
+    return () if kind is None else (kind.name, *kind.variants)
+
+
+def _load_builtins() -> None:
+    global _loaded
+    if not _loaded:
+        _loaded = True
+        for module in BUILTIN_MODULES:
+            importlib.import_module(module)
+
+
+def kinds() -> tuple[ControllerKind, ...]:
+    """The registered kinds, in registration order."""
+    _load_builtins()
+    return tuple(_KINDS.values())
+
+
+def controller_kind(name: str) -> ControllerKind:
+    """The kind called ``name`` (a gains ``kind``); a clear error otherwise."""
+    _load_builtins()
+    try:
+        return _KINDS[name]
+    except KeyError:
+        raise ValueError(f"unknown controller kind {name!r}; valid: "
+                         f"{', '.join(_KINDS)}") from None
+
+
+def controller_ids() -> tuple[str, ...]:
+    """Every controller id: each kind, then each kind's variants."""
+    all_kinds = kinds()
+    return (*(k.name for k in all_kinds), *(v for k in all_kinds for v in k.variants))
+
+
+def resolve_id(controller_id: str) -> tuple[ControllerKind, Mapping[str, Any]]:
+    """(kind, changes to its gains table) of a controller id."""
+    for kind in kinds():
+        if controller_id == kind.name:
+            return kind, {}
+        if controller_id in kind.variants:
+            return kind, kind.variants[controller_id]
+    raise ValueError(f"unknown controller {controller_id!r}; valid: {', '.join(controller_ids())}")

@@ -1,0 +1,48 @@
+"""The engine's structured inputs (DESIGN "Named inputs all the way down").
+
+Kernels take these namedtuples instead of long positional lists; numba types them as
+tuples, so a field access costs nothing. Built from a validated Scenario by
+:mod:`eots.sim.packing`.
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+
+from eots.control.params import ControllerInputs
+
+__all__ = ["ControllerInputs", "RigInputs", "Signals", "Steps"]
+
+
+class Signals(NamedTuple):
+    """Reference yd(t) and disturbance Δ(t) in the packed forms of :mod:`eots.sim.waveforms`."""
+
+    ref_kind: int
+    ref_params: np.ndarray
+    ref_table: np.ndarray
+    dist_params: np.ndarray
+    dist_table: np.ndarray
+
+
+class Steps(NamedTuple):
+    """Time grid: plant step h (s), steps (ideal) or samples (rig), log decimation, |ω| limit."""
+
+    h: float
+    count: int
+    log_every: int
+    max_rate: float
+
+
+class RigInputs(NamedTuple):
+    """The sampled loop (docs/assumptions.md): sample period, plant steps per sample,
+    encoder resolution (rad, 0 = none), angle noise per sample, rate estimator, delay."""
+
+    ts: float
+    substeps: int
+    resolution: float
+    noise: np.ndarray
+    est_kind: int
+    est_params: np.ndarray
+    delay: bool
