@@ -1,0 +1,158 @@
+"""Azimuth-over-elevation gimbal on a moving base (docs/gimbal.md §1–4) as scalar kernels.
+
+Frames: base B (x forward, y starboard, z down), azimuth A = B turned by θa about z,
+elevation E = A turned by θe about y, LOS along E's x. ω_B = (wx, wy, wz) is the base's
+inertial angular rate in B, its derivative (wxd, wyd, wzd). Every kernel takes plain
+floats and the parameter record ``G`` (:data:`GIMBAL_DTYPE`), allocates nothing and is
+inlined, so it can sit in kernels compiled with ``_nrt=False``. The equations are
+
+    J_a(θe) θa'' = T_a − F_a − Δ_a + τ_a,     J_e θe'' = T_e − F_e − Δ_e + τ_e
+
+with J_a, J_e from :func:`azel_inertia` and τ from :func:`azel_coupling` (docs/gimbal.md §3).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from eots.config.gimbal import Gimbal
+
+GIMBAL_DTYPE = np.dtype([
+    ("az_inertia_x", np.float64),  # J_Ax: azimuth body about A's x, kg m²
+    ("az_inertia_y", np.float64),  # J_Ay
+    ("az_inertia_z", np.float64),  # J_Az: about the azimuth axis
+    ("el_inertia_x", np.float64),  # J_Ex: elevation body about the LOS
+    ("el_inertia_y", np.float64),  # J_Ey: about the elevation axis (= J_e)
+    ("el_inertia_z", np.float64),  # J_Ez
+    ("imbalance_mass", np.float64),  # m, kg (0: balanced)
+    ("imbalance_x", np.float64),  # l_x: mass-centre offset along E's x, m
+    ("imbalance_z", np.float64),  # l_z: along E's z, m
+    ("gravity", np.float64),  # g, m/s², along B's z (level base)
+])
+
+
+def gimbal_record(gimbal: Gimbal) -> np.void:
+    """Pack a :class:`Gimbal` into one :data:`GIMBAL_DTYPE` record (a numba Record)."""
+    rec = np.zeros(1, dtype=GIMBAL_DTYPE)[0]
+    for body, prefix in ((gimbal.azimuth, "az"), (gimbal.elevation, "el")):
+        for axis in "xyz":
+            rec[f"{prefix}_inertia_{axis}"] = getattr(body, axis)
+    if gimbal.imbalance is not None:
+        rec["imbalance_mass"] = gimbal.imbalance.mass
+        rec["imbalance_x"] = gimbal.imbalance.offset_x
+        rec["imbalance_z"] = gimbal.imbalance.offset_z
+        rec["gravity"] = gimbal.imbalance.gravity
+    return rec
+
+
+@njit(cache=True, inline="always")
+def azel_inertia(theta_e: float, G):
+    """(J_a, J_e, dJ_a/dθe): J_a = J_Az + J_Ex sin²θe + J_Ez cos²θe, J_e = J_Ey (§3)."""
+    s = math.sin(theta_e)
+    c = math.cos(theta_e)
+    j_a = G.az_inertia_z + G.el_inertia_x * s * s + G.el_inertia_z * c * c
+    return j_a, G.el_inertia_y, 2.0 * s * c * (G.el_inertia_x - G.el_inertia_z)
+
+
+@njit(cache=True, inline="always")
+def azel_coupling(theta_a: float, theta_e: float, rate_a: float, rate_e: float,
+                  wx: float, wy: float, wz: float, wxd: float, wyd: float, wzd: float, G):
+    """(τ_a, τ_e): every torque but motor, friction and disturbance (docs/gimbal.md §3, eq. G7–G8).
+
+    τ_e = −J_Ey q_A' − (J_Ex − J_Ez) p_E r_E − m g (l_x cos θe + l_z sin θe)
+    τ_a = −J_a ω_z' − J_a' θe' r_A + (J_Ex − J_Ez)[cos 2θe θe' p_A + ½ sin 2θe p_A']
+          − (J_Ay − J_Ax) p_A q_A − J_Ey p_A q_E + q_A (J_Ex cos θe p_E + J_Ez sin θe r_E)
+    with ω_A = (p_A, q_A, r_A), ω_E = (p_E, q_E, r_E) the bodies' inertial rates (eq. G2–G3).
+    """
+    sa = math.sin(theta_a)
+    ca = math.cos(theta_a)
+    s = math.sin(theta_e)
+    c = math.cos(theta_e)
+    p_a = wx * ca + wy * sa
+    q_a = -wx * sa + wy * ca
+    r_a = wz + rate_a
+    p_e = c * p_a - s * r_a
+    q_e = q_a + rate_e
+    r_e = s * p_a + c * r_a
+    p_a_dot = wxd * ca + wyd * sa + rate_a * q_a
+    q_a_dot = -wxd * sa + wyd * ca - rate_a * p_a
+    jex = G.el_inertia_x
+    jey = G.el_inertia_y
+    jez = G.el_inertia_z
+    dj = jex - jez
+    j_a = G.az_inertia_z + jex * s * s + jez * c * c
+    gravity = G.imbalance_mass * G.gravity * (G.imbalance_x * c + G.imbalance_z * s)
+    tau_e = -jey * q_a_dot - dj * p_e * r_e - gravity
+    tau_a = (-j_a * wzd - 2.0 * s * c * dj * rate_e * r_a
+             + dj * ((c * c - s * s) * rate_e * p_a + s * c * p_a_dot)
+             - (G.az_inertia_y - G.az_inertia_x) * p_a * q_a - jey * p_a * q_e
+             + q_a * (jex * c * p_e + jez * s * r_e))
+    return tau_a, tau_e
+
+
+@njit(cache=True, inline="always")
+def gyro_rates(theta_a: float, theta_e: float, rate_a: float, rate_e: float,
+               wx: float, wy: float, wz: float):
+    """(ω_Az, ω_Ey): inertial rates about the azimuth axis z_A and the elevation axis y_E (§4).
+
+    ω_Az = θa' + ωz;  ω_Ey = θe' − ωx sin θa + ωy cos θa. θe does not enter (kept for a
+    uniform signature).
+    """
+    return rate_a + wz, rate_e - wx * math.sin(theta_a) + wy * math.cos(theta_a)
+
+
+@njit(cache=True, inline="always")
+def los_rates(theta_a: float, theta_e: float, rate_a: float, rate_e: float,
+              wx: float, wy: float, wz: float):
+    """(q_E, r_E): the LOS's inertial rates about E's y (elevation) and E's z (cross-elevation).
+
+    For a fixed target these are the rates of the LOS errors (err_el' = q_E, err_xel' = r_E
+    to first order, §4); with rate_a = rate_e = 0 they are the base rates the LOS would
+    see with the gimbal locked.
+    """
+    sa = math.sin(theta_a)
+    ca = math.cos(theta_a)
+    p_a = wx * ca + wy * sa
+    q_a = -wx * sa + wy * ca
+    return q_a + rate_e, math.sin(theta_e) * p_a + math.cos(theta_e) * (wz + rate_a)
+
+
+@njit(cache=True, inline="always")
+def attitude_rates(q0: float, q1: float, q2: float, q3: float, wx: float, wy: float, wz: float):
+    """q' = ½ q ⊗ (0, ω_B): Hamilton quaternion, scalar first, rotating B into inertial (§4)."""
+    return (0.5 * (-q1 * wx - q2 * wy - q3 * wz),
+            0.5 * (q0 * wx + q2 * wz - q3 * wy),
+            0.5 * (q0 * wy - q1 * wz + q3 * wx),
+            0.5 * (q0 * wz + q1 * wy - q2 * wx))
+
+
+@njit(cache=True, inline="always")
+def los_error(q0: float, q1: float, q2: float, q3: float, theta_a: float, theta_e: float,
+              target_x: float, target_y: float, target_z: float):
+    """(err_el, err_xel) in rad: the LOS's pointing error against an inertial target direction.
+
+    The target, expressed in E, is t_E = R_z(ψ) R_y(ϑ) e_x |t|; the error is LOS − target,
+    err_xel = −ψ, err_el = −ϑ (positive: LOS right of / above the target, §4). The
+    quaternion need not be normalised (the rotation uses 2/|q|²); the target need not be a
+    unit vector.
+    """
+    k = 2.0 / (q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3)
+    # u = R_IB^T t (the target in B); R_IB from the quaternion, transposed
+    u0 = ((1.0 - k * (q2 * q2 + q3 * q3)) * target_x + k * (q1 * q2 + q0 * q3) * target_y
+          + k * (q1 * q3 - q0 * q2) * target_z)
+    u1 = (k * (q1 * q2 - q0 * q3) * target_x + (1.0 - k * (q1 * q1 + q3 * q3)) * target_y
+          + k * (q2 * q3 + q0 * q1) * target_z)
+    u2 = (k * (q1 * q3 + q0 * q2) * target_x + k * (q2 * q3 - q0 * q1) * target_y
+          + (1.0 - k * (q1 * q1 + q2 * q2)) * target_z)
+    sa = math.sin(theta_a)
+    ca = math.cos(theta_a)
+    v0 = ca * u0 + sa * u1  # R_z(θa)^T u
+    v1 = -sa * u0 + ca * u1
+    s = math.sin(theta_e)
+    c = math.cos(theta_e)
+    w0 = c * v0 - s * u2  # R_y(θe)^T v
+    w2 = s * v0 + c * u2
+    return math.atan2(w2, math.hypot(w0, v1)), math.atan2(-v1, w0)
