@@ -121,7 +121,7 @@ class SinesBaseMotion(Model):
 
 
 class RandomBaseMotion(Model):
-    """Seeded band-limited Gaussian ω_B with a flat one-sided PSD in [low, high] (docs/gimbal.md §5).
+    """Seeded band-limited Gaussian ω_B, flat one-sided PSD in [low, high] (docs/gimbal.md §5).
 
     ``roll``, ``pitch``, ``yaw`` are PSD levels, e.g. ``"0.01 (deg/s)**2/Hz"``; ``low = 0``
     makes the band a low-pass. Each axis draws from its own stream of ``seed``.
