@@ -14,7 +14,7 @@ from pathlib import Path
 from typing import Annotated, Literal
 
 import numpy as np
-from pydantic import BeforeValidator, Field, model_validator
+from pydantic import BeforeValidator, Discriminator, Field, Tag, model_validator
 
 from eots.config._base import Dimensional, Model
 from eots.io.tables import TableError, read_columns
@@ -120,6 +120,18 @@ class SinesBaseMotion(Model):
         return tuple(sorted({s.frequency for axis in AXES for s in getattr(self, axis)}))
 
 
+def _psd_level(value: object) -> object:
+    """Radians are dimensionless in pint, so "1 deg/s" would pass as a PSD: insist on a
+    squared rate per Hz."""
+    if isinstance(value, str) and not ("Hz" in value and re.search(r"\*\*\s*2|\^\s*2|²", value)):
+        raise ValueError(f"{value!r}: a PSD level is a squared rate per Hz, e.g. "
+                         "\"0.01 (deg/s)**2/Hz\"")
+    return value
+
+
+PsdLevel = Annotated[Dimensional("rad**2/s**2/Hz"), BeforeValidator(_psd_level)]
+
+
 class RandomBaseMotion(Model):
     """Seeded band-limited Gaussian ω_B, flat one-sided PSD in [low, high] (docs/gimbal.md §5).
 
@@ -128,9 +140,9 @@ class RandomBaseMotion(Model):
     """
 
     kind: Literal["random"] = "random"
-    roll: Dimensional("rad**2/s**2/Hz") = Field(default=0.0, ge=0)
-    pitch: Dimensional("rad**2/s**2/Hz") = Field(default=0.0, ge=0)
-    yaw: Dimensional("rad**2/s**2/Hz") = Field(default=0.0, ge=0)
+    roll: PsdLevel = Field(default=0.0, ge=0)
+    pitch: PsdLevel = Field(default=0.0, ge=0)
+    yaw: PsdLevel = Field(default=0.0, ge=0)
     low: Dimensional("Hz") = Field(default=0.0, ge=0)
     high: Dimensional("Hz") = Field(gt=0)
     seed: int = 0
@@ -159,9 +171,18 @@ class TableBaseMotion(Model):
         return ()
 
 
+BASE_MOTION_KINDS = ("constant", "sines", "random", "table")
+
+
+def _kind(value: object) -> object:
+    return value.get("kind") if isinstance(value, dict) else getattr(value, "kind", None)
+
+
 BaseMotion = Annotated[
-    ConstantBaseMotion | SinesBaseMotion | RandomBaseMotion | TableBaseMotion,
-    Field(discriminator="kind"),
+    Annotated[ConstantBaseMotion, Tag("constant")] | Annotated[SinesBaseMotion, Tag("sines")]
+    | Annotated[RandomBaseMotion, Tag("random")] | Annotated[TableBaseMotion, Tag("table")],
+    Discriminator(_kind, custom_error_type="base_motion_kind",
+                  custom_error_message=f"kind must be one of {', '.join(BASE_MOTION_KINDS)}"),
 ]
 
 
@@ -307,3 +328,50 @@ def check_gyro(gyro: Gyro, sample_period: float, field: str = "gyro") -> None:
         raise ValueError(f"{field}.bandwidth: {gyro.bandwidth:g} Hz is at or above the Nyquist "
                          f"rate {nyquist:g} Hz of the {sample_period * 1e3:g} ms sample period; "
                          f"use a bandwidth below {nyquist:g} Hz")
+
+
+# --- presets ----------------------------------------------------------------------------
+
+
+def _preset(kind: str, name_or_path: str | Path) -> tuple[Path, dict]:
+    from eots.config.presets import ConfigError, preset_root, read_toml
+
+    path = Path(name_or_path)
+    if path.suffix != ".toml":
+        path = preset_root() / kind / f"{name_or_path}.toml"
+        if not path.exists():
+            valid = sorted(p.stem for p in (preset_root() / kind).glob("*.toml"))
+            raise ConfigError(f"unknown {kind} preset {str(name_or_path)!r}; "
+                              f"valid: {', '.join(valid)}")
+    return path, read_toml(path)
+
+
+def load_gimbal(name_or_path: str | Path) -> Gimbal:
+    """A :class:`Gimbal` from a preset name (``presets/gimbal``) or a TOML file."""
+    from eots.config.presets import validate
+
+    path, data = _preset("gimbal", name_or_path)
+    return validate(Gimbal, data, str(path))
+
+
+class _BaseMotionFile(Model):
+    description: str = ""
+    base_motion: BaseMotion
+
+
+def base_motion_data(name_or_path: str | Path) -> dict:
+    """The raw ``[base_motion]`` table of a preset (``presets/base``) or TOML file."""
+    from eots.config.presets import ConfigError
+
+    path, data = _preset("base", name_or_path)
+    if "base_motion" not in data:
+        raise ConfigError(f"{path}: needs a [base_motion] table")
+    return dict(data["base_motion"])
+
+
+def load_base_motion(name_or_path: str | Path) -> BaseMotion:
+    """A validated base motion from a preset name or a TOML file; one-line errors."""
+    from eots.config.presets import validate
+
+    path, data = _preset("base", name_or_path)
+    return validate(_BaseMotionFile, data, str(path)).base_motion
