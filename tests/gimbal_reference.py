@@ -134,3 +134,42 @@ def pointing_error(r_ib: np.ndarray, theta, target) -> tuple[float, float]:
     elevation = np.arcsin(-t[2])
     cross = np.arcsin(t[1] / np.hypot(t[0], t[1]))
     return float(-elevation), float(-cross)
+
+
+@dataclass(frozen=True)
+class Drive:
+    """One axis's DC motor and modified LuGre friction (docs/model.md §1), SI radians."""
+
+    kt: float
+    ke: float
+    r: float
+    sigma0: float
+    sigma1: float
+    sigma2: float
+    fc: float
+    fs: float
+    ws: float
+    mu: float = 1.0
+    nu: float = 1.0
+
+
+def lugre(z: float, rate: float, d: Drive) -> tuple[float, float]:
+    """(F, z') of the modified LuGre model on the relative rate (docs/model.md §1)."""
+    g = (d.fc + (d.fs - d.fc) * np.exp(-((rate / d.ws) ** 2))) / d.sigma0
+    zdot = rate - abs(rate) * z / g
+    return d.mu * (d.sigma0 * z + d.sigma1 * zdot) + d.nu * d.sigma2 * rate, zdot
+
+
+def plant_rhs(x, voltages, disturbances, w, wd, p: Params, drives: tuple[Drive, Drive]):
+    """d/dt of x = (θa, θe, θa', θe', z_a, z_e, R_IB flattened row-major) for the two-axis
+    plant: motors Kt (U − Ke θ') / R on the relative rates, LuGre friction, disturbance,
+    Newton–Euler accelerations from :func:`accelerations`, Ṙ_IB = R_IB [ω_B]×."""
+    x = np.asarray(x, float)
+    theta, rates, z = x[0:2], x[2:4], x[4:6]
+    net, zdots = np.zeros(2), np.zeros(2)
+    for i, d in enumerate(drives):
+        friction, zdots[i] = lugre(z[i], rates[i], d)
+        net[i] = d.kt * (voltages[i] - d.ke * rates[i]) / d.r - friction - disturbances[i]
+    acc = accelerations(theta, rates, w, wd, net, p)
+    r_ib = x[6:15].reshape(3, 3)
+    return np.concatenate([rates, acc, zdots, (r_ib @ skew(np.asarray(w, float))).ravel()])

@@ -318,3 +318,61 @@ def test_gimbal_record_packs_the_config() -> None:
     assert azel_inertia(0.0, rec)[0] == pytest.approx(1.32)
     balanced = gimbal_record(g.model_copy(update={"imbalance": None}))
     assert balanced["imbalance_mass"] == 0.0
+
+
+def test_kernels_inline_into_a_kernel_without_the_numba_runtime() -> None:
+    """The engine compiles with _nrt=False: the kernels must not allocate. One step of
+    G7/G9 plus the sensors, compiled that way, equals the Python-level calls."""
+    from numba import njit
+
+    @njit(_nrt=False)
+    def step(x, G):
+        j_a, j_e, _ = azel_inertia(x[1], G)
+        tau_a, tau_e = azel_coupling(x[0], x[1], x[2], x[3], 0.1, -0.2, 0.05, 0.3, 0.1, -0.4, G)
+        g_a, g_e = gyro_rates(x[0], x[1], x[2], x[3], 0.1, -0.2, 0.05)
+        l_e, l_x = los_rates(x[0], x[1], x[2], x[3], 0.1, -0.2, 0.05)
+        q = attitude_rates(1.0, 0.01, 0.02, 0.03, 0.1, -0.2, 0.05)
+        e_el, e_xel = los_error(1.0, 0.01, 0.02, 0.03, x[0], x[1], 1.0, 0.1, -0.1)
+        return tau_a / j_a + tau_e / j_e + g_a + g_e + l_e + l_x + q[0] + q[3] + e_el + e_xel
+
+    G = gimbal_record(Gimbal(azimuth={"x": 0.25, "y": 0.2, "z": 0.32},
+                             elevation={"x": 0.8, "y": 1.32, "z": 1.0},
+                             imbalance={"mass": 5.0, "offset_z": 0.002}))
+    x = np.array([0.3, 0.2, 0.5, -0.4])
+    j_a, j_e, _ = azel_inertia(x[1], G)
+    tau = azel_coupling(*x, 0.1, -0.2, 0.05, 0.3, 0.1, -0.4, G)
+    q = attitude_rates(1.0, 0.01, 0.02, 0.03, 0.1, -0.2, 0.05)
+    expected = (tau[0] / j_a + tau[1] / j_e + sum(gyro_rates(*x, 0.1, -0.2, 0.05))
+                + sum(los_rates(*x, 0.1, -0.2, 0.05)) + q[0] + q[3]
+                + sum(los_error(1.0, 0.01, 0.02, 0.03, x[0], x[1], 1.0, 0.1, -0.1)))
+    assert step(x, G) == pytest.approx(expected, rel=1e-14)
+
+
+def test_reference_plant_on_a_fixed_base_at_zero_elevation_is_two_paper_axes(paper_axis) -> None:
+    """The reference two-axis RHS (for the engine's independent Radau check), balanced
+    eots-2axis gimbal at θe = 0 with no base motion, equals the single-axis kernel
+    ``axis_rates`` of each axis to 1e-12 (issue 8 (b) at the level of the equations)."""
+    from gimbal_reference import Drive, plant_rhs
+
+    from eots.config.gimbal import load_gimbal
+    from eots.model.axis import axis_rates, plant_vector
+
+    g = load_gimbal("eots-2axis")
+    p = Params(g.azimuth.x, g.azimuth.y, g.azimuth.z, g.elevation.x, g.elevation.y,
+               g.elevation.z)
+    m, f = paper_axis.motor, paper_axis.friction
+    drive = Drive(m.torque_constant, m.back_emf_constant, m.resistance, f.sigma0, f.sigma1,
+                  f.sigma2, f.coulomb, f.stiction, f.stribeck_velocity, 1.2, 0.8)
+    P = plant_vector(paper_axis.with_friction(mu=1.2, nu=0.8))
+    rng = np.random.default_rng(16)
+    for _ in range(100):
+        rates = rng.normal(0, 0.5, 2)
+        z = rng.uniform(-1e-4, 1e-4, 2)
+        u, delta = rng.normal(0, 5, 2), rng.normal(0, 0.5, 2)
+        x = [rng.uniform(-3, 3), 0.0, *rates, *z, *np.eye(3).ravel()]
+        dx = plant_rhs(x, u, delta, np.zeros(3), np.zeros(3), p, (drive, drive))
+        for i in range(2):
+            acc, zdot, _, _ = axis_rates(z[i], rates[i], u[i], delta[i], P)
+            assert dx[2 + i] == pytest.approx(acc, rel=1e-12, abs=1e-12)
+            assert dx[4 + i] == pytest.approx(zdot, rel=1e-12, abs=1e-15)
+        np.testing.assert_array_equal(dx[6:], 0.0)
