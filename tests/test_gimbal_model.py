@@ -317,7 +317,7 @@ def test_gimbal_record_packs_the_config() -> None:
     assert rec["imbalance_x"] == 0.001 and rec["gravity"] == 9.80665
     assert azel_inertia(0.0, rec)[0] == pytest.approx(1.32)
     balanced = gimbal_record(g.model_copy(update={"imbalance": None}))
-    assert balanced["imbalance_mass"] == 0.0
+    assert balanced["imbalance_mass"] == 0.0 and balanced["gravity"] == 9.80665
 
 
 def test_kernels_inline_into_a_kernel_without_the_numba_runtime() -> None:

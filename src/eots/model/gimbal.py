@@ -19,33 +19,29 @@ import numpy as np
 from numba import njit
 
 from eots.config.gimbal import Gimbal
+from eots.model.records import float_dtype, make_record
 
-GIMBAL_DTYPE = np.dtype([
-    ("az_inertia_x", np.float64),  # J_Ax: azimuth body about A's x, kg m²
-    ("az_inertia_y", np.float64),  # J_Ay
-    ("az_inertia_z", np.float64),  # J_Az: about the azimuth axis
-    ("el_inertia_x", np.float64),  # J_Ex: elevation body about the LOS
-    ("el_inertia_y", np.float64),  # J_Ey: about the elevation axis (= J_e)
-    ("el_inertia_z", np.float64),  # J_Ez
-    ("imbalance_mass", np.float64),  # m, kg (0: balanced)
-    ("imbalance_x", np.float64),  # l_x: mass-centre offset along E's x, m
-    ("imbalance_z", np.float64),  # l_z: along E's z, m
-    ("gravity", np.float64),  # g, m/s², along B's z (level base)
-])
+#: Fields of the gimbal record: principal inertias (kg m²) of the azimuth body in A
+#: (J_Ax, J_Ay, J_Az) and of the elevation body in E (J_Ex, J_Ey = J_e, J_Ez); the
+#: elevation body's imbalance mass m (kg, 0 = balanced), its mass-centre offsets l_x, l_z
+#: (m) along E's x and z, and gravity g (m/s²) along B's z (docs/gimbal.md §3).
+GIMBAL_FIELDS = ("az_inertia_x", "az_inertia_y", "az_inertia_z",
+                 "el_inertia_x", "el_inertia_y", "el_inertia_z",
+                 "imbalance_mass", "imbalance_x", "imbalance_z", "gravity")
+GIMBAL_DTYPE = float_dtype(GIMBAL_FIELDS)
 
 
 def gimbal_record(gimbal: Gimbal) -> np.void:
     """Pack a :class:`Gimbal` into one :data:`GIMBAL_DTYPE` record (a numba Record)."""
-    rec = np.zeros(1, dtype=GIMBAL_DTYPE)[0]
-    for body, prefix in ((gimbal.azimuth, "az"), (gimbal.elevation, "el")):
-        for axis in "xyz":
-            rec[f"{prefix}_inertia_{axis}"] = getattr(body, axis)
-    if gimbal.imbalance is not None:
-        rec["imbalance_mass"] = gimbal.imbalance.mass
-        rec["imbalance_x"] = gimbal.imbalance.offset_x
-        rec["imbalance_z"] = gimbal.imbalance.offset_z
-        rec["gravity"] = gimbal.imbalance.gravity
-    return rec
+    values = {f"{prefix}_inertia_{axis}": getattr(body, axis)
+              for body, prefix in ((gimbal.azimuth, "az"), (gimbal.elevation, "el"))
+              for axis in "xyz"}
+    imb = gimbal.imbalance
+    values |= {"imbalance_mass": imb.mass if imb else 0.0,
+               "imbalance_x": imb.offset_x if imb else 0.0,
+               "imbalance_z": imb.offset_z if imb else 0.0,
+               "gravity": imb.gravity if imb else 9.80665}
+    return make_record(GIMBAL_DTYPE, values)
 
 
 @njit(cache=True, inline="always")
