@@ -232,28 +232,41 @@ def _advance(X, t, h, ideal, u_hold, P, cp, signals, W, xc, dxc, rlc, tmp):
     """
     n = X.size
     sig = _signals_at(ideal, signals, t + 0.5 * h)
-    for i in range(n):
-        _etd_weights(W, i, h)
-        W[_K1, i] = W[_F, i] + W[_L0, i] * W[_Y, i]
-        W[_A, i] = W[_E2, i] * W[_Y, i] + W[_P1, i] * W[_K1, i]
-        W[_XS, i] = W[_A, i]
+    etd_first_stage(W, n, h)
     # stages 2–4 in one loop, so that the law is compiled (inlined) once, not three times
     for stage in range(2, 5):
         if stage == 4:
             sig = _signals_at(ideal, signals, t + h)
         _rates(W, ideal, u_hold, P, cp, sig, xc, dxc, rlc, tmp)
-        for i in range(n):
-            slope = W[_F, i] + W[_L0, i] * W[_XS, i]
-            if stage == 2:
-                W[_K2, i] = slope
-                W[_XS, i] = W[_E2, i] * W[_Y, i] + W[_P1, i] * slope
-            elif stage == 3:
-                W[_K3, i] = slope
-                W[_XS, i] = W[_E2, i] * W[_A, i] + W[_P1, i] * (2.0 * slope - W[_K1, i])
-            else:
-                X[i] = (W[_E, i] * W[_Y, i] + W[_FU, i] * W[_K1, i]
-                        + W[_FAB, i] * (W[_K2, i] + W[_K3, i]) + W[_FC, i] * slope)
+        etd_stage(W, n, stage, X)
     X[1] = rate_from_momentum(X[1], X[2], P)
+
+
+@njit(cache=True, inline="always")
+def etd_first_stage(W, n, h):
+    """The ETD weights of each state and the stage-2 state a (rates at Y in W[_F])."""
+    for i in range(n):
+        _etd_weights(W, i, h)
+        W[_K1, i] = W[_F, i] + W[_L0, i] * W[_Y, i]
+        W[_A, i] = W[_E2, i] * W[_Y, i] + W[_P1, i] * W[_K1, i]
+        W[_XS, i] = W[_A, i]
+
+
+@njit(cache=True, inline="always")
+def etd_stage(W, n, stage, X):
+    """With the rates of stage ``stage`` (2, 3, 4) in W[_F]: the next stage state, or the
+    new state in X[:n] after stage 4 (in Y's variables: momenta where the rates are)."""
+    for i in range(n):
+        slope = W[_F, i] + W[_L0, i] * W[_XS, i]
+        if stage == 2:
+            W[_K2, i] = slope
+            W[_XS, i] = W[_E2, i] * W[_Y, i] + W[_P1, i] * slope
+        elif stage == 3:
+            W[_K3, i] = slope
+            W[_XS, i] = W[_E2, i] * W[_A, i] + W[_P1, i] * (2.0 * slope - W[_K1, i])
+        else:
+            X[i] = (W[_E, i] * W[_Y, i] + W[_FU, i] * W[_K1, i]
+                    + W[_FAB, i] * (W[_K2, i] + W[_K3, i]) + W[_FC, i] * slope)
 
 
 @njit(cache=True, _nrt=False)

@@ -25,16 +25,21 @@ from types import ModuleType
 from eots.control.registry import ControllerKind
 
 PLACEHOLDER = "LAW: Any = None  # <bound per controller kind by eots.sim.kernels>"
-ENTRY_POINTS = ("run_ideal", "run_rig", "sample_update", "evaluate")
 
 
 def _engine_source() -> str:
-    from eots.sim import engine
+    """eots/sim/engine.py, then eots/sim/engine_azel.py without the imports it takes from
+    the engine (one module: the two-axis loops call the same bound law)."""
+    from eots.sim import engine, engine_azel
 
     text = Path(inspect.getfile(engine)).read_text()
+    azel = Path(inspect.getfile(engine_azel)).read_text()
     if PLACEHOLDER not in text:
         raise RuntimeError("eots.sim.engine lost its LAW placeholder line")
-    return text
+    start, end = azel.index("# <template-imports>"), azel.index("# </template-imports>")
+    azel = azel[:start] + azel[end:].replace("from __future__ import annotations\n", "")
+    return text + "\n\n# --- eots/sim/engine_azel.py ---\n" + azel.replace(
+        "from __future__ import annotations\n", "")
 
 
 def _importable(function) -> tuple[str, str] | None:

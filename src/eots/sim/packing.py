@@ -9,6 +9,7 @@ from pathlib import Path
 import numpy as np
 from scipy import interpolate, signal
 
+from eots.config.plant import Axis
 from eots.config.rig import BackwardDifference, Rig, TrackingObserver
 from eots.config.scenario import Scenario
 from eots.config.signals import (
@@ -96,7 +97,7 @@ def pack_disturbance(dist: Disturbance, duration: float) -> tuple[np.ndarray, np
     return np.array(p), np.ascontiguousarray(table)
 
 
-def pack_rate_estimator(rig: Rig, scenario: Scenario) -> tuple[int, np.ndarray]:
+def pack_rate_estimator(rig: Rig, nominal: Axis) -> tuple[int, np.ndarray]:
     """(kind, params) for :func:`eots.sim.rate_estimators.estimate_rate`."""
     est = rig.rate_estimator
     ts = rig.sample_period
@@ -104,7 +105,7 @@ def pack_rate_estimator(rig: Rig, scenario: Scenario) -> tuple[int, np.ndarray]:
         alpha = 0.0 if est.cutoff is None else 1.0 - math.exp(-2 * math.pi * est.cutoff * ts)
         return BACKWARD_DIFFERENCE, np.array([float(est.window), alpha])
     if isinstance(est, TrackingObserver):
-        m = scenario.controller_model.motor
+        m = nominal.motor
         wb = 2 * math.pi * est.bandwidth
         return ESO, np.array([wb, m.input_gain,
                               m.torque_constant * m.back_emf_constant / (m.inertia * m.resistance),
@@ -112,12 +113,14 @@ def pack_rate_estimator(rig: Rig, scenario: Scenario) -> tuple[int, np.ndarray]:
     raise TypeError(f"unknown rate estimator {type(est).__name__}")
 
 
-def pack_rig(scenario: Scenario, substeps: int, n_samples: int) -> RigInputs:
-    """The sampled loop's inputs, with the seeded angle noise of every sample."""
-    rig = scenario.rig
-    noise = (np.random.default_rng(rig.seed).normal(0.0, rig.angle_noise_std, n_samples)
+def pack_rig(rig: Rig, nominal: Axis, substeps: int, n_samples: int,
+             seed_offset: int = 0) -> RigInputs:
+    """The sampled loop's inputs, with the seeded angle noise of every sample (seed
+    ``rig.seed + seed_offset``: the second gimbal axis draws its own noise)."""
+    noise = (np.random.default_rng(rig.seed + seed_offset).normal(0.0, rig.angle_noise_std,
+                                                                  n_samples)
              if rig.angle_noise_std > 0 else np.zeros(n_samples))
-    est_kind, ep = pack_rate_estimator(rig, scenario)
+    est_kind, ep = pack_rate_estimator(rig, nominal)
     return RigInputs(ts=rig.sample_period, substeps=substeps,
                      resolution=rig.encoder_resolution, noise=noise, est_kind=est_kind,
                      est_params=ep, delay=bool(rig.computation_delay))

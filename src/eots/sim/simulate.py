@@ -7,6 +7,7 @@ import warnings
 
 import numpy as np
 
+from eots.config.gimbal_scenario import GimbalScenario
 from eots.config.scenario import Scenario
 from eots.sim.engine import LOG_COLUMNS, N_LOG, N_PLANT, OK, PLANT_STATES, TOO_FAST
 from eots.sim.kernels import kernels_for
@@ -35,13 +36,18 @@ def _steps(span: float, step: float, what: str) -> int:
     return round(n)
 
 
-def simulate(scenario: Scenario, *, throw: bool = True) -> Result:
+def simulate(scenario: Scenario | GimbalScenario, *, throw: bool = True) -> Result:
     """Run ``scenario`` on the compiled engine and return its :class:`Result`.
 
     A diverging run raises :class:`SimulationDiverged` with the time and state of
     failure; with ``throw=False`` it returns the partial :class:`Result` instead, with
     ``success = False`` and the same text in ``message`` (diffrax's ``throw=False``).
+    A :class:`~eots.config.gimbal_scenario.GimbalScenario` runs on the two-axis engine.
     """
+    if isinstance(scenario, GimbalScenario):
+        from eots.sim.simulate_azel import simulate_azel
+
+        return simulate_azel(scenario, _steps, throw, SimulationDiverged)
     k = pack(scenario)
     states = k.kind.states
     X = np.zeros(N_PLANT + len(states))
@@ -66,7 +72,8 @@ def simulate(scenario: Scenario, *, throw: bool = True) -> Result:
         logs = np.empty((N_LOG + len(states), n * substeps // every + 1))
         rows, status, t_end = kernels.run_rig(X, k.plant, k.controller, k.signals,
                                               pack_steps(h, n, every, solver.max_rate),
-                                              pack_rig(scenario, substeps, n), logs)
+                                              pack_rig(rig, scenario.controller_model, substeps, n),
+                                              logs)
     message = ""
     if status != OK:
         names = (*PLANT_STATES, *states)

@@ -1,0 +1,98 @@
+"""A two-axis scenario: an az-el gimbal on a moving base, one controller per axis (docs/gimbal.md).
+
+Each axis has its own motor and LuGre friction (an :class:`Axis`), disturbance, gains
+and reference. The references are the inertial angles φ about the gimbal axes
+(docs/gimbal.md §4): constant zero holds the line of sight still in inertial space
+(stabilisation); a moving reference follows a target moving in inertial space (the
+LOS error is measured against the direction at the references' azimuth and elevation).
+Both axes use the same controller kind (one compiled engine), each with its own gains.
+"""
+
+from __future__ import annotations
+
+from typing import Literal
+
+from pydantic import Field, model_validator
+
+from eots.config._base import Dimensional, Model
+from eots.config.gimbal import BaseMotion, ConstantBaseMotion, Gimbal, Gyro, check_gyro
+from eots.config.plant import Axis
+from eots.config.rig import Rig, Solver
+from eots.config.scenario import GainsField, ReferenceField
+from eots.config.signals import Disturbance
+
+AXIS_NAMES = ("azimuth", "elevation")
+
+
+class GimbalAxis(Model):
+    """One gimbal axis: plant, controller, reference (inertial angle), disturbance, gyro."""
+
+    name: Literal["azimuth", "elevation"]
+    axis: Axis
+    controller: GainsField
+    reference: ReferenceField
+    disturbance: Disturbance = Disturbance()
+    gyro: Gyro | None = None
+
+    @property
+    def controller_model(self) -> Axis:
+        """The axis the controller believes in: μ = ν = 1 (as for one axis)."""
+        return self.axis.with_friction(mu=1.0, nu=1.0)
+
+
+class Sensors(Model):
+    """Which rate each controller reads on the rig: ``encoder`` (the rig's rate estimator
+    on the encoder angle), ``gyro`` (the axis's rate gyro) or ``blend`` (``blend`` × gyro
+    + (1 − ``blend``) × encoder-derived)."""
+
+    rate_source: Literal["encoder", "gyro", "blend"] = "gyro"
+    blend: float = Field(default=0.5, ge=0, le=1)
+
+
+class GimbalScenario(Model):
+    """Everything one two-axis simulation needs (``axes``: azimuth, then elevation)."""
+
+    name: str = "custom"
+    gimbal: Gimbal
+    axes: tuple[GimbalAxis, ...]
+    base_motion: BaseMotion = ConstantBaseMotion()
+    sensors: Sensors = Sensors()
+    rig: Rig = Rig()
+    solver: Solver = Solver()
+    duration: Dimensional("s") = Field(gt=0)
+    controller_id: str = ""
+
+    @model_validator(mode="after")
+    def _check(self) -> GimbalScenario:
+        names = tuple(a.name for a in self.axes)
+        if len(self.axes) == 1:
+            raise ValueError("axes: a gimbal scenario has 2 axes (azimuth, elevation); one "
+                             "axis is a single-axis scenario ([axis], [controller] tables)")
+        if names != AXIS_NAMES:
+            raise ValueError(f"axes: expected 2 axes named azimuth, elevation in that order; "
+                             f"got {len(self.axes)}: {', '.join(names) or 'none'}")
+        kinds = {a.controller.kind for a in self.axes}
+        if len(kinds) != 1:
+            raise ValueError(f"axes: both axes must use the same controller kind (one compiled "
+                             f"engine); got {', '.join(sorted(kinds))}")
+        if self.rig.mode == "rig":
+            if self.rig.sample_period < self.solver.step * (1 - 1e-9):
+                raise ValueError(f"rig.sample_period ({self.rig.sample_period:g} s) must not be "
+                                 f"shorter than solver.step ({self.solver.step:g} s)")
+            for a in self.axes:
+                if a.gyro is not None:
+                    check_gyro(a.gyro, self.rig.sample_period, f"axes.{a.name}.gyro")
+                elif self.sensors.rate_source != "encoder":
+                    raise ValueError(f"axes.{a.name}.gyro: missing, but sensors.rate_source = "
+                                     f"{self.sensors.rate_source!r} reads a gyro")
+        if self.solver.log_period > self.duration:
+            raise ValueError("solver.log_period exceeds the duration")
+        return self
+
+    @property
+    def azimuth(self) -> GimbalAxis:
+        return self.axes[0]
+
+    @property
+    def elevation(self) -> GimbalAxis:
+        return self.axes[1]

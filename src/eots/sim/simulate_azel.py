@@ -1,0 +1,74 @@
+"""``simulate`` for a :class:`GimbalScenario`: the two-axis engine (docs/gimbal.md)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from eots.config.gimbal_scenario import GimbalScenario
+from eots.sim.engine import OK, TOO_FAST
+from eots.sim.engine_azel import AXIS_COLUMNS, AZEL_SHARED_COLUMNS, AZEL_STATES, N_AZEL
+from eots.sim.kernels import kernels_for
+from eots.sim.packing import pack_steps
+from eots.sim.packing_azel import pack_azel, pack_azel_rig
+from eots.sim.result import Result
+
+SUFFIX = {"azimuth": "az", "elevation": "el"}
+
+
+def column_names(states: tuple[str, ...]) -> tuple[str, ...]:
+    """The two-axis log's signal names: shared, then per axis with suffix _az / _el."""
+    per_axis = [f"{c}_{s}" for s in ("az", "el") for c in (*AXIS_COLUMNS, *states)]
+    return (*AZEL_SHARED_COLUMNS, *per_axis)
+
+
+def simulate_azel(scenario: GimbalScenario, steps_of, throw: bool, diverged) -> Result:
+    """Run the two-axis engine (``steps_of(span, step, what)`` checks whole multiples;
+    ``diverged(message, time, state)`` is the exception raised when ``throw``)."""
+    k = pack_azel(scenario)
+    states = k.kind.states
+    n_c = len(states)
+    X = np.zeros(N_AZEL + 2 * n_c)
+    X[8] = 1.0  # base attitude: identity quaternion
+    X[N_AZEL:] = k.state0
+    solver, rig = scenario.solver, scenario.rig
+    kernels = kernels_for(k.kind)
+    rows_total = len(AZEL_SHARED_COLUMNS) + 2 * (len(AXIS_COLUMNS) + n_c)
+    if rig.mode == "ideal":
+        h = solver.step
+        n = steps_of(scenario.duration, h, "duration / solver.step")
+        every = max(1, steps_of(solver.log_period, h, "solver.log_period / solver.step"))
+        logs = np.empty((rows_total, n // every + 1))
+        rows, status, t_end = kernels.run_azel_ideal(
+            X, k.plant, k.controllers, k.signals, pack_steps(h, n, every, solver.max_rate), logs)
+    else:
+        ts = rig.sample_period
+        substeps = max(1, math.ceil(ts / solver.step - 1e-9))
+        n = steps_of(scenario.duration, ts, "duration / rig.sample_period")
+        h = ts / substeps
+        every = max(1, steps_of(solver.log_period, h, "solver.log_period / plant step"))
+        logs = np.empty((rows_total, n * substeps // every + 1))
+        rig_a, rig_e, sensors = pack_azel_rig(scenario, substeps, n)
+        rows, status, t_end = kernels.run_azel_rig(
+            X, k.plant, k.controllers, k.signals, pack_steps(h, n, every, solver.max_rate),
+            rig_a, rig_e, sensors, logs)
+    message = ""
+    if status != OK:
+        names = (*AZEL_STATES, *(f"{s}_{a}" for a in ("az", "el") for s in states))
+        state = dict(zip(names, map(float, X), strict=True))
+        why = (f"|rate| exceeded solver.max_rate = {solver.max_rate:g} rad/s"
+               if status == TOO_FAST else "the state became non-finite")
+        message = (f"scenario {scenario.name!r} ({k.kind.name}, two axes) diverged at t = "
+                   f"{t_end:.6g} s: {why}; state: "
+                   + ", ".join(f"{n}={v:.4g}" for n, v in state.items()))
+        if throw:
+            raise diverged(message, t_end, state)
+    signals = dict(zip(column_names(states), logs[:, :rows], strict=True))
+    for a in ("az", "el"):
+        signals[f"error_{a}"] = signals[f"inertial_angle_{a}"] - signals[f"yd_{a}"]
+    return Result(signals, scenario.model_dump(mode="json"),
+                  {"step_s": h, "mode": rig.mode, "axes": 2,
+                   "controller": scenario.controller_id or k.kind.name,
+                   "status": "diverged" if status != OK else "ok"},
+                  success=status == OK, message=message)
