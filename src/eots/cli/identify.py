@@ -1,4 +1,8 @@
-"""``eots identify static|presliding|experiment``: friction identification (docs/model.md §5)."""
+"""``eots identify static|presliding|experiment``: friction identification (docs/model.md §5).
+
+Exit codes: 0 every identified parameter reliable (or ``--accept-unreliable``), 2 bad
+input, 3 a parameter is unreliable (its reason is printed; no identified.toml is written).
+"""
 
 from __future__ import annotations
 
@@ -15,13 +19,21 @@ from eots.cli.commands import fail, number_or_quantity
 from eots.config._base import first_error_line
 from eots.config.presets import ConfigError, load_axis
 
+EXIT_UNRELIABLE = 3
+EXIT_CODES = ("Exit codes: 0 every identified parameter is reliable (or --accept-unreliable "
+              "was given); 2 bad input; 3 a parameter is unreliable: its reason is printed, "
+              "the other outputs are written, identified.toml is not.")
 identify_app = typer.Typer(no_args_is_help=True, add_completion=False,
-                           help="Identify LuGre friction from test data or the simulated rig.")
+                           help="Identify LuGre friction from test data or the simulated rig. "
+                                + EXIT_CODES)
 
 AsJson = Annotated[bool, typer.Option("--json", help="print the fitted parameters as JSON (SI)")]
 Out = Annotated[Path | None, typer.Option(help="directory for the JSON summary, figure and "
                                                 "axis TOML")]
 Name = Annotated[str, typer.Option(help="name of the identified axis in its TOML")]
+Accept = Annotated[bool, typer.Option(
+    "--accept-unreliable", help="write identified.toml and exit 0 even when a parameter is "
+    "unreliable (its description names them)")]
 DIRECTION_HELP = ("both: one odd curve for both directions; positive/negative: that side "
                   "only; each: both together and each side alone")
 
@@ -47,28 +59,32 @@ def _run(job, *args, **kwargs):
 
 
 def _finish(outcome, out: Path | None, printed: dict[str, Any], as_json: bool,
-            lines: list[str]) -> None:
-    """Print ``printed`` as JSON, or ``lines`` for a human; then write the files."""
-    from eots.identify.io import write_files
+            lines: list[str], command: str, accept: bool) -> None:
+    """Print ``printed`` as JSON, or ``lines`` for a human; write the files; exit 3 when a
+    parameter is unreliable and not accepted."""
+    from eots.identify.io import write_outputs
 
     typer.echo(json.dumps(printed, indent=2, allow_nan=False) if as_json else "\n".join(lines))
     if out is not None:
         try:
-            written = write_files(out, outcome.files)
-        except OSError as exc:
+            written, removed = write_outputs(out, outcome.files, command)
+        except (OSError, ValueError) as exc:
             raise fail(f"cannot write to {out}: {exc}") from None
         if not as_json:
             typer.echo("wrote " + ", ".join(str(p) for p in written))
-
-
-def _entry_lines(entries: dict[str, Any]) -> list[str]:
-    return [f"{name:10s} {_pm(entry)}" for name, entry in entries.items()
-            if isinstance(entry, dict) and "value" in entry]
-
-
-def _pm(entry: dict[str, float | None]) -> str:
-    err = entry["stderr"]
-    return f"{entry['value']:.6g}" + ("" if err is None else f" ± {err:.2g}")
+        if removed:
+            typer.echo("removed the earlier run's " + ", ".join(str(p) for p in removed),
+                       err=True)
+    if not outcome.unreliable:
+        return
+    names = ", ".join(outcome.unreliable)
+    if accept:
+        typer.echo(f"warning: unreliable {names} accepted (--accept-unreliable)", err=True)
+        return
+    withheld = (" identified.toml was not written (--accept-unreliable writes it);"
+                if outcome.preset_withheld else "")
+    typer.echo(f"error: unreliable: {names};{withheld} exit code {EXIT_UNRELIABLE}", err=True)
+    raise typer.Exit(code=EXIT_UNRELIABLE)
 
 
 def _axis(preset: str):
@@ -94,23 +110,34 @@ def static(
     direction: Annotated[str, typer.Option(help=DIRECTION_HELP)] = "both",
     velocity_unit: Annotated[str, typer.Option(help="unit of the velocity column")] = "rad/s",
     torque_unit: Annotated[str, typer.Option(help="unit of the torque column")] = "N*m",
+    torque_noise: Annotated[str | None, typer.Option(
+        help="standard deviation of one measured steady torque, e.g. '0.02 N*m', for the "
+             "misfit check (default: 1 % of the median |torque|)")] = None,
     name: Name = "identified",
+    accept_unreliable: Accept = False,
 ) -> None:
-    """Fit Fc, Fs, ωs, σ2 of the Stribeck curve (eq. 7–10) to a constant-speed test."""
+    """Fit Fc, Fs, ωs, σ2 of the Stribeck curve (eq. 7–10) to a constant-speed test.
+
+    Exit codes: 0 reliable (or --accept-unreliable), 2 bad input, 3 a parameter is
+    unreliable (no identified.toml is written).
+    """
     from eots.identify.outputs import static_entries
+    from eots.identify.table import parameter_table
     from eots.identify.workflow import static_job
 
     axis = _axis(preset) if preset else None
+    noise = _quantity(torque_noise, "N*m", "--torque-noise") if torque_noise else None
     outcome = _run(static_job, file, velocity_unit=velocity_unit, torque_unit=torque_unit,
-                   direction=direction, preset=axis, name=name)
+                   direction=direction, preset=axis, name=name, torque_noise=noise,
+                   accept_unreliable=accept_unreliable)
     fit = outcome.static
     entries = static_entries(fit)
-    lines = [*_entry_lines(entries),
-             f"  (omega_s = {math.degrees(fit.params_['omega_s']):.6g} deg/s; rms residual "
-             f"{fit.rms_:.3g} N m over {fit.n_} points)"]
-    lines += [f"{side} side: " + ", ".join(f"{k} {_pm(v)}" for k, v in entry.items())
-              for side, entry in entries.get("directions", {}).items()]
-    _finish(outcome, out, entries, as_json, lines)
+    lines = [*parameter_table(entries),
+             f"rms residual {fit.rms_:.3g} N m over {fit.n_} points; noise floor "
+             f"{fit.noise_floor_:.3g} N m"]
+    for side, entry in entries.get("directions", {}).items():
+        lines += ["", f"{side} side only:", *parameter_table(entry)]
+    _finish(outcome, out, entries, as_json, lines, "static", accept_unreliable)
 
 
 def presliding(
@@ -127,23 +154,34 @@ def presliding(
     c2: Annotated[float, typer.Option(help="weight of the max error (eq. 15)")] = 0.0,
     resolution: Annotated[str | None, typer.Option(
         help="encoder resolution, e.g. '0.001 deg' (default: read from the data)")] = None,
+    angle_noise: Annotated[str, typer.Option(
+        help="angle noise std before quantisation, for the misfit check")] = "0 deg",
     name: Name = "identified",
+    accept_unreliable: Accept = False,
 ) -> None:
-    """Fit σ0, σ1 (eq. 11–15) to a presliding test: torque held between samples, angle."""
-    from eots.identify.outputs import parameter_entries
+    """Fit σ0, σ1 (eq. 11–15) to a presliding test: torque held between samples, angle.
+
+    Exit codes: 0 reliable (or --accept-unreliable), 2 bad input, 3 a parameter is
+    unreliable (no identified.toml is written).
+    """
+    from eots.identify.outputs import presliding_entries
+    from eots.identify.table import parameter_table
     from eots.identify.workflow import presliding_job
 
     axis = _axis(preset)
     step = _quantity(resolution, "rad", "--resolution") if resolution else None
+    noise = _quantity(angle_noise, "rad", "--angle-noise")
     outcome = _run(presliding_job, file, axis, time_unit=time_unit, torque_unit=torque_unit,
-                   angle_unit=angle_unit, c1=c1, c2=c2, resolution=step, name=name)
+                   angle_unit=angle_unit, c1=c1, c2=c2, resolution=step, name=name,
+                   angle_noise=noise, accept_unreliable=accept_unreliable)
     fit = outcome.presliding
-    entries = parameter_entries(fit.params_, fit.stderr_)
-    lines = [*_entry_lines(entries),
-             f"  (first guess eq. 11–12: sigma0 {fit.initial_guess_['sigma0']:.6g}, sigma1 "
-             f"{fit.initial_guess_['sigma1']:.6g}; rms residual {math.degrees(fit.rms_):.3g} "
-             "deg)"]
-    _finish(outcome, out, entries, as_json, lines)
+    entries = presliding_entries(fit)
+    floor = "unknown" if fit.noise_floor_ is None else f"{math.degrees(fit.noise_floor_):.3g} deg"
+    lines = [*parameter_table(entries),
+             f"first guess eq. 11–12: sigma0 {fit.initial_guess_['sigma0']:.6g} N m/rad, sigma1 "
+             f"{fit.initial_guess_['sigma1']:.6g} N m s/rad; rms residual "
+             f"{math.degrees(fit.rms_):.3g} deg, noise floor {floor}"]
+    _finish(outcome, out, entries, as_json, lines, "presliding", accept_unreliable)
 
 
 def experiment(
@@ -169,8 +207,16 @@ def experiment(
     angle_unit: Annotated[str, typer.Option(help="angle unit in presliding.csv")] = "rad",
     as_json: Annotated[bool, typer.Option("--json", help="print the comparison as JSON")
                        ] = False,
+    accept_unreliable: Accept = False,
 ) -> None:
-    """Simulate static and presliding tests on a preset, fit, compare with the truth, plot."""
+    """Simulate static and presliding tests on a preset, fit, compare with the truth, plot.
+
+    The default 0.01° encoder cannot measure the published ωs = 0.01 deg/s (see
+    docs/identification.md); a form that identifies paper-2019-swapped reliably:
+    --encoder-resolution '1e-6 deg' --loop-bandwidth '150 rad/s' --min-speed '0.002 deg/s'.
+    Exit codes: 0 reliable (or --accept-unreliable), 2 bad input, 3 a parameter is
+    unreliable (no identified.toml is written).
+    """
     from eots.identify.experiments import IDENTIFICATION_RIG, StaticExperiment
     from eots.identify.workflow import experiment_job
 
@@ -188,16 +234,14 @@ def experiment(
             "min_speed": min_speed, "max_speed": max_speed})
     except ValidationError as exc:
         raise fail(first_error_line(exc)) from None
+    from eots.identify.table import parameter_table
+
     outcome = _run(experiment_job, truth, rig=rig, static_design=design,
                    units={"velocity": velocity_unit, "torque": torque_unit, "time": time_unit,
-                          "angle": angle_unit})
+                          "angle": angle_unit}, accept_unreliable=accept_unreliable)
     table = outcome.summary["comparison"]
-    lines = [f"{'parameter':10s} {'truth':>12s} {'estimate':>12s} {'stderr':>10s} {'error':>8s}"]
-    for key, row in table.items():
-        err = "—" if row["stderr"] is None else f"{row['stderr']:.2g}"
-        lines.append(f"{key:10s} {row['truth']:12.6g} {row['estimate']:12.6g} {err:>10s} "
-                     f"{100 * row['relative_error']:+7.2f}%")
-    _finish(outcome, out, table, as_json, lines)
+    _finish(outcome, out, table, as_json, parameter_table(table), "experiment",
+            accept_unreliable)
 
 
 def _quantity(text: str, si_unit: str, option: str) -> float:

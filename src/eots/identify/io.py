@@ -3,12 +3,18 @@
 Static files have the header ``velocity,torque``; presliding files ``time,torque,angle``.
 The units of the columns are chosen by the caller (CLI flags such as
 ``--velocity-unit deg/s``) and converted by pint; inside, everything is SI radians.
+
+``write_outputs`` keeps a manifest in the output folder (``MANIFEST``: which identify
+command wrote each file), so that a rerun of a command removes the files its earlier run
+wrote and this one does not (e.g. an ``identified.toml`` withheld as unreliable), and
+leaves the files of the other commands and of the user alone.
 """
 
 from __future__ import annotations
 
 import contextlib
 import io
+import json
 import uuid
 from pathlib import Path
 
@@ -23,6 +29,9 @@ from eots.units import from_si, has_dimension
 STATIC_SI = {"velocity": "rad/s", "torque": "N*m"}
 PRESLIDING_SI = {"time": "s", "torque": "N*m", "angle": "rad"}
 CSV_FIRST_ROW = 2  # the header is line 1
+#: The manifest of an output folder: {"tool": MANIFEST_TOOL, "files": {name: command}}.
+MANIFEST = "identify-manifest.json"
+MANIFEST_TOOL = "eots identify"
 
 
 def check_units(units: dict[str, str], si_units: dict[str, str]) -> None:
@@ -93,3 +102,40 @@ def write_files(directory: Path | str, files: dict[str, bytes]) -> list[Path]:
         for _, tmp in staged:
             with contextlib.suppress(FileNotFoundError):
                 tmp.unlink()
+
+
+def _manifest(directory: Path) -> dict[str, str]:
+    """The {file: command} record of the folder's earlier identify runs ({} if none)."""
+    path = directory / MANIFEST
+    if not path.is_file():
+        return {}
+    try:
+        data = json.loads(path.read_text())
+        files = data["files"] if data.get("tool") == MANIFEST_TOOL else None
+    except (ValueError, KeyError, AttributeError, TypeError):
+        files = None
+    if not isinstance(files, dict):
+        raise ValueError(f"{path} is not an eots identify manifest; remove it or choose "
+                         "another folder")
+    return {str(k): str(v) for k, v in files.items()}
+
+
+def write_outputs(directory: Path | str, files: dict[str, bytes], command: str
+                  ) -> tuple[list[Path], list[Path]]:
+    """Write ``files`` (all or none) with the folder's manifest, then remove the files an
+    earlier run of ``command`` wrote there that this run did not; returns (written, removed).
+    """
+    directory = Path(directory)
+    earlier = _manifest(directory) if directory.is_dir() else {}
+    stale = [name for name, by in earlier.items() if by == command and name not in files]
+    record = {name: by for name, by in earlier.items() if name not in stale}
+    record |= dict.fromkeys(files, command)
+    manifest = json.dumps({"tool": MANIFEST_TOOL, "files": record}, indent=2) + "\n"
+    written = write_files(directory, files | {MANIFEST: manifest.encode()})
+    removed = []
+    for name in stale:
+        path = directory / name
+        if path.is_file():
+            path.unlink()
+            removed.append(path)
+    return written[:-1], removed

@@ -17,6 +17,7 @@ from matplotlib.figure import Figure
 from eots.config.plant import Axis
 from eots.identify.presliding import UNITS as PRESLIDING_UNITS
 from eots.identify.presliding import PreslidingFit
+from eots.identify.reliability import Reliability, reason
 from eots.identify.static import UNITS as STATIC_UNITS
 from eots.identify.static import StaticFrictionFit
 from eots.units import from_si
@@ -46,20 +47,33 @@ def _number(value: float) -> float | None:
     return float(value) if math.isfinite(value) else None
 
 
-def parameter_entries(params: dict[str, float], stderr: dict[str, float]
-                      ) -> dict[str, dict[str, float | None]]:
-    """``{name: {"value": …, "stderr": …}}`` in SI; a non-finite stderr becomes null."""
-    return {name: {"value": float(v), "stderr": _number(stderr[name])}
+def parameter_entries(params: dict[str, float], stderr: dict[str, float],
+                      verdicts: Reliability) -> dict[str, dict[str, Any]]:
+    """``{name: {"value", "stderr", "reliable", "reason"}}`` in SI; a non-finite stderr
+    becomes null, ``reason`` is null for a reliable parameter."""
+    return {name: {"value": float(v), "stderr": _number(stderr[name]),
+                   "reliable": not verdicts[name], "reason": reason(verdicts, name)}
             for name, v in params.items()}
+
+
+def not_identified(names: tuple[str, ...], why: str) -> dict[str, dict[str, Any]]:
+    """Entries of parameters the data could not give at all (value and stderr null)."""
+    return {name: {"value": None, "stderr": None, "reliable": False,
+                   "reason": f"not identified: {why}"} for name in names}
 
 
 def static_entries(fit: StaticFrictionFit) -> dict[str, Any]:
     """The ``--json`` object of a static fit: Fc, Fs, omega_s, sigma2 (+ per direction)."""
-    out: dict[str, Any] = parameter_entries(fit.params_, fit.stderr_)
+    out: dict[str, Any] = parameter_entries(fit.params_, fit.stderr_, fit.reliability_)
     if fit.direction == "each":
-        out["directions"] = {side: parameter_entries(d.params_, d.stderr_)
+        out["directions"] = {side: parameter_entries(d.params_, d.stderr_, d.reliability_)
                              for side, d in fit.directions_.items()}
     return out
+
+
+def presliding_entries(fit: PreslidingFit) -> dict[str, Any]:
+    """The ``--json`` object of a presliding fit: sigma0, sigma1."""
+    return parameter_entries(fit.params_, fit.stderr_, fit.reliability_)
 
 
 def static_summary(fit: StaticFrictionFit, source: str) -> dict[str, Any]:
@@ -67,16 +81,18 @@ def static_summary(fit: StaticFrictionFit, source: str) -> dict[str, Any]:
     return {"source": source, "method": "eq. 7-10: bounded least squares (scipy curve_fit / "
             "least_squares trf), stderr from the Jacobian and the residuals",
             "direction": fit.direction, "parameters": static_entries(fit), "units": STATIC_UNITS,
-            "n_points": fit.n_, "rms_residual_N_m": fit.rms_, "undetermined": fit.undetermined_}
+            "n_points": fit.n_, "rms_residual_N_m": fit.rms_, "noise_floor_N_m": fit.noise_floor_,
+            "undetermined": fit.undetermined_}
 
 
 def presliding_summary(fit: PreslidingFit, source: str) -> dict[str, Any]:
     """Everything about a presliding fit, for ``presliding.json``."""
     return {"source": source, "method": "eq. 11-12 first guess, eq. 15 refined by Nelder-Mead "
             "on (ln sigma0, ln sigma1); stderr Gauss-Newton with AR(1) inflation",
-            "parameters": parameter_entries(fit.params_, fit.stderr_), "units": PRESLIDING_UNITS,
+            "parameters": presliding_entries(fit), "units": PRESLIDING_UNITS,
             "initial_guess": fit.initial_guess_, "weights": {"c1": fit.c1, "c2": fit.c2},
-            "rms_residual_rad": fit.rms_, "angle_offset_rad": fit.offset_,
+            "rms_residual_rad": fit.rms_, "noise_floor_rad": fit.noise_floor_,
+            "angle_offset_rad": fit.offset_,
             "objective": fit.objective_, "evaluations": fit.nfev_,
             "encoder_step_rad": fit.resolution_, "span_in_steps": fit.counts_,
             "residual_correlation": fit.residual_correlation_,
@@ -86,11 +102,13 @@ def presliding_summary(fit: PreslidingFit, source: str) -> dict[str, Any]:
             "inertia_kg_m2": fit.axis.motor.inertia}
 
 
-def comparison(estimates: dict[str, dict[str, float | None]], truth: dict[str, float]
-               ) -> dict[str, dict[str, float | None]]:
-    """Per parameter: truth, estimate, stderr and relative error (estimate/truth − 1)."""
-    return {name: {"truth": truth[name], "estimate": est["value"], "stderr": est["stderr"],
-                   "relative_error": est["value"] / truth[name] - 1.0}
+def comparison(estimates: dict[str, dict[str, Any]], truth: dict[str, float]
+               ) -> dict[str, dict[str, Any]]:
+    """Per parameter: truth, the estimate's entry (value, stderr, reliable, reason) and the
+    relative error (estimate/truth − 1; null when not identified)."""
+    return {name: {"truth": truth[name], **est,
+                   "relative_error": None if est["value"] is None
+                   else est["value"] / truth[name] - 1.0}
             for name, est in estimates.items() if name in truth}
 
 

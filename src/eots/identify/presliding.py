@@ -18,6 +18,10 @@ best of a log-spaced scan of σ1 at σ0'.
 Standard errors: Gauss–Newton at the optimum, s²(AᵀA)⁻¹ with A = ∂θ/∂(σ0, σ1, offset)
 by finite differences and s² = Σe²/(N − 3), inflated by (1 + ρ)/(1 − ρ) for the lag-one
 correlation ρ of the residuals (quantisation makes them a staircase, far from white).
+
+Reliability (``eots.identify.reliability``): a span below ``MIN_COUNTS`` encoder steps,
+a bound or a wide spread, an RMS residual far above the sensor's noise floor
+√(q²/12 + noise²), or an ill-conditioned ∂θ/∂(σ0, σ1) mark σ0, σ1 unreliable.
 """
 
 from __future__ import annotations
@@ -30,6 +34,7 @@ import numpy as np
 from scipy.optimize import approx_fprime, minimize
 
 from eots.config.plant import Axis
+from eots.identify import reliability
 from eots.identify.diagnostics import (
     UNDETERMINED,
     BreakawayWarning,
@@ -69,18 +74,24 @@ class PreslidingFit:
     from the data). Learned: ``params_``, ``stderr_`` (dicts keyed by ``PARAMETERS``),
     ``initial_guess_`` (eq. 11–12), ``offset_`` (rad), ``residuals_``, ``rms_`` (rad),
     ``objective_``, ``nfev_``, ``resolution_``, ``counts_`` (angle span in encoder steps),
-    ``residual_correlation_``, ``undetermined_``,
-    ``axis_`` (``axis`` with the fitted σ0, σ1).
+    ``residual_correlation_``, ``undetermined_``, ``noise_floor_`` (rad, None when neither
+    the encoder step nor ``angle_noise`` is known), ``reliability_`` (parameter → reasons
+    against it), ``axis_`` (``axis`` with the fitted σ0, σ1). ``angle_noise`` (rad) is the
+    angle noise before quantisation, for the noise floor (default 0).
     """
 
     def __init__(self, axis: Axis, *, c1: float = 1.0, c2: float = 0.0, substeps: int = 4,
-                 resolution: float | None = None) -> None:
+                 resolution: float | None = None, angle_noise: float = 0.0) -> None:
         if c1 < 0 or c2 < 0 or c1 + c2 == 0:
             raise ValueError(f"weights c1, c2 must be ≥ 0 and not both 0; got {c1}, {c2}")
         if substeps < 1:
             raise ValueError(f"substeps must be ≥ 1; got {substeps}")
+        if resolution is not None and not resolution > 0:
+            raise ValueError(f"resolution must be > 0 rad; got {resolution}")
+        if not angle_noise >= 0:
+            raise ValueError(f"angle_noise must be ≥ 0 rad; got {angle_noise}")
         self.axis, self.c1, self.c2 = axis, c1, c2
-        self.substeps, self.resolution = substeps, resolution
+        self.substeps, self.resolution, self.angle_noise = substeps, resolution, angle_noise
         self._plant = torque_driven(plant_vector(axis, nominal=True))
 
     def simulate(self, time, torque, sigma0: float, sigma1: float,
@@ -150,7 +161,30 @@ class PreslidingFit:
                 f"factor around the eq. 11–12 guess) or has a standard error above "
                 f"{UNDETERMINED:.0%} of its value; the data does not determine it",
                 UndeterminedWarning, stacklevel=2)
+        self.reliability_ = self._reliability(u, lower, upper)
         return self
+
+    def _reliability(self, u: np.ndarray, lower: np.ndarray, upper: np.ndarray
+                     ) -> reliability.Reliability:
+        values = np.array([self.params_[n] for n in PARAMETERS])
+        stderr = np.array([self.stderr_[n] for n in PARAMETERS])
+        resolution: reliability.Reliability = {n: [] for n in PARAMETERS}
+        if self.counts_ is not None and self.counts_ < MIN_COUNTS:
+            for name in PARAMETERS:
+                resolution[name].append(
+                    f"presliding below the sensor resolution: the angle spans "
+                    f"{self.counts_:.0f} encoder step(s), fewer than {MIN_COUNTS}")
+        quantisation = self.resolution_ / math.sqrt(12.0) if self.resolution_ else 0.0
+        floor = math.hypot(quantisation, self.angle_noise)
+        self.noise_floor_ = floor if floor > 0 else None
+        source = (f"encoder step {math.degrees(self.resolution_ or 0.0):.3g}° / √12 and "
+                  f"{math.degrees(self.angle_noise):.3g}° noise")
+        return reliability.merge(
+            resolution,
+            reliability.spread(PARAMETERS, values, stderr,
+                               np.minimum(u - lower, upper - u) < 1e-3),
+            reliability.misfit(PARAMETERS, self.rms_, floor, "rad", source),
+            reliability.ill_conditioned(PARAMETERS, self.jacobian_, values))
 
     def predict(self, time, torque, initial_angle: float | None = None) -> np.ndarray:
         """The fitted model's angle (rad); ``initial_angle`` defaults to the fitted offset."""
@@ -193,6 +227,7 @@ class PreslidingFit:
         # ∂e/∂ln σ; e is centred, so the offset column is already projected out
         jac = approx_fprime(u, residuals, 1e-4)
         a = -jac / np.exp(u)  # ∂θ/∂σ
+        self.jacobian_ = a
         s2 = float(e @ e) / max(n - 3, 1)
         rho = float(np.clip(np.corrcoef(e[:-1], e[1:])[0, 1], 0.0, 0.99))
         self.residual_correlation_ = rho

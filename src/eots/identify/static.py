@@ -5,7 +5,10 @@ Bounded nonlinear least squares of eq. 9–10: ``scipy.optimize.curve_fit`` with
 which runs ``least_squares`` (trust-region reflective) on the residuals
 e_j = T_mj − F_ss(X_s, ω_j) with the analytic Jacobian below, and returns
 pcov = s² (JᵀJ)⁻¹ from the Jacobian at the optimum and the residual variance
-s² = Σe²/(N − 4). Standard errors are √diag(pcov).
+s² = Σe²/(N − 4). Standard errors are √diag(pcov). Each parameter gets a reliability verdict
+(``eots.identify.reliability``): on a bound or widely spread, a misfit above the torque
+noise floor, an ill-conditioned Jacobian, or (``flag_rows``) resting on runs the test
+flagged.
 """
 
 from __future__ import annotations
@@ -17,6 +20,7 @@ from typing import Self
 import numpy as np
 from scipy.optimize import curve_fit
 
+from eots.identify import reliability
 from eots.identify.diagnostics import UNDETERMINED, IdentificationError, UndeterminedWarning
 from eots.identify.validation import ARRAYS, Where, check_static
 from eots.model.friction import steady_state_friction
@@ -26,6 +30,9 @@ UNITS = {"Fc": "N*m", "Fs": "N*m", "omega_s": "rad/s", "sigma2": "N*m*s/rad"}
 #: The eots.config.plant.Friction field of each parameter.
 FRICTION_FIELDS = {"Fc": "coulomb", "Fs": "stiction", "omega_s": "stribeck_velocity",
                    "sigma2": "sigma2"}
+#: Default noise floor of a steady torque: this fraction of the median |T| (a typical
+#: repeatability of constant-speed tests); ``torque_noise`` states a measured one.
+DEFAULT_NOISE_FLOOR = 0.01
 
 
 def stribeck_jacobian(omega: np.ndarray, fc: float, fs: float, omega_s: float,
@@ -59,25 +66,44 @@ class StaticFrictionFit:
 
     ``direction``: ``"both"`` fits one odd curve to both directions; ``"positive"`` or
     ``"negative"`` fits that side only (|ω|, |T|); ``"each"`` fits both sides together
-    *and* each side alone (``directions_``), to show asymmetry. Learned attributes:
-    ``params_``, ``stderr_`` (dicts keyed by ``PARAMETERS``, SI), ``residuals_`` (N m, in
-    the order of the data used), ``rms_``, ``n_``, ``undetermined_`` (parameters on a bound or
-    with a relative standard error above ``UNDETERMINED``), ``directions_`` (``"each"`` only).
+    *and* each side alone (``directions_``), to show asymmetry. ``torque_noise`` (N m) is
+    the standard deviation of one measured steady torque (default ``DEFAULT_NOISE_FLOOR``
+    of the median |T|). Learned attributes: ``params_``, ``stderr_`` (dicts keyed by
+    ``PARAMETERS``, SI), ``residuals_`` (N m, in the order of the data used), ``rms_``,
+    ``n_``, ``undetermined_`` (parameters on a bound or with a relative standard error above
+    ``UNDETERMINED``), ``noise_floor_`` (N m), ``jacobian_`` (at the optimum, one row per
+    point used), ``reliability_`` (parameter → reasons against it, empty when reliable),
+    ``directions_`` (``"each"`` only).
     """
 
-    def __init__(self, direction: str = "both") -> None:
-        self.direction = direction
+    def __init__(self, direction: str = "both", *, torque_noise: float | None = None) -> None:
+        if torque_noise is not None and not torque_noise > 0:
+            raise ValueError(f"torque_noise must be > 0 N m; got {torque_noise}")
+        self.direction, self.torque_noise = direction, torque_noise
 
     def fit(self, velocity, torque, *, where: Where = ARRAYS) -> Self:
         """Fit to ``velocity`` (rad/s, nonzero) and ``torque`` (N m); returns self."""
         velocity, torque = check_static(velocity, torque, self.direction, where)
+        self._rows = np.ones(velocity.size, dtype=bool)
         if self.direction in ("positive", "negative"):
-            keep = velocity > 0 if self.direction == "positive" else velocity < 0
-            velocity, torque = np.abs(velocity[keep]), np.abs(torque[keep])
+            self._rows = velocity > 0 if self.direction == "positive" else velocity < 0
+            velocity, torque = np.abs(velocity[self._rows]), np.abs(torque[self._rows])
         self._solve(velocity, torque)
         if self.direction == "each":
-            self.directions_ = {side: StaticFrictionFit(side).fit(velocity, torque, where=where)
+            self.directions_ = {side: StaticFrictionFit(side, torque_noise=self.torque_noise)
+                                .fit(velocity, torque, where=where)
                                 for side in ("positive", "negative")}
+        return self
+
+    def flag_rows(self, flagged, condition: str) -> Self:
+        """Mark parameters that rest on the ``flagged`` rows of the data (a boolean mask over
+        the rows passed to ``fit``) as unreliable, the reason ending in ``condition``."""
+        flagged = np.asarray(flagged, dtype=bool)
+        values = np.array([self.params_[n] for n in PARAMETERS])
+        self.reliability_ = reliability.merge(self.reliability_, reliability.leaning_on(
+            PARAMETERS, self.jacobian_, values, flagged[self._rows], condition))
+        for side in getattr(self, "directions_", {}).values():
+            side.flag_rows(flagged, condition)
         return self
 
     def _solve(self, velocity: np.ndarray, torque: np.ndarray) -> None:
@@ -108,6 +134,16 @@ class StaticFrictionFit:
         loose = (popt - lower <= scale) | (upper - popt <= scale) | \
             ~(np.sqrt(np.abs(np.diag(pcov))) <= UNDETERMINED * np.abs(popt))
         self.undetermined_ = [name for name, bad in zip(PARAMETERS, loose, strict=True) if bad]
+        self.jacobian_ = stribeck_jacobian(velocity, *popt)
+        self.noise_floor_, source = (
+            (self.torque_noise, "stated torque noise") if self.torque_noise is not None else
+            (DEFAULT_NOISE_FLOOR * float(np.median(np.abs(torque))),
+             f"default: {DEFAULT_NOISE_FLOOR:.0%} of the median |T|"))
+        self.reliability_ = reliability.merge(
+            reliability.spread(PARAMETERS, popt, np.sqrt(np.abs(np.diag(pcov))),
+                               (popt - lower <= scale) | (upper - popt <= scale)),
+            reliability.misfit(PARAMETERS, self.rms_, self.noise_floor_, "N m", source),
+            reliability.ill_conditioned(PARAMETERS, self.jacobian_, popt))
         if self.undetermined_:
             warnings.warn(
                 f"static fit: {', '.join(self.undetermined_)} ended on a bound or has a standard "

@@ -62,7 +62,8 @@ def check_static(velocity, torque, direction: str, where: Where = ARRAYS
     """Validated (velocity, torque) for a static fit in ``direction`` (see ``DIRECTIONS``).
 
     Every speed must be nonzero (eq. 7 is a sliding curve); a two-sided fit ("both",
-    "each") needs both signs; each fitted set needs more points than the four parameters.
+    "each") needs both signs; each fitted set needs more distinct speeds |ω| than the four
+    parameters (a two-sided fit counts +ω and −ω as one speed).
     """
     if direction not in DIRECTIONS:
         raise IdentificationError(f"direction must be one of {', '.join(DIRECTIONS)}; "
@@ -80,14 +81,18 @@ def check_static(velocity, torque, direction: str, where: Where = ARRAYS
             f"{where.column('velocity')}: all {velocity.size} speeds are {sign}; a two-sided "
             f"fit needs both directions (fit one side with direction '{sign}')")
     need = STATIC_PARAMETERS + 1
-    counts = {"both": [("", velocity.size)], "positive": [("positive ", n_pos)],
-              "negative": [("negative ", n_neg)],
-              "each": [("positive ", n_pos), ("negative ", n_neg)]}[direction]
-    for label, n in counts:
-        if n < need:
+    positive, negative = velocity[velocity > 0], -velocity[velocity < 0]
+    sets = {"both": [("", np.abs(velocity))], "positive": [("positive ", positive)],
+            "negative": [("negative ", negative)],
+            "each": [("positive ", positive), ("negative ", negative)]}[direction]
+    for label, speeds in sets:
+        distinct = np.unique(speeds).size
+        if distinct < need:
             raise IdentificationError(
-                f"{where.column('velocity')}: {n} {label}speeds, fewer than {need} (more points "
-                f"than the {STATIC_PARAMETERS} parameters Fc, Fs, ωs, σ2 are needed)")
+                f"{where.column('velocity')}: {distinct} distinct {label}speed(s) |ω| in "
+                f"{speeds.size} rows, fewer than {need}: the {STATIC_PARAMETERS} parameters "
+                "Fc, Fs, ωs, σ2 of eq. 7 need at least one more distinct speed than "
+                "parameters (repeated runs at one speed are replicates, not new speeds)")
     return velocity, torque
 
 

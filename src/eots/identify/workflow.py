@@ -2,18 +2,23 @@
 
 Nothing here touches the disk except reading the input CSV: every output is built in
 memory first (``Outcome.files``), so a caller writes all of them or none
-(``eots.identify.io.write_files``).
+(``eots.identify.io.write_files``). An axis preset (``identified.toml``) is built only
+when every identified parameter is reliable, or when the caller accepts unreliable ones
+(``accept_unreliable``; the preset's description then names them).
 """
 
 from __future__ import annotations
 
 import contextlib
 import json
+import math
 import warnings
 from collections.abc import Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
+
+import numpy as np
 
 from eots.config.plant import Axis
 from eots.config.rig import Rig
@@ -22,6 +27,7 @@ from eots.identify.excitation import PreslidingExcitation
 from eots.identify.experiments import (
     IDENTIFICATION_RIG,
     StaticExperiment,
+    StaticRecord,
     run_presliding_experiment,
     run_static_experiment,
 )
@@ -38,7 +44,8 @@ from eots.identify.io import (
 from eots.identify.outputs import (
     axis_toml,
     comparison,
-    parameter_entries,
+    not_identified,
+    presliding_entries,
     presliding_figure,
     presliding_summary,
     static_entries,
@@ -60,6 +67,27 @@ class Outcome:
     static: StaticFrictionFit | None = None
     presliding: PreslidingFit | None = None
     axis: Axis | None = None
+    #: parameter → reason, for every identified parameter that is not reliable
+    unreliable: dict[str, str] = field(default_factory=dict)
+    #: an axis preset could be built but was not, because of ``unreliable``
+    preset_withheld: bool = False
+
+    def add_preset(self, axis: Axis, accept_unreliable: bool) -> None:
+        """Keep ``axis`` as ``identified.toml`` unless it holds unreliable values not accepted."""
+        if self.unreliable and not accept_unreliable:
+            self.preset_withheld = True
+            return
+        if self.unreliable:
+            names = ", ".join(self.unreliable)
+            axis = axis.model_copy(update={"description": f"{axis.description}. UNRELIABLE "
+                                           f"(accepted by the user): {names}"})
+        self.axis = axis
+        self.files["identified.toml"] = axis_toml(axis)
+
+
+def _unreliable(entries: dict[str, Any]) -> dict[str, str]:
+    return {name: entry["reason"] for name, entry in entries.items()
+            if isinstance(entry, dict) and entry.get("reliable") is False}
 
 
 @contextlib.contextmanager
@@ -87,25 +115,29 @@ def identified_axis(base: Axis, name: str, description: str, **friction: float) 
 
 def static_job(path: Path, *, velocity_unit: str = "rad/s", torque_unit: str = "N*m",
                direction: str = "both", preset: Axis | None = None, name: str = "identified",
-               plot_velocity_unit: str = "deg/s") -> Outcome:
-    """Fit a static-test CSV; files: static.json, static.png, identified.toml (with a preset)."""
+               plot_velocity_unit: str = "deg/s", torque_noise: float | None = None,
+               accept_unreliable: bool = False) -> Outcome:
+    """Fit a static-test CSV; files: static.json, static.png, identified.toml (with a preset,
+    when reliable or accepted). With ``direction="each"`` the joint fit decides."""
     check_units({"velocity": plot_velocity_unit}, STATIC_SI)
     outcome = Outcome(summary={})
     with _collecting(outcome.warnings):
         velocity, torque = read_static_csv(path, velocity_unit=velocity_unit,
                                            torque_unit=torque_unit, direction=direction)
-        fit = StaticFrictionFit(direction).fit(velocity, torque, where=_where(path))
+        fit = StaticFrictionFit(direction, torque_noise=torque_noise).fit(
+            velocity, torque, where=_where(path))
         outcome.static = fit
+        outcome.unreliable = _unreliable(static_entries(fit))
         outcome.summary = static_summary(fit, str(path)) | {
             "file_units": {"velocity": velocity_unit, "torque": torque_unit}}
         outcome.files["static.png"] = figure_bytes(
             stribeck_figure(fit, velocity, torque, velocity_unit=plot_velocity_unit))
         if preset is not None:
-            outcome.axis = identified_axis(
+            outcome.add_preset(identified_axis(
                 preset, name, f"Fc, Fs, ωs, σ2 identified from {path} (static test); motor "
-                f"and σ0, σ1 from preset {preset.name!r}", **_checked(fit.friction_fields()))
-            outcome.files["identified.toml"] = axis_toml(outcome.axis)
-    outcome.summary["warnings"] = outcome.warnings
+                f"and σ0, σ1 from preset {preset.name!r}", **_checked(fit.friction_fields())),
+                accept_unreliable)
+    outcome.summary |= {"warnings": outcome.warnings, "preset_written": outcome.axis is not None}
     outcome.files["static.json"] = _json(outcome.summary)
     return outcome
 
@@ -113,26 +145,28 @@ def static_job(path: Path, *, velocity_unit: str = "rad/s", torque_unit: str = "
 def presliding_job(path: Path, preset: Axis, *, time_unit: str = "s", torque_unit: str = "N*m",
                    angle_unit: str = "rad", c1: float = 1.0, c2: float = 0.0,
                    resolution: float | None = None, name: str = "identified",
-                   plot_angle_unit: str = "deg") -> Outcome:
+                   plot_angle_unit: str = "deg", angle_noise: float = 0.0,
+                   accept_unreliable: bool = False) -> Outcome:
     """Fit a presliding CSV with ``preset``'s J and static friction; files: presliding.json,
-    presliding.png, identified.toml."""
+    presliding.png, identified.toml (when reliable or accepted)."""
     check_units({"angle": plot_angle_unit}, PRESLIDING_SI)
     outcome = Outcome(summary={})
     with _collecting(outcome.warnings):
         time, torque, angle = read_presliding_csv(path, time_unit=time_unit,
                                                   torque_unit=torque_unit, angle_unit=angle_unit)
-        fit = PreslidingFit(preset, c1=c1, c2=c2, resolution=resolution).fit(
-            time, torque, angle, where=_where(path))
+        fit = PreslidingFit(preset, c1=c1, c2=c2, resolution=resolution,
+                            angle_noise=angle_noise).fit(time, torque, angle, where=_where(path))
         outcome.presliding = fit
+        outcome.unreliable = _unreliable(presliding_entries(fit))
         outcome.summary = presliding_summary(fit, str(path)) | {
             "file_units": {"time": time_unit, "torque": torque_unit, "angle": angle_unit}}
         outcome.files["presliding.png"] = figure_bytes(
             presliding_figure(fit, time, torque, angle, angle_unit=plot_angle_unit))
-        outcome.axis = identified_axis(
+        outcome.add_preset(identified_axis(
             preset, name, f"σ0, σ1 identified from {path} (presliding test); motor and Fc, Fs, "
-            f"ωs, σ2 from {preset.name!r}", **_static_fields(preset), **fit.params_)
-        outcome.files["identified.toml"] = axis_toml(outcome.axis)
-    outcome.summary["warnings"] = outcome.warnings
+            f"ωs, σ2 from {preset.name!r}", **_static_fields(preset), **fit.params_),
+            accept_unreliable)
+    outcome.summary |= {"warnings": outcome.warnings, "preset_written": outcome.axis is not None}
     outcome.files["presliding.json"] = _json(outcome.summary)
     return outcome
 
@@ -148,13 +182,16 @@ def effective_truth(axis: Axis) -> dict[str, float]:
 def experiment_job(truth: Axis, *, rig: Rig = IDENTIFICATION_RIG,
                    static_design: StaticExperiment | None = None,
                    presliding_design: PreslidingExcitation | None = None,
-                   units: dict[str, str] | None = None, name: str | None = None) -> Outcome:
+                   units: dict[str, str] | None = None, name: str | None = None,
+                   accept_unreliable: bool = False) -> Outcome:
     """Simulate both tests on ``truth``, fit them, compare with the truth, plot.
 
     The presliding test is designed from the *static fit* (its min(Fc, Fs)), as on a
-    real rig; if presliding is not identifiable (e.g. below the encoder resolution) the
-    axis keeps ``truth``'s σ0, σ1 and the summary says so. ``units`` sets the CSV
-    columns' units (keys velocity, torque, time, angle; SI by default).
+    real rig; if presliding is not identifiable (e.g. below the encoder resolution) σ0, σ1
+    are unreliable (not identified) and an accepted preset keeps ``truth``'s values. Static
+    parameters resting on runs below the quantisation limit or with the drive saturated
+    are unreliable. ``units`` sets the CSV columns' units (keys velocity, torque, time,
+    angle; SI by default).
     """
     units = {"velocity": "rad/s", "torque": "N*m", "time": "s", "angle": "rad"} | (units or {})
     check_units({k: units[k] for k in STATIC_SI}, STATIC_SI)
@@ -168,27 +205,33 @@ def experiment_job(truth: Axis, *, rig: Rig = IDENTIFICATION_RIG,
         direction = "each" if static_design.directions == "both" else static_design.directions
         static = StaticFrictionFit(direction).fit(record.velocity, record.torque,
                                                   where=Where("simulated static test"))
+        _flag_static_runs(static, record, static_design, rig)
         outcome.static = static
         fields = _checked(static.friction_fields())
         after_static = identified_axis(truth, name, "", **fields)
         time, torque, angle = run_presliding_experiment(
             truth, rig, presliding_design, reference_torque=min(fields["coulomb"],
                                                                 fields["stiction"]))
+        failure = None
         try:
-            outcome.presliding = PreslidingFit(after_static).fit(
+            outcome.presliding = PreslidingFit(after_static, angle_noise=rig.angle_noise_std).fit(
                 time, torque, angle, where=Where("simulated presliding test"))
         except IdentificationError as exc:
+            failure = str(exc)
             warnings.warn(f"presliding not identified: {exc}", UserWarning, stacklevel=2)
     estimates = static_entries(static)
     estimates.pop("directions", None)
     dynamic = {"sigma0": truth.friction.sigma0, "sigma1": truth.friction.sigma1}
     if outcome.presliding is not None:
         dynamic = outcome.presliding.params_
-        estimates |= parameter_entries(dynamic, outcome.presliding.stderr_)
+        estimates |= presliding_entries(outcome.presliding)
+    else:
+        estimates |= not_identified(tuple(dynamic), failure or "")
+    outcome.unreliable = _unreliable(estimates)
     which = "Fc, Fs, ωs, σ2, σ0, σ1" if outcome.presliding else "Fc, Fs, ωs, σ2 (σ0, σ1 copied)"
-    outcome.axis = identified_axis(
+    outcome.add_preset(identified_axis(
         truth, name, f"{which} identified by `eots identify experiment` on a simulated rig "
-        f"from preset {truth.name!r}", **fields, **dynamic)
+        f"from preset {truth.name!r}", **fields, **dynamic), accept_unreliable)
     static_info = static_summary(static, "simulated static test") | {"file_units": {
         k: units[k] for k in STATIC_SI}}
     outcome.summary = {
@@ -201,8 +244,10 @@ def experiment_job(truth: Axis, *, rig: Rig = IDENTIFICATION_RIG,
         "comparison": comparison(estimates, effective_truth(truth)),
         "static_runs": {"commanded_rad_s": record.commanded.tolist(),
                         "duration_s": record.duration.tolist(),
-                        "saturated_fraction": record.saturated.tolist()},
+                        "saturated_fraction": record.saturated.tolist(),
+                        "quantisation_limit_rad_s": static_design.quantisation_limit(rig)},
         "warnings": outcome.warnings,
+        "preset_written": outcome.axis is not None,
     }
     outcome.files = {
         "static.csv": csv_bytes({"velocity": record.velocity, "torque": record.torque},
@@ -210,13 +255,22 @@ def experiment_job(truth: Axis, *, rig: Rig = IDENTIFICATION_RIG,
         "presliding.csv": csv_bytes({"time": time, "torque": torque, "angle": angle},
                                     {k: units[k] for k in PRESLIDING_SI}, PRESLIDING_SI),
         "static.png": figure_bytes(stribeck_figure(static, record.velocity, record.torque)),
-        "identified.toml": axis_toml(outcome.axis),
         "experiment.json": _json(outcome.summary),
-    }
+    } | outcome.files
     if outcome.presliding is not None:
         outcome.files["presliding.png"] = figure_bytes(
             presliding_figure(outcome.presliding, time, torque, angle))
     return outcome
+
+
+def _flag_static_runs(fit: StaticFrictionFit, record: StaticRecord, design: StaticExperiment,
+                      rig: Rig) -> None:
+    """Mark the static parameters that rest on quantisation-limited or saturated runs."""
+    limit = design.quantisation_limit(rig)
+    fit.flag_rows(np.abs(record.commanded) < limit,
+                  f"below the quantisation limit ½q√Kp = {limit:.3g} rad/s "
+                  f"({math.degrees(limit):.3g} deg/s)")
+    fit.flag_rows(record.saturated > 0, "with the drive saturated while averaging")
 
 
 def _where(path: Path) -> Where:
