@@ -83,7 +83,8 @@ def _finish(outcome, out: Path | None, printed: dict[str, Any], as_json: bool,
         return
     withheld = (" identified.toml was not written (--accept-unreliable writes it);"
                 if outcome.preset_withheld else "")
-    typer.echo(f"error: unreliable: {names};{withheld} exit code {EXIT_UNRELIABLE}", err=True)
+    typer.echo(f"error: unreliable {names} (reasons above);{withheld} exit code "
+               f"{EXIT_UNRELIABLE}", err=True)
     raise typer.Exit(code=EXIT_UNRELIABLE)
 
 
@@ -132,11 +133,12 @@ def static(
                    accept_unreliable=accept_unreliable)
     fit = outcome.static
     entries = static_entries(fit)
-    lines = [*parameter_table(entries),
+    lines = [*parameter_table(entries, outcome.unreliable),
              f"rms residual {fit.rms_:.3g} N m over {fit.n_} points; noise floor "
              f"{fit.noise_floor_:.3g} N m"]
     for side, entry in entries.get("directions", {}).items():
-        lines += ["", f"{side} side only:", *parameter_table(entry)]
+        lines += ["", f"{side} side only:",
+                  *parameter_table(entry, fit.directions_[side].reliability_)]
     _finish(outcome, out, entries, as_json, lines, "static", accept_unreliable)
 
 
@@ -156,6 +158,9 @@ def presliding(
         help="encoder resolution, e.g. '0.001 deg' (default: read from the data)")] = None,
     angle_noise: Annotated[str, typer.Option(
         help="angle noise std before quantisation, for the misfit check")] = "0 deg",
+    max_rows: Annotated[int, typer.Option(
+        min=3, help="refuse longer records (the fit takes about 20 s per 100000 rows)")
+        ] = 100_000,
     name: Name = "identified",
     accept_unreliable: Accept = False,
 ) -> None:
@@ -173,11 +178,12 @@ def presliding(
     noise = _quantity(angle_noise, "rad", "--angle-noise")
     outcome = _run(presliding_job, file, axis, time_unit=time_unit, torque_unit=torque_unit,
                    angle_unit=angle_unit, c1=c1, c2=c2, resolution=step, name=name,
-                   angle_noise=noise, accept_unreliable=accept_unreliable)
+                   angle_noise=noise, max_samples=max_rows,
+                   accept_unreliable=accept_unreliable)
     fit = outcome.presliding
     entries = presliding_entries(fit)
     floor = "unknown" if fit.noise_floor_ is None else f"{math.degrees(fit.noise_floor_):.3g} deg"
-    lines = [*parameter_table(entries),
+    lines = [*parameter_table(entries, outcome.unreliable),
              f"first guess eq. 11–12: sigma0 {fit.initial_guess_['sigma0']:.6g} N m/rad, sigma1 "
              f"{fit.initial_guess_['sigma1']:.6g} N m s/rad; rms residual "
              f"{math.degrees(fit.rms_):.3g} deg, noise floor {floor}"]
@@ -240,7 +246,8 @@ def experiment(
                    units={"velocity": velocity_unit, "torque": torque_unit, "time": time_unit,
                           "angle": angle_unit}, accept_unreliable=accept_unreliable)
     table = outcome.summary["comparison"]
-    _finish(outcome, out, table, as_json, parameter_table(table), "experiment",
+    _finish(outcome, out, table, as_json, parameter_table(table, outcome.unreliable),
+            "experiment",
             accept_unreliable)
 
 

@@ -51,13 +51,34 @@ def read_static_csv(path: Path | str, *, velocity_unit: str = "rad/s", torque_un
                         Where(str(path), CSV_FIRST_ROW))
 
 
+def _data_rows(path: Path | str) -> int:
+    """Lines after the header, counted without parsing (a file that cannot be read is
+    left to the CSV reader's error)."""
+    try:
+        with open(path, "rb") as fh:
+            lines = sum(chunk.count(b"\n") for chunk in iter(lambda: fh.read(1 << 20), b""))
+    except OSError:
+        return 0
+    return max(lines - 1, 0)
+
+
 def read_presliding_csv(path: Path | str, *, time_unit: str = "s", torque_unit: str = "N*m",
-                        angle_unit: str = "rad") -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(time s, torque N m, angle rad) from a presliding-test CSV, validated."""
+                        angle_unit: str = "rad", max_rows: int | None = None
+                        ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(time s, torque N m, angle rad) from a presliding-test CSV, validated; a file of more
+    than ``max_rows`` data lines is refused before it is parsed."""
+    if max_rows is not None and (rows := _data_rows(path)) > max_rows + 1:
+        raise IdentificationError(f"{path}: about {rows} rows; {too_long(max_rows)}")
     cols = read_columns(path, {"time": time_unit, "torque": torque_unit, "angle": angle_unit},
                         PRESLIDING_SI, increasing="time", min_rows=1)
     return check_presliding(cols["time"], cols["torque"], cols["angle"],
                             Where(str(path), CSV_FIRST_ROW))
+
+
+def too_long(max_rows: int) -> str:
+    """Why a presliding record is refused, and what to do."""
+    return (f"the presliding fit takes at most {max_rows} samples (about 20 s per 100 000 on "
+            "two cores): cut or decimate the record, or raise the limit (--max-rows)")
 
 
 def csv_bytes(columns: dict[str, np.ndarray], units: dict[str, str],

@@ -112,6 +112,14 @@ def comparison(estimates: dict[str, dict[str, Any]], truth: dict[str, float]
             for name, est in estimates.items() if name in truth}
 
 
+def _mark_unreliable(fig: Figure, verdicts: Reliability) -> None:
+    """A red headline naming the unreliable parameters (the reasons are in the JSON)."""
+    names = [name for name, why in verdicts.items() if why]
+    if names:
+        fig.suptitle(f"UNRELIABLE: {', '.join(names)} (reasons in the JSON summary)",
+                     color="tab:red", fontsize=10)
+
+
 def stribeck_figure(fit: StaticFrictionFit, velocity: np.ndarray, torque: np.ndarray, *,
                     velocity_unit: str = "deg/s") -> Figure:
     """Friction magnitude against speed (log axis) with the fit, and the residuals."""
@@ -136,6 +144,7 @@ def stribeck_figure(fit: StaticFrictionFit, velocity: np.ndarray, torque: np.nda
     top.set_title(f"Stribeck curve: Fc = {p['Fc']:.4g} N m, Fs = {p['Fs']:.4g} N m, "
                   f"ωs = {p['omega_s'] * scale:.4g} {velocity_unit}, "
                   f"σ2 = {p['sigma2']:.4g} N m s/rad", fontsize=9)
+    _mark_unreliable(fig, fit.reliability_)
     top.set_ylabel("steady torque |T_m| [N m]")
     top.legend(fontsize=8)
     bottom.axhline(0.0, color="k", lw=0.6)
@@ -161,6 +170,7 @@ def presliding_figure(fit: PreslidingFit, time: np.ndarray, torque: np.ndarray,
     p = fit.params_
     loops.set_title(f"Presliding: σ0 = {p['sigma0']:.4g} N m/rad, σ1 = {p['sigma1']:.4g} "
                     "N m s/rad", fontsize=9)
+    _mark_unreliable(fig, fit.reliability_)
     loops.legend(fontsize=8)
     trace.plot(time, angle * scale, lw=0.6, label="measured")
     trace.plot(time, model * scale, "k-", lw=0.6, label="fit")

@@ -42,7 +42,8 @@ from eots.identify.diagnostics import (
     PreslidingResolutionWarning,
     UndeterminedWarning,
 )
-from eots.identify.validation import ARRAYS, Where, check_presliding
+from eots.identify.io import too_long
+from eots.identify.validation import ARRAYS, PRESLIDING_PARAMETERS, Where, check_presliding
 from eots.model.axis import SIGMA0, SIGMA1, plant_vector
 from eots.model.open_loop import run_open_loop, torque_driven
 
@@ -50,6 +51,10 @@ PARAMETERS = ("sigma0", "sigma1")
 UNITS = {"sigma0": "N*m/rad", "sigma1": "N*m*s/rad"}
 #: Fewer encoder counts than this across the record: presliding is below the resolution.
 MIN_COUNTS = 4
+#: Longest record fitted by default: each of the ~100 model runs of a fit integrates every
+#: sample, ~0.2 ms per sample in all on a 2-core machine, so 100 000 samples take ~20 s
+#: (docs/identification.md, "Record length"); longer records are refused, not cut.
+MAX_SAMPLES = 100_000
 #: Search box around the first guess, as factors: σ0' / 10 … 10 σ0', σ1 ∈ [1e-4, 10]·2√(σ0'J).
 SIGMA0_RANGE, SIGMA1_RANGE = 10.0, (1e-4, 10.0)
 #: Start scan of σ1 (factors of 2√(σ0'J), number of points).
@@ -77,11 +82,13 @@ class PreslidingFit:
     ``residual_correlation_``, ``undetermined_``, ``noise_floor_`` (rad, None when neither
     the encoder step nor ``angle_noise`` is known), ``reliability_`` (parameter → reasons
     against it), ``axis_`` (``axis`` with the fitted σ0, σ1). ``angle_noise`` (rad) is the
-    angle noise before quantisation, for the noise floor (default 0).
+    angle noise before quantisation, for the noise floor (default 0). A record longer than
+    ``max_samples`` (None: no limit) is refused.
     """
 
     def __init__(self, axis: Axis, *, c1: float = 1.0, c2: float = 0.0, substeps: int = 4,
-                 resolution: float | None = None, angle_noise: float = 0.0) -> None:
+                 resolution: float | None = None, angle_noise: float = 0.0,
+                 max_samples: int | None = MAX_SAMPLES) -> None:
         if c1 < 0 or c2 < 0 or c1 + c2 == 0:
             raise ValueError(f"weights c1, c2 must be ≥ 0 and not both 0; got {c1}, {c2}")
         if substeps < 1:
@@ -91,7 +98,11 @@ class PreslidingFit:
         if not angle_noise >= 0:
             raise ValueError(f"angle_noise must be ≥ 0 rad; got {angle_noise}")
         self.axis, self.c1, self.c2 = axis, c1, c2
+        if max_samples is not None and max_samples < PRESLIDING_PARAMETERS + 1:
+            raise ValueError(f"max_samples must be ≥ {PRESLIDING_PARAMETERS + 1}; got "
+                             f"{max_samples}")
         self.substeps, self.resolution, self.angle_noise = substeps, resolution, angle_noise
+        self.max_samples = max_samples
         self._plant = torque_driven(plant_vector(axis, nominal=True))
 
     def simulate(self, time, torque, sigma0: float, sigma1: float,
@@ -106,6 +117,9 @@ class PreslidingFit:
     def fit(self, time, torque, angle, *, where: Where = ARRAYS) -> Self:
         """Fit σ0, σ1 to the record; returns self."""
         time, torque, angle = check_presliding(time, torque, angle, where)
+        if self.max_samples is not None and time.size > self.max_samples:
+            raise IdentificationError(f"{where.source}: {time.size} samples; "
+                                      f"{too_long(self.max_samples)}")
         self._check_sensor(angle, torque, where)
         if np.ptp(angle) == 0.0:
             raise IdentificationError(

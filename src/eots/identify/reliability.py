@@ -69,8 +69,8 @@ def misfit(names: Sequence[str], rms: float, floor: float, unit: str, source: st
     if floor > 0 and rms > MISFIT * floor:
         for name in names:
             out[name].append(f"misfit: RMS residual {rms:.3g} {unit} is {rms / floor:.0f}× "
-                             f"the noise floor {floor:.3g} {unit} ({source}; limit "
-                             f"{MISFIT:g}×)")
+                             f"the noise floor {floor:.3g} {unit} ({source}), above the "
+                             f"limit of {MISFIT:g}×")
     return out
 
 
@@ -85,13 +85,15 @@ def _involvement(rows: np.ndarray, n: int) -> tuple[np.ndarray, float]:
     condition number."""
     if rows.shape[0] == 0:
         return np.ones(n), np.inf
-    _, s, vt = np.linalg.svd(rows, full_matrices=True)
+    _, s, vt = np.linalg.svd(rows, full_matrices=False)
     if not s[0] > 0:
         return np.ones(n), np.inf
-    weak = np.ones(n, dtype=bool)
-    weak[: s.size] = s < RCOND * s[0]
+    strong = vt[s >= RCOND * s[0]]
+    # the right singular vectors form an orthonormal basis: what the strong ones miss of
+    # each parameter's unit vector lies in the near-null space
+    involvement = np.sqrt(np.clip(1.0 - np.sum(strong ** 2, axis=0), 0.0, 1.0))
     condition = s[0] / s[-1] if s.size == n and s[-1] > 0 else np.inf
-    return np.linalg.norm(vt[weak], axis=0), condition
+    return involvement, float(condition)
 
 
 def ill_conditioned(names: Sequence[str], jacobian: np.ndarray, values: np.ndarray

@@ -138,7 +138,7 @@ class StaticFrictionFit:
         self.noise_floor_, source = (
             (self.torque_noise, "stated torque noise") if self.torque_noise is not None else
             (DEFAULT_NOISE_FLOOR * float(np.median(np.abs(torque))),
-             f"default: {DEFAULT_NOISE_FLOOR:.0%} of the median |T|"))
+             f"the default, {DEFAULT_NOISE_FLOOR:.0%} of the median |T|"))
         self.reliability_ = reliability.merge(
             reliability.spread(PARAMETERS, popt, np.sqrt(np.abs(np.diag(pcov))),
                                (popt - lower <= scale) | (upper - popt <= scale)),

@@ -1,7 +1,8 @@
 """The parameter table that ``eots identify`` prints: a unit on every row, a verdict column.
 
-Rows are SI (ω_s also in deg/s); an unreliable parameter shows ``UNRELIABLE [n]`` and its
-reason below the table as note ``[n]`` (parameters with the same reason share a note).
+Rows are SI (ω_s also in deg/s); an unreliable parameter shows ``UNRELIABLE [n, …]``
+and each distinct reason is printed once below the table as note ``[n]`` with the
+parameters it concerns.
 """
 
 from __future__ import annotations
@@ -17,12 +18,14 @@ ALSO = {"omega_s": ("omega_s", "deg/s", 180.0 / math.pi)}
 
 
 def _cell(value: float | None, factor: float, spec: str) -> str:
-    return "—" if value is None else format(value * factor, spec)
+    width = spec.split(".")[0]
+    return format("—", f">{width}") if value is None else format(value * factor, spec)
 
 
-def parameter_table(entries: dict[str, Any]) -> list[str]:
-    """Lines of the table of ``{name: {"value", "stderr", "reliable", "reason", …}}``
-    entries; a ``truth`` and ``relative_error`` in the entries add those columns."""
+def parameter_table(entries: dict[str, Any], reasons: dict[str, list[str]]) -> list[str]:
+    """Lines of the table of ``{name: {"value", "stderr", "reliable", …}}`` entries with
+    ``reasons`` (name → reasons against it); a ``truth`` and ``relative_error`` in the
+    entries add those columns."""
     rows = {name: e for name, e in entries.items() if isinstance(e, dict) and "value" in e}
     truth = any("truth" in e for e in rows.values())
     head = f"{'parameter':10s} {'unit':>10s} " + (f"{'truth':>12s} " if truth else "") + \
@@ -31,9 +34,12 @@ def parameter_table(entries: dict[str, Any]) -> list[str]:
     for name, entry in rows.items():
         verdict = "reliable"
         if not entry["reliable"]:
-            number = notes.setdefault(entry["reason"], (len(notes) + 1, []))
-            number[1].append(name)
-            verdict = f"UNRELIABLE [{number[0]}]"
+            numbers = []
+            for text in reasons.get(name) or [entry["reason"]]:
+                note = notes.setdefault(text, (len(notes) + 1, []))
+                note[1].append(name)
+                numbers.append(str(note[0]))
+            verdict = f"UNRELIABLE [{', '.join(numbers)}]"
         shown = [(name, UNITS.get(name, "SI"), 1.0)]
         if name in ALSO:
             shown.append(ALSO[name])

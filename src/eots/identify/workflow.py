@@ -22,6 +22,7 @@ import numpy as np
 
 from eots.config.plant import Axis
 from eots.config.rig import Rig
+from eots.identify import reliability
 from eots.identify.diagnostics import IdentificationError
 from eots.identify.excitation import PreslidingExcitation
 from eots.identify.experiments import (
@@ -52,7 +53,7 @@ from eots.identify.outputs import (
     static_summary,
     stribeck_figure,
 )
-from eots.identify.presliding import PreslidingFit
+from eots.identify.presliding import MAX_SAMPLES, PreslidingFit
 from eots.identify.static import FRICTION_FIELDS, StaticFrictionFit
 from eots.identify.validation import Where
 
@@ -67,8 +68,8 @@ class Outcome:
     static: StaticFrictionFit | None = None
     presliding: PreslidingFit | None = None
     axis: Axis | None = None
-    #: parameter → reason, for every identified parameter that is not reliable
-    unreliable: dict[str, str] = field(default_factory=dict)
+    #: parameter → reasons, for every identified parameter that is not reliable
+    unreliable: dict[str, list[str]] = field(default_factory=dict)
     #: an axis preset could be built but was not, because of ``unreliable``
     preset_withheld: bool = False
 
@@ -85,9 +86,8 @@ class Outcome:
         self.files["identified.toml"] = axis_toml(axis)
 
 
-def _unreliable(entries: dict[str, Any]) -> dict[str, str]:
-    return {name: entry["reason"] for name, entry in entries.items()
-            if isinstance(entry, dict) and entry.get("reliable") is False}
+def _unreliable(*verdicts: dict[str, list[str]]) -> dict[str, list[str]]:
+    return {name: why for name, why in reliability.merge(*verdicts).items() if why}
 
 
 @contextlib.contextmanager
@@ -127,7 +127,7 @@ def static_job(path: Path, *, velocity_unit: str = "rad/s", torque_unit: str = "
         fit = StaticFrictionFit(direction, torque_noise=torque_noise).fit(
             velocity, torque, where=_where(path))
         outcome.static = fit
-        outcome.unreliable = _unreliable(static_entries(fit))
+        outcome.unreliable = _unreliable(fit.reliability_)
         outcome.summary = static_summary(fit, str(path)) | {
             "file_units": {"velocity": velocity_unit, "torque": torque_unit}}
         outcome.files["static.png"] = figure_bytes(
@@ -146,6 +146,7 @@ def presliding_job(path: Path, preset: Axis, *, time_unit: str = "s", torque_uni
                    angle_unit: str = "rad", c1: float = 1.0, c2: float = 0.0,
                    resolution: float | None = None, name: str = "identified",
                    plot_angle_unit: str = "deg", angle_noise: float = 0.0,
+                   max_samples: int | None = MAX_SAMPLES,
                    accept_unreliable: bool = False) -> Outcome:
     """Fit a presliding CSV with ``preset``'s J and static friction; files: presliding.json,
     presliding.png, identified.toml (when reliable or accepted)."""
@@ -153,11 +154,13 @@ def presliding_job(path: Path, preset: Axis, *, time_unit: str = "s", torque_uni
     outcome = Outcome(summary={})
     with _collecting(outcome.warnings):
         time, torque, angle = read_presliding_csv(path, time_unit=time_unit,
-                                                  torque_unit=torque_unit, angle_unit=angle_unit)
+                                                  torque_unit=torque_unit, angle_unit=angle_unit,
+                                                  max_rows=max_samples)
         fit = PreslidingFit(preset, c1=c1, c2=c2, resolution=resolution,
-                            angle_noise=angle_noise).fit(time, torque, angle, where=_where(path))
+                            angle_noise=angle_noise, max_samples=max_samples).fit(
+            time, torque, angle, where=_where(path))
         outcome.presliding = fit
-        outcome.unreliable = _unreliable(presliding_entries(fit))
+        outcome.unreliable = _unreliable(fit.reliability_)
         outcome.summary = presliding_summary(fit, str(path)) | {
             "file_units": {"time": time_unit, "torque": torque_unit, "angle": angle_unit}}
         outcome.files["presliding.png"] = figure_bytes(
@@ -225,9 +228,11 @@ def experiment_job(truth: Axis, *, rig: Rig = IDENTIFICATION_RIG,
     if outcome.presliding is not None:
         dynamic = outcome.presliding.params_
         estimates |= presliding_entries(outcome.presliding)
+        dynamic_verdicts = outcome.presliding.reliability_
     else:
         estimates |= not_identified(tuple(dynamic), failure or "")
-    outcome.unreliable = _unreliable(estimates)
+        dynamic_verdicts = {n: [e["reason"]] for n, e in estimates.items() if n in dynamic}
+    outcome.unreliable = _unreliable(static.reliability_, dynamic_verdicts)
     which = "Fc, Fs, ωs, σ2, σ0, σ1" if outcome.presliding else "Fc, Fs, ωs, σ2 (σ0, σ1 copied)"
     outcome.add_preset(identified_axis(
         truth, name, f"{which} identified by `eots identify experiment` on a simulated rig "
