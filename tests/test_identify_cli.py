@@ -24,7 +24,8 @@ def _parameters(output: str, names: tuple[str, ...]) -> dict:
     data = json.loads(output)
     assert set(data) == set(names)
     for entry in data.values():
-        assert set(entry) == {"value", "stderr"}
+        assert set(entry) == {"value", "stderr", "reliable", "reason"}
+        assert entry["reliable"] is True and entry["reason"] is None
     return data
 
 
@@ -47,8 +48,9 @@ def test_static_json_keys_values_and_outputs(tmp_path, swapped_axis) -> None:
     result = runner.invoke(app, [*args, "--out", str(out), "--preset", "paper-2019-swapped",
                                  "--direction", "each", "--name", "gimbal-az"])
     assert result.exit_code == 0, result.output
-    assert "positive side:" in result.stdout
-    assert {p.name for p in out.iterdir()} == {"static.json", "static.png", "identified.toml"}
+    assert "positive side only:" in result.stdout
+    assert {p.name for p in out.iterdir()} == {"static.json", "static.png", "identified.toml",
+                                               "identify-manifest.json"}
     axis = load_axis(out / "identified.toml")
     assert axis.name == "gimbal-az"
     assert axis.friction.coulomb == pytest.approx(fit["Fc"]["value"], rel=1e-3)
@@ -74,7 +76,7 @@ def test_presliding_json_and_axis_toml(tmp_path, swapped_axis) -> None:
     assert fit["sigma0"]["value"] == pytest.approx(swapped_axis.friction.sigma0, rel=2e-3)
     assert fit["sigma1"]["value"] == pytest.approx(swapped_axis.friction.sigma1, rel=2e-3)
     assert {p.name for p in out.iterdir()} == {"presliding.json", "presliding.png",
-                                               "identified.toml"}
+                                               "identified.toml", "identify-manifest.json"}
     assert load_axis(out / "identified.toml").friction.sigma1 == fit["sigma1"]["value"]
 
 
@@ -92,19 +94,23 @@ def test_experiment_compares_with_the_truth(tmp_path) -> None:
     assert (out / "presliding.png").exists() and (out / "static.png").exists()
 
 
-def test_experiment_with_the_paper_encoder_warns_and_still_reports(tmp_path) -> None:
+def test_experiment_with_the_paper_encoder_warns_and_flags_sigma(tmp_path) -> None:
     out = tmp_path / "exp"
     result = runner.invoke(app, ["identify", "experiment", "--preset", "paper-2019-swapped",
                                  "--out", str(out), "--speeds", "5",
                                  "--min-speed", "0.005 deg/s"])
-    assert result.exit_code == 0, result.output
+    assert result.exit_code == 3, result.output
     stderr = " ".join(result.stderr.split())
     assert "presliding lies below the sensor resolution" in stderr
     assert "below the quantisation limit" in stderr
     summary = json.loads((out / "experiment.json").read_text())
     assert summary["presliding"] == {"identified": False}
-    assert "sigma0" not in summary["comparison"]
+    for name in ("sigma0", "sigma1"):
+        row = summary["comparison"][name]
+        assert row["value"] is None and row["reliable"] is False
+        assert row["reason"].startswith("not identified")
     assert not (out / "presliding.png").exists()
+    assert not (out / "identified.toml").exists()
 
 
 @pytest.mark.parametrize(("option", "value", "expected"), [

@@ -31,11 +31,11 @@ GOOD = "velocity,torque\n" + static_rows(GRID + [-w for w in GRID])
     ("velocity,torque\n0.1,1.5\nnan,1.6\n" + static_rows(GRID), [],
      r"row 3, column 'velocity'.*not a finite number"),
     ("velocity,torque\n" + static_rows([0.01, 0.1, -0.01, -0.1]), [],
-     r"column 'velocity': 4 speeds, fewer than 5"),
+     r"column 'velocity': 2 distinct speed\(s\) \|ω\| in 4 rows, fewer than 5"),
     ("velocity,torque\n" + static_rows(GRID), [],
      r"column 'velocity': all 8 speeds are positive; a two-sided fit needs both directions"),
     ("velocity,torque\n" + static_rows(GRID[:3] + [-w for w in GRID]), ["--direction", "each"],
-     r"column 'velocity': 3 positive speeds, fewer than 5"),
+     r"column 'velocity': 3 distinct positive speed\(s\) \|ω\| in 3 rows, fewer than 5"),
     (GOOD, ["--velocity-unit", "bogus/s"], r"column 'velocity': unit 'bogus/s' is unknown"),
     (GOOD, ["--torque-unit", "deg"], r"column 'torque': unit 'deg' is unknown or not a N\*m"),
     ("velocity,torque\n0.1,1.5\n0,1.6\n" + static_rows(GRID), [],
@@ -73,7 +73,8 @@ def test_bad_presliding_files_name_file_and_row_or_column(tmp_path, text, expect
 
 
 def test_units_convert_on_the_way_in_and_out(tmp_path) -> None:
-    velocity = np.array([0.01, 0.1, 1.0, -0.01, -0.1, -1.0])
+    speeds = np.array([0.01, 0.03, 0.1, 0.3, 1.0])
+    velocity = np.concatenate([speeds, -speeds])
     torque = steady_state_friction(velocity, 1.52, 4.78, 0.0175, 0.143)
     text = csv_bytes({"velocity": velocity, "torque": torque},
                      {"velocity": "deg/s", "torque": "mN*m"},

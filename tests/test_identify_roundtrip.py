@@ -52,6 +52,16 @@ def test_recovers_every_parameter_within_the_issue_tolerances(outcome) -> None:
     assert outcome.warnings == []
 
 
+def test_good_data_are_reliable_with_room_to_spare(outcome) -> None:
+    assert outcome.unreliable == {}
+    assert all(row["reliable"] and row["reason"] is None
+               for row in outcome.summary["comparison"].values())
+    assert "identified.toml" in outcome.files
+    # the misfit checks are not borderline: residuals well inside their limits
+    assert outcome.static.rms_ < 0.5 * outcome.static.noise_floor_
+    assert outcome.presliding.rms_ < 2.0 * outcome.presliding.noise_floor_
+
+
 def test_the_two_directions_agree_within_their_standard_errors(outcome) -> None:
     # the truth is symmetric; a systematic bias of the test is shared by both sides, so
     # their difference is noise only, and the per-side standard errors must account for it
