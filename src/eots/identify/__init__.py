@@ -4,6 +4,7 @@
 >>> axis = axis.with_friction(**static.friction_fields())
 >>> dynamic = PreslidingFit(axis).fit(time, torque, angle)        # eq. 11–15
 >>> dynamic.params_, dynamic.stderr_
+>>> static.reliability_       # parameter → reasons against it (empty: reliable)
 
 The data can come from CSV files (``eots.identify.io``) or from the project's simulated
 rig (``eots.identify.experiments``); ``eots.identify.workflow`` runs whole jobs and

@@ -15,7 +15,7 @@ parameter names to their reasons (an empty list is a reliable parameter).
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Sequence
+from collections.abc import Sequence
 
 import numpy as np
 
@@ -34,18 +34,9 @@ INVOLVED = 0.1
 Reliability = dict[str, list[str]]
 
 
-def reliable(reliability: Reliability, names: Iterable[str] | None = None) -> bool:
-    """True when none of ``names`` (default: all) has a reason against it."""
-    return not any(reliability[n] for n in (reliability if names is None else names))
-
-
 def reason(reliability: Reliability, name: str) -> str | None:
     """The reasons against ``name`` joined into one sentence, or None when reliable."""
     return "; ".join(reliability[name]) or None
-
-
-def unreliable_parameters(reliability: Reliability) -> list[str]:
-    return [name for name, why in reliability.items() if why]
 
 
 def spread(names: Sequence[str], values: np.ndarray, stderr: np.ndarray,
