@@ -258,3 +258,23 @@ def test_help_states_the_exit_codes(command) -> None:
     text = " ".join(identify(command, "--help").stdout.split())
     assert "3 a parameter is unreliable" in text and "2 bad input" in text
     assert "--accept-unreliable" in text
+
+
+@pytest.mark.parametrize(("args", "expected"), [
+    (["presliding", "PRE", "--preset", "paper-2019-swapped", "--resolution", "-1 deg"],
+     "resolution must be > 0 rad"),
+    (["presliding", "PRE", "--preset", "paper-2019-swapped", "--angle-noise", "-1 deg"],
+     "angle_noise must be ≥ 0 rad"),
+    (["static", "STATIC", "--torque-noise", "0 N*m"], "torque_noise must be > 0 N m"),
+    (["static", "STATIC", "--torque-noise", "1 deg"], "--torque-noise: '1 deg'"),
+])
+def test_bad_noise_and_resolution_options_are_one_line_errors(tmp_path, args, expected) -> None:
+    static = write_static(tmp_path / "s.csv", *static_data())
+    time = np.arange(50) * 1e-3
+    pre = tmp_path / "p.csv"
+    pre.write_bytes(csv_bytes({"time": time, "torque": np.sin(time), "angle": 1e-5 * time},
+                              {"time": "s", "torque": "N*m", "angle": "rad"}, PRESLIDING_SI))
+    args = [{"PRE": str(pre), "STATIC": str(static)}.get(a, a) for a in args]
+    result = identify(*args)
+    assert result.exit_code == 2, result.output
+    assert expected in result.stderr and len(result.stderr.strip().splitlines()) == 1
