@@ -1,0 +1,99 @@
+"""Where a generated controller's constants came from: preset, gains family, tuning
+record, eots version and commit, for the header comment (issue 11 item 1)."""
+
+from __future__ import annotations
+
+import subprocess
+from importlib import metadata
+from pathlib import Path
+from typing import Any
+
+from eots.config.presets import (
+    ABLATIONS,
+    ConfigError,
+    load_scenario,
+    preset_root,
+    read_toml,
+    tuning_info,
+)
+from eots.config.rig import RateEstimator
+from eots.config.scenario import Scenario
+
+
+def eots_version() -> str:
+    try:
+        return metadata.version("eots")
+    except metadata.PackageNotFoundError:
+        return "unknown"
+
+
+def source_commit() -> str:
+    """The git commit of the eots source tree (``+dirty`` with local changes), or
+    ``unknown`` outside a checkout."""
+    here = Path(__file__).resolve().parent
+    try:
+        head = subprocess.run(["git", "rev-parse", "--short=12", "HEAD"], cwd=here,
+                              capture_output=True, text=True, timeout=5, check=True)
+        dirty = subprocess.run(["git", "status", "--porcelain", "--", "."], cwd=here.parent,
+                               capture_output=True, text=True, timeout=5, check=True)
+    except (OSError, subprocess.SubprocessError):
+        return "unknown"
+    return head.stdout.strip() + ("+dirty" if dirty.stdout.strip() else "")
+
+
+def _scenario_file(name_or_path: str | Path) -> Path:
+    path = Path(name_or_path)
+    return path if path.suffix == ".toml" else preset_root() / "scenarios" / f"{path}.toml"
+
+
+def _tuning_line(family: str, controller_id: str) -> str:
+    info = tuning_info(family)
+    if not info:
+        return "no [tuning] record"
+    base = ABLATIONS.get(controller_id, (controller_id, {}))[0]
+    result = info.get("results", {}).get(base, {})
+    parts = [f"tuning {info.get('status', 'status not recorded')}"]
+    for key in ("study", "date", "trials", "seed"):
+        if key in result:
+            parts.append(f"{key} {result[key]}")
+    if controller_id in ABLATIONS:
+        parts.append(f"ablation of {base}: {ABLATIONS[controller_id][1]}")
+    return ", ".join(parts)
+
+
+def load_with_provenance(scenario: str | Path, controller_id: str, *, gains: str | None = None,
+                         config: Path | None = None, rate_estimator: RateEstimator | None = None,
+                         command: str = "") -> tuple[Scenario, dict[str, str]]:
+    """The validated scenario (``gains`` family and ``config`` overrides applied, as
+    ``eots run``) and the provenance lines of its controller's constants."""
+    overrides: dict[str, Any] = read_toml(config) if config is not None else {}
+    if rate_estimator is not None:
+        rig = dict(overrides.get("rig", {}))
+        rig["rate_estimator"] = rate_estimator.model_dump()
+        overrides = overrides | {"rig": rig}
+    sc = load_scenario(scenario, controller_id, gains=gains, overrides=overrides or None)
+    family = gains or read_toml(_scenario_file(scenario)).get("gains")
+    where = f"scenario {sc.name!r}"
+    from_config = f" ({config} overrides)" if config is not None else ""
+    if config is not None and "controller" in overrides:
+        gains_line = f"[controller] table of {config}"
+    elif family:
+        gains_line = (f"gains family {family!r} (presets/controllers/{family}.toml), "
+                      f"[{ABLATIONS.get(controller_id, (controller_id,))[0]}]; "
+                      + _tuning_line(family, controller_id))
+    else:
+        gains_line = f"[controller] table of {where}"
+    if sc.nominal is not None:
+        axis_line = f"nominal axis {sc.nominal.name!r} of {where}{from_config}"
+    else:
+        axis_line = (f"axis preset {sc.axis.name!r} of {where} with mu = nu = 1 (the "
+                     f"controller's nominal model){from_config}")
+    rig_line = f"[rig] of {where}{from_config}"
+    rate_line = ("--rate-estimator option" if rate_estimator is not None
+                 else f"rig.rate_estimator of {where}{from_config}")
+    return sc, {"gains": gains_line, "axis": axis_line, "rig": rig_line,
+                "rate_estimator": rate_line, "eots": eots_version(), "commit": source_commit(),
+                "command": command}
+
+
+__all__ = ["ConfigError", "eots_version", "load_with_provenance", "source_commit"]

@@ -1,0 +1,163 @@
+"""Render a :class:`~eots.codegen.spec.ControllerSpec` into ``eots_<id>.h`` / ``.c`` text."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import jinja2
+import numpy as np
+
+from eots.codegen import templates
+from eots.codegen.spec import (
+    PRECISIONS,
+    CodegenError,
+    ControllerSpec,
+    axis_constants,
+    estimation_constants,
+    initial_state,
+    law_constants,
+)
+from eots.config.controllers import AIBSMGains, NFTSMGains
+from eots.config.rig import BackwardDifference, TrackingObserver
+
+TITLES = {
+    "nftsm": "robust adaptive NFTSM controller (docs/model.md §2-3)",
+    "nftsm-nocomp": "NFTSM without friction compensation (ablation, docs/baselines.md §3)",
+    "nftsm-fixed": "NFTSM with fixed estimates (ablation, docs/baselines.md §3)",
+    "aibsm": "AIBSM baseline derived after [3] (docs/baselines.md §1)",
+    "pid": "PID with friction feed-forward and anti-windup (docs/baselines.md §2)",
+}
+MATH_FUNCTIONS = ("fabs", "pow", "exp", "tanh")
+
+
+@dataclass(frozen=True)
+class RateField:
+    """One member of ``eots_<id>_rate_state`` (also the ctypes layout)."""
+
+    name: str
+    ctype: str  # "real" or "uint32_t"
+    count: int
+    doc: str
+
+
+@dataclass(frozen=True)
+class GeneratedCode:
+    """The two files of one controller, ready to write."""
+
+    spec: ControllerSpec
+    precision: str
+    header_name: str
+    header: str
+    source_name: str
+    source: str
+    rate_fields: tuple[RateField, ...]
+
+
+def c_literal(value: float | int, precision: str) -> str:
+    """A C literal of ``value``: shortest round-trip double, or float with an ``f`` suffix."""
+    if isinstance(value, int | np.integer) and not isinstance(value, bool):
+        return f"{int(value)}u"
+    value = float(value)
+    if not math.isfinite(value):
+        raise CodegenError(f"cannot write {value} as a C constant; every constant must be finite")
+    text = repr(value) if precision == "double" else str(np.float32(value))
+    if not any(ch in text for ch in ".en"):
+        text += ".0"
+    return text if precision == "double" else text + "f"
+
+
+def rate_fields(spec: ControllerSpec) -> tuple[RateField, ...]:
+    """Members of the rate estimator's state struct (empty without an estimator)."""
+    est = spec.rate_estimator
+    if isinstance(est, BackwardDifference):
+        return (RateField("ring", "real", est.window, "last N encoder angles, rad"),
+                RateField("filtered", "real", 1, "rate estimate, rad/s"),
+                RateField("index", "uint32_t", 1, "ring slot of the angle N samples ago"),
+                RateField("span", "uint32_t", 1, "samples differenced (0 before the first)"))
+    if isinstance(est, TrackingObserver):
+        return (RateField("angle_hat", "real", 1, "angle estimate, rad"),
+                RateField("rate_hat", "real", 1, "rate estimate, rad/s"),
+                RateField("accel_hat", "real", 1, "lumped acceleration estimate, rad/s^2"),
+                RateField("started", "uint32_t", 1, "0 before the first sample"))
+    return ()
+
+
+def _rate_constants(spec: ControllerSpec) -> list[tuple[str, float | int, str]]:
+    est, m = spec.rate_estimator, spec.nominal.motor
+    if isinstance(est, BackwardDifference):
+        out: list[tuple[str, float | int, str]] = [("RATE_WINDOW", est.window, "samples")]
+        if est.cutoff is not None:
+            alpha = 1.0 - math.exp(-2 * math.pi * est.cutoff * spec.sample_period)
+            out.append(("RATE_ALPHA", alpha,
+                        f"low-pass 1 - exp(-2 pi fc Ts), fc = {est.cutoff:g} Hz"))
+        return out
+    if isinstance(est, TrackingObserver):
+        return [("RATE_OMEGA_B", 2 * math.pi * est.bandwidth,
+                 f"rad/s, 2 pi x {est.bandwidth:g} Hz"),
+                ("RATE_DAMPING", est.damping, "-"),
+                ("RATE_USE_MODEL", 1.0 if est.use_model else 0.0, "1: motor model used"),
+                ("RATE_INPUT_GAIN", m.input_gain, "rad/s^2/V, Kt/(J R)"),
+                ("RATE_BACK_EMF_GAIN",
+                 m.torque_constant * m.back_emf_constant / (m.inertia * m.resistance),
+                 "1/s, Kt Ke/(J R)")]
+    return []
+
+
+def _groups(spec: ControllerSpec, precision: str, prov: dict[str, str]) -> list[dict]:
+    prefix = f"EOTS_{spec.symbol.upper()}_"
+    raw = [
+        ("sample period and drive limit", prov["rig"],
+         [("SAMPLE_PERIOD", spec.sample_period, "s"), ("DRIVE_LIMIT", spec.drive_limit, "V")]),
+        ("nominal axis model", prov["axis"], axis_constants(spec)),
+        ("law gains", prov["gains"], law_constants(spec.gains)),
+        ("observer, adaptation, boundary layer, projection bounds",
+         prov["gains"] + "; mu, nu bounds and Z_BOUND from the axis model",
+         estimation_constants(spec)),
+        ("rate estimator", prov["rate_estimator"], _rate_constants(spec)),
+    ]
+    return [{"title": title, "source": source,
+             "constants": [{"macro": prefix + name, "literal": c_literal(value, precision),
+                            "unit": unit} for name, value, unit in consts]}
+            for title, source, consts in raw if consts]
+
+
+def render(spec: ControllerSpec, precision: str = "double", *,
+           notes: tuple[str, ...] = ()) -> GeneratedCode:
+    """The header and source of ``spec`` in ``precision``; ``notes`` go into the header
+    comment (e.g. the float precision study's result)."""
+    if precision not in PRECISIONS:
+        raise CodegenError(f"unknown precision {precision!r}; valid: {', '.join(PRECISIONS)}")
+    real = precision
+    prov = {key: spec.provenance.get(key, "not recorded") for key in
+            ("gains", "axis", "rig", "rate_estimator", "eots", "commit", "command")}
+    prefix = f"eots_{spec.symbol}"
+    env = jinja2.Environment(trim_blocks=True, lstrip_blocks=True, keep_trailing_newline=True,
+                             undefined=jinja2.StrictUndefined, autoescape=False)
+    fields = rate_fields(spec)
+    est = spec.rate_estimator
+    rate_kind = est.kind if est is not None else ""
+    g = spec.gains
+    sliding = isinstance(g, NFTSMGains | AIBSMGains)
+    context = {
+        "prefix": prefix, "title": TITLES[spec.controller_id], "real": real, "R": real,
+        "guard": f"{prefix.upper()}_H", "prov": prov, "notes": list(notes),
+        "groups": _groups(spec, precision, prov),
+        "rate": {"title": f"rate estimator: {rate_kind}",
+                 "fields": [{"name": f.name, "count": f.count, "doc": f.doc,
+                             "ctype": real if f.ctype == "real" else f.ctype}
+                            for f in fields]} if fields else None,
+        "kind": spec.kind,
+        "boundary": g.boundary_layer.kind if sliding else "none",
+        "estimator": spec.has_estimator,
+        "adaptation": spec.has_estimator and g.estimation.adaptation,
+        "projection": spec.has_estimator and g.estimation.projection,
+        "initial": list(initial_state(g).items()),
+        "rate_filtered": isinstance(est, BackwardDifference) and est.cutoff is not None,
+        "L": lambda x: c_literal(float(x), precision),
+        "M": lambda name: name if precision == "double" else name + "f",
+    }
+    header = env.from_string(templates.HEADER).render(context)
+    context["rate"] = rate_kind if fields else ""
+    source = env.from_string(templates.SOURCE).render(context)
+    return GeneratedCode(spec, precision, f"{prefix}.h", header, f"{prefix}.c", source, fields)
