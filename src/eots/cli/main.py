@@ -19,10 +19,10 @@ warnings.showwarning = _one_line_warning
 
 
 def _register() -> None:
-    from eots.cli import bounds, campaign, commands, identify, reproduce, tune
+    from eots.cli import bounds, campaign, codegen, commands, identify, reproduce, tune
 
     del commands  # registers `run` and `list` on import
-    for module in (bounds, identify, reproduce, tune, campaign):
+    for module in (bounds, identify, reproduce, tune, campaign, codegen):
         module.register(app)
 
 

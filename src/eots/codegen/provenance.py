@@ -67,11 +67,10 @@ def load_with_provenance(scenario: str | Path, controller_id: str, *, gains: str
     """The validated scenario (``gains`` family and ``config`` overrides applied, as
     ``eots run``) and the provenance lines of its controller's constants."""
     overrides: dict[str, Any] = read_toml(config) if config is not None else {}
-    if rate_estimator is not None:
-        rig = dict(overrides.get("rig", {}))
-        rig["rate_estimator"] = rate_estimator.model_dump()
-        overrides = overrides | {"rig": rig}
     sc = load_scenario(scenario, controller_id, gains=gains, overrides=overrides or None)
+    if rate_estimator is not None:  # replaced whole, not merged key by key
+        sc = sc.model_copy(update={"rig": sc.rig.model_copy(
+            update={"rate_estimator": rate_estimator})})
     family = gains or read_toml(_scenario_file(scenario)).get("gains")
     where = f"scenario {sc.name!r}"
     from_config = f" ({config} overrides)" if config is not None else ""
