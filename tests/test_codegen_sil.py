@@ -135,11 +135,14 @@ def test_float_study_reports_a_closed_loop_that_tracks(tmp_path) -> None:
     assert result.float_diverged_at is None
     # float rounding of a ±24 V law: small against the drive, not zero
     assert 0.0 < result.replay_max_du < 0.5
-    assert math.isfinite(result.rms_change)
-    assert result.max_float == pytest.approx(result.max_double, rel=0.01)  # the 20° step
+    assert math.isfinite(result.change("rms")) and math.isfinite(result.change("steady_rms"))
+    assert result.single.max == pytest.approx(result.double.max, rel=0.01)  # the 20° step
+    assert result.single.steady_rms < 0.05  # settled within a few encoder counts (0.01°)
+    assert len(result.perturbed) == 3
     notes = "\n".join(result.header_notes())
     assert "closed loop on the rig plant" in notes
-    assert ("WARNING" in notes) == (abs(result.rms_change) > 0.10)
+    assert ("WARNING" in notes) == (abs(result.change("rms")) > 0.10
+                                    or abs(result.change("steady_rms")) > 0.10)
     header = render(spec, "float", notes=result.header_notes()).header
     assert result.header_notes()[1] in header
 

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import shlex
-import sys
 import tempfile
 from pathlib import Path
 from typing import Annotated
@@ -70,7 +69,11 @@ def codegen(
         raise fail(f"unknown --precision {precision!r}; valid: {', '.join(PRECISIONS)}")
     estimator = _rate_estimator(rate_estimator)
     _check_out(out, force)
-    command = "eots " + " ".join(shlex.quote(a) for a in sys.argv[1:])
+    options = {"--controller": controller, "--scenario": scenario, "--gains": gains,
+               "--config": config, "--precision": precision,
+               "--rate-estimator": rate_estimator, "--out": out}
+    command = "eots codegen " + " ".join(f"{k} {shlex.quote(str(v))}"
+                                         for k, v in options.items() if v is not None)
     try:
         sc, prov = load_with_provenance(scenario, controller, gains=gains, config=config,
                                         rate_estimator=estimator, command=command)

@@ -57,7 +57,9 @@ def _tuning_line(family: str, controller_id: str) -> str:
         if key in result:
             parts.append(f"{key} {result[key]}")
     if controller_id in ABLATIONS:
-        parts.append(f"ablation of {base}: {ABLATIONS[controller_id][1]}")
+        changes = ABLATIONS[controller_id][1].items()
+        change = ", ".join(f"{k} = {str(v).lower()}" for k, v in changes)
+        parts.append(f"ablation of {base} with estimation.{change}")
     return ", ".join(parts)
 
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import textwrap
 from dataclasses import dataclass
 
 import jinja2
@@ -61,10 +62,18 @@ def c_literal(value: float | int, precision: str) -> str:
     value = float(value)
     if not math.isfinite(value):
         raise CodegenError(f"cannot write {value} as a C constant; every constant must be finite")
-    text = repr(value) if precision == "double" else str(np.float32(value))
-    if not any(ch in text for ch in ".en"):
-        text += ".0"
-    return text if precision == "double" else text + "f"
+    if precision == "float":
+        single = np.float32(value) if abs(value) < 3.5e38 else np.float32(np.inf)
+        if not np.isfinite(single) or (single == 0.0 and value != 0.0):
+            raise CodegenError(f"constant {value:g} is outside the float range; use "
+                               "--precision double")
+        return _with_point(str(single)) + "f"
+    return _with_point(repr(value))
+
+
+def _with_point(text: str) -> str:
+    """A literal C reads as floating point (``24`` would be an int)."""
+    return text if any(ch in text for ch in ".e") else text + ".0"
 
 
 def rate_fields(spec: ControllerSpec) -> tuple[RateField, ...]:
@@ -104,22 +113,22 @@ def _rate_constants(spec: ControllerSpec) -> list[tuple[str, float | int, str]]:
     return []
 
 
-def _groups(spec: ControllerSpec, precision: str, prov: dict[str, str]) -> list[dict]:
+def _groups(spec: ControllerSpec, precision: str) -> list[dict]:
+    """The header's constant groups, each titled with the source line it comes from."""
     prefix = f"EOTS_{spec.symbol.upper()}_"
     raw = [
-        ("sample period and drive limit", prov["rig"],
+        ("sample period and drive limit (source: sample, drive)",
          [("SAMPLE_PERIOD", spec.sample_period, "s"), ("DRIVE_LIMIT", spec.drive_limit, "V")]),
-        ("nominal axis model", prov["axis"], axis_constants(spec)),
-        ("law gains", prov["gains"], law_constants(spec.gains)),
-        ("observer, adaptation, boundary layer, projection bounds",
-         prov["gains"] + "; mu, nu bounds and Z_BOUND from the axis model",
-         estimation_constants(spec)),
-        ("rate estimator", prov["rate_estimator"], _rate_constants(spec)),
+        ("nominal axis model (source: axis model)", axis_constants(spec)),
+        ("law gains (source: gains)", law_constants(spec.gains)),
+        ("observer, adaptation, boundary layer, projection (source: gains; mu, nu "
+         "bounds and Z_BOUND: axis model)", estimation_constants(spec)),
+        ("rate estimator (source: rate estimator)", _rate_constants(spec)),
     ]
-    return [{"title": title, "source": source,
+    return [{"title": title,
              "constants": [{"macro": prefix + name, "literal": c_literal(value, precision),
                             "unit": unit} for name, value, unit in consts]}
-            for title, source, consts in raw if consts]
+            for title, consts in raw if consts]
 
 
 def render(spec: ControllerSpec, precision: str = "double", *,
@@ -139,10 +148,18 @@ def render(spec: ControllerSpec, precision: str = "double", *,
     rate_kind = est.kind if est is not None else ""
     g = spec.gains
     sliding = isinstance(g, NFTSMGains | AIBSMGains)
+    sources = [("gains:", prov["gains"]), ("axis model:", prov["axis"]),
+               ("sample, drive:", prov["rig"])]
+    if est is not None:
+        sources.append(("rate estimator:", prov["rate_estimator"]))
     context = {
+        "source_lines": [line for label, text in sources
+                         for line in textwrap.wrap(f"{label:16}{text}", 84,
+                                                   subsequent_indent=" " * 16)],
+        "notes": [line for note in notes for line in textwrap.wrap(note, 86)],
         "prefix": prefix, "title": TITLES[spec.controller_id], "real": real, "R": real,
-        "guard": f"{prefix.upper()}_H", "prov": prov, "notes": list(notes),
-        "groups": _groups(spec, precision, prov),
+        "guard": f"{prefix.upper()}_H", "prov": prov,
+        "groups": _groups(spec, precision),
         "rate": {"title": f"rate estimator: {rate_kind}",
                  "fields": [{"name": f.name, "count": f.count, "doc": f.doc,
                              "ctype": real if f.ctype == "real" else f.ctype}

@@ -27,7 +27,7 @@ from pathlib import Path
 
 import numpy as np
 
-from eots.analysis.metrics import rms
+from eots.analysis.metrics import rms, steady_window
 from eots.codegen.build import build
 from eots.codegen.closed_loop import close_loop
 from eots.codegen.render import render
@@ -35,66 +35,85 @@ from eots.codegen.spec import ControllerSpec
 from eots.config.presets import CONTROLLER_IDS
 from eots.config.scenario import Scenario
 from eots.control.stepper import DigitalController, Reference
-from eots.sim.simulate import simulate
+from eots.sim.simulate import CoarseEncoderWarning, simulate
 
 RMS_WARNING_FRACTION = 0.10  # issue 11: warn when float moves the RMS error by more
 PERTURBATIONS = (1e-8, 1e-7, 1e-6)  # rad, initial-angle offsets of the sensitivity runs
 
 
 @dataclass(frozen=True)
+class Errors:
+    """Tracking error of one run in degrees: RMS, max |e|, RMS over the last 20 %."""
+
+    rms: float
+    max: float
+    steady_rms: float
+
+    @classmethod
+    def of(cls, t: np.ndarray, e: np.ndarray) -> Errors:
+        late = steady_window(t)
+        return cls(math.degrees(rms(t, e)), math.degrees(float(np.max(np.abs(e)))),
+                   math.degrees(rms(t[late], e[late])))
+
+
+def _change(new: float, old: float) -> float:
+    return (new - old) / old if old > 0 else (0.0 if new == old else math.inf)
+
+
+@dataclass(frozen=True)
 class PrecisionResult:
-    """One row of the study; angles in degrees, voltages in V."""
+    """One row of the study: replay difference (V), and the errors of the engine's double
+    run, of the float closed loop (None if it diverged) and of the perturbed double runs."""
 
     scenario: str
     controller: str
     replay_max_du: float
-    rms_double: float
-    rms_float: float
-    rms_perturbed: tuple[float, ...]
-    max_double: float
-    max_float: float
+    double: Errors
+    single: Errors | None
+    perturbed: tuple[Errors, ...]
     float_diverged_at: float | None
 
-    @property
-    def rms_change(self) -> float:
-        """(RMS_float − RMS_double)/RMS_double; inf when the float loop diverged."""
-        if self.float_diverged_at is not None:
+    def change(self, measure: str) -> float:
+        """Relative change of ``measure`` (``rms``, ``steady_rms``) from double to float;
+        inf when the float loop diverged."""
+        if self.single is None:
             return math.inf
-        return (self.rms_float - self.rms_double) / self.rms_double
+        return _change(getattr(self.single, measure), getattr(self.double, measure))
 
-    @property
-    def sensitivity(self) -> float:
-        """Largest |RMS change| of the double loop under the initial-angle offsets."""
-        return max(abs(p - self.rms_double) for p in self.rms_perturbed) / self.rms_double
+    def sensitivity(self, measure: str) -> float:
+        """Largest |relative change| of ``measure`` in the perturbed double runs."""
+        old = getattr(self.double, measure)
+        return max(abs(_change(getattr(p, measure), old)) for p in self.perturbed)
 
     @property
     def warns(self) -> bool:
-        return abs(self.rms_change) > RMS_WARNING_FRACTION
+        """Float moves the RMS error, or its last-20 % RMS, by more than 10 %."""
+        return any(abs(self.change(m)) > RMS_WARNING_FRACTION for m in ("rms", "steady_rms"))
 
     def header_notes(self) -> tuple[str, ...]:
         """Lines for the float header comment."""
         head = (f"Float precision study on scenario {self.scenario!r} (docs/codegen.md): replay "
                 f"max |U_float - U_double| = {self.replay_max_du:.3g} V;")
-        if self.float_diverged_at is not None:
-            loop = f"closed loop on the rig plant DIVERGED at t = {self.float_diverged_at:.4g} s."
-        else:
-            loop = (f"closed loop on the rig plant: RMS error {self.rms_float:.4g} deg vs "
-                    f"{self.rms_double:.4g} deg in double ({100 * self.rms_change:+.1f} %; "
-                    f"max {self.max_float:.4g} deg vs {self.max_double:.4g} deg; the double "
-                    f"loop itself moves by up to {100 * self.sensitivity:.1f} % when started "
-                    f"1e-8..1e-6 rad off).")
-        lines = [head, loop]
+        if self.single is None:
+            return (head, f"closed loop on the rig plant DIVERGED at t = "
+                          f"{self.float_diverged_at:.4g} s.",
+                    "WARNING: the float controller does not hold this loop; use double.")
+        d, f = self.double, self.single
+        loop = (f"closed loop on the rig plant, float vs double: RMS error {f.rms:.4g} vs "
+                f"{d.rms:.4g} deg ({100 * self.change('rms'):+.1f} %), last 20 % "
+                f"{f.steady_rms:.4g} vs {d.steady_rms:.4g} deg "
+                f"({100 * self.change('steady_rms'):+.1f} %), max {f.max:.4g} vs {d.max:.4g} deg;")
+        spread = (f"the double loop itself moves by up to {100 * self.sensitivity('rms'):.1f} % "
+                  f"(last 20 %: {100 * self.sensitivity('steady_rms'):.1f} %) when started "
+                  "1e-8..1e-6 rad off.")
+        lines = [head, loop, spread]
         if self.warns:
-            within = (" (within the double loop's own sensitivity)"
-                      if abs(self.rms_change) <= self.sensitivity else "")
+            within = all(abs(self.change(m)) <= self.sensitivity(m) for m in ("rms", "steady_rms"))
             lines.append(f"WARNING: float changes the closed-loop RMS error by more than "
-                         f"{100 * RMS_WARNING_FRACTION:.0f} %{within}: check the loop on the "
-                         "target or use double.")
+                         f"{100 * RMS_WARNING_FRACTION:.0f} %"
+                         + (" (no more than tiny perturbations move the double loop)" if within
+                            else "") + ": check the loop on the target or use double.")
         return tuple(lines)
-
-
-def _degrees(t: np.ndarray, e: np.ndarray) -> tuple[float, float]:
-    return math.degrees(rms(t, e)), math.degrees(float(np.max(np.abs(e))))
 
 
 def replay_difference(scenario: Scenario, result, ctl) -> float:
@@ -115,34 +134,41 @@ def replay_difference(scenario: Scenario, result, ctl) -> float:
 def precision_study(scenario: Scenario, spec: ControllerSpec, folder: Path) -> PrecisionResult:
     """Replay, closed-loop and sensitivity comparison of float against double."""
     single = build(render(spec, "float"), folder)
-    result = simulate(scenario)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", CoarseEncoderWarning)  # the scenario's, said by `run`
+        result = simulate(scenario)
+        perturbed = tuple(Errors.of(r.t, r.error) for r in (
+            simulate(scenario.with_(initial_angle=scenario.initial_angle + d))
+            for d in PERTURBATIONS))
     du = replay_difference(scenario, result, single)
     run = close_loop(scenario, single)
-    rms_d, max_d = _degrees(result.t, result.error)
-    rms_p = tuple(_degrees(r.t, r.error)[0] for r in (
-        simulate(scenario.with_(initial_angle=scenario.initial_angle + d))
-        for d in PERTURBATIONS))
-    rms_f, max_f = _degrees(run.t, run.error) if run.diverged_at is None else (math.nan,) * 2
-    return PrecisionResult(scenario.name, spec.controller_id, du, rms_d, rms_f, rms_p, max_d,
-                           max_f, run.diverged_at)
+    single_errors = Errors.of(run.t, run.error) if run.diverged_at is None else None
+    return PrecisionResult(scenario.name, spec.controller_id, du, Errors.of(result.t, result.error),
+                           single_errors, perturbed, run.diverged_at)
 
 
 def table(rows: list[PrecisionResult]) -> str:
-    """The Markdown table of docs/codegen.md."""
+    """The Markdown table of docs/codegen.md (⚠: the header warns)."""
     out = ["| scenario | controller | replay max \\|ΔU\\| (V) | RMS double (°) | RMS float (°) "
-           "| change | double, θ0 offset: largest change | max double (°) | max float (°) |",
-           "|---|---|---|---|---|---|---|---|---|"]
+           "| change | double spread | last-20 % RMS double (°) | float (°) | change "
+           "| double spread | max double (°) | max float (°) |",
+           "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
-        if r.float_diverged_at is not None:
-            float_cells = f"diverged at {r.float_diverged_at:.4g} s | — "
-            max_cell = "—"
+        d, f = r.double, r.single
+        cells = [r.scenario, r.controller, f"{r.replay_max_du:.2g}", f"{d.rms:.4g}"]
+        if f is None:
+            cells += [f"diverged at {r.float_diverged_at:.4g} s ⚠", "—",
+                      f"{100 * r.sensitivity('rms'):.1f} %", f"{d.steady_rms:.4g}", "—", "—",
+                      f"{100 * r.sensitivity('steady_rms'):.1f} %", f"{d.max:.4g}", "—"]
         else:
-            flag = " ⚠" if r.warns else ""
-            float_cells = f"{r.rms_float:.4g} | {100 * r.rms_change:+.1f} %{flag}"
-            max_cell = f"{r.max_float:.4g}"
-        out.append(f"| {r.scenario} | {r.controller} | {r.replay_max_du:.2g} | "
-                   f"{r.rms_double:.4g} | {float_cells} | {100 * r.sensitivity:.1f} % | "
-                   f"{r.max_double:.4g} | {max_cell} |")
+            flag = {m: " ⚠" if abs(r.change(m)) > RMS_WARNING_FRACTION else ""
+                    for m in ("rms", "steady_rms")}
+            cells += [f"{f.rms:.4g}", f"{100 * r.change('rms'):+.1f} %{flag['rms']}",
+                      f"{100 * r.sensitivity('rms'):.1f} %", f"{d.steady_rms:.4g}",
+                      f"{f.steady_rms:.4g}",
+                      f"{100 * r.change('steady_rms'):+.1f} %{flag['steady_rms']}",
+                      f"{100 * r.sensitivity('steady_rms'):.1f} %", f"{d.max:.4g}", f"{f.max:.4g}"]
+        out.append("| " + " | ".join(cells) + " |")
     return "\n".join(out)
 
 

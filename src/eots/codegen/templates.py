@@ -15,12 +15,9 @@ HEADER = """\
  *   {{ prov.command }}
  *
  * Sources of the constants below:
- *   gains:          {{ prov.gains }}
- *   axis model:     {{ prov.axis }}
- *   sample, drive:  {{ prov.rig }}
-{% if rate %}
- *   rate estimator: {{ prov.rate_estimator }}
-{% endif %}
+{% for line in source_lines %}
+ *   {{ line }}
+{% endfor %}
 {% for line in notes %}
  * {{ line }}
 {% endfor %}
@@ -35,7 +32,7 @@ HEADER = """\
 #include <stdint.h>
 
 {% for group in groups %}
-/* {{ group.title }} ({{ group.source }}) */
+/* {{ group.title }} */
 {% for c in group.constants %}
 #define {{ c.macro }} ({{ c.literal }}) /* {{ c.unit }} */
 {% endfor %}
