@@ -95,7 +95,8 @@ def test_double_step_matches_digital_controller_every_sample(scenario, controlle
     du = np.abs(u_c - u_py)
     print(f"{scenario} {controller}: {len(u_py)} samples, max |ΔU| = {du.max():.3g} V, "
           f"bit-identical in {100 * np.mean(du == 0):.1f} %, "
-          f"max |Δstate| = {np.abs(x_c - x_py).max():.3g}")
+          f"max |Δstate| = {np.abs(x_c - x_py).max():.3g}, "
+          f"max |Δrate| = {np.abs(rate_c - r.rate_meas).max():.3g} rad/s")
     assert np.all(du <= np.maximum(RTOL * np.abs(u_py), ATOL_V))
     np.testing.assert_allclose(x_c, x_py, rtol=RTOL, atol=1e-300)
     # the sequence is the closed loop's: the engine applied the Python U one sample late
@@ -111,6 +112,8 @@ def test_backward_difference_rate_estimator_matches_engine(tmp_path) -> None:
     r = _simulate(sc)
     ctl = _build(sc, "aibsm", prov, "double", tmp_path / "c")
     u_py, u_c, _, _, rate_c = _replay(sc, r, ctl)
+    print(f"backward difference: max |Δrate| = {np.abs(rate_c - r.rate_meas).max():.3g} rad/s, "
+          f"max |ΔU| = {np.abs(u_c - u_py).max():.3g} V")
     np.testing.assert_allclose(rate_c, r.rate_meas, rtol=RTOL, atol=1e-12)
     assert np.all(np.abs(u_c - u_py) <= np.maximum(RTOL * np.abs(u_py), ATOL_V))
     assert np.count_nonzero(r.rate_meas) > len(r.t) // 2
@@ -144,7 +147,8 @@ def test_float_study_reports_a_closed_loop_that_tracks(tmp_path) -> None:
     assert ("WARNING" in notes) == (abs(result.change("rms")) > 0.10
                                     or abs(result.change("steady_rms")) > 0.10)
     header = render(spec, "float", notes=result.header_notes()).header
-    assert result.header_notes()[1] in header
+    comment = " ".join(header.replace("\n * ", " ").split())  # the notes are wrapped
+    assert all(" ".join(note.split()) in comment for note in result.header_notes())
 
 
 @pytest.mark.parametrize("precision", ["double", "float"])
