@@ -154,6 +154,8 @@ def test_cli_writes_both_files_and_checks_they_compile(tmp_path) -> None:
     (["--controller", "nftsm", "--rate-estimator", "kalman"],
      ["--rate-estimator 'kalman'", "tracking-observer"]),
     (["--controller", "nftsm", "--scenario", "sine-ideal"], ["rig.mode = 'ideal'"]),
+    (["--controller", "nftsm", "--config", "no-such.toml"], ["no-such.toml: no such file"]),
+    (["--controller", "nftsm", "--scenario", "nope"], ["unknown scenario preset 'nope'"]),
 ])
 def test_cli_bad_input_is_one_line(args, fragments, tmp_path) -> None:
     _one_line_error(_codegen(*args, "--out", str(tmp_path / "o")), *fragments)

@@ -177,3 +177,44 @@ def test_no_global_state_and_only_math_and_stdint(precision, tmp_path) -> None:
     symbols = subprocess.run([nm, str(obj)], capture_output=True, text=True, check=True).stdout
     kinds = {line.split()[-2] for line in symbols.splitlines() if len(line.split()) >= 2}
     assert not kinds & set("BbDdCGgSs"), symbols  # no data or bss: no mutable globals
+
+
+def _variant(name: str):
+    """Configurations beyond the rig presets: the paper's sgn law without projection (a
+    full-drive limit cycle on the rig: saturation and anti-windup at work), a sat boundary
+    layer, AIBSM without compensation, PID without integrator, the ESO without model."""
+    from eots.config.controllers import BoundaryLayer
+    from eots.config.rig import TrackingObserver
+
+    controller, gains = {"paper-nftsm": ("nftsm", "paper"), "paper-aibsm": ("aibsm", "paper"),
+                         "paper-pid": ("pid", "paper"), "sat-nftsm": ("nftsm", None),
+                         "sat-aibsm-nocomp": ("aibsm", None), "pd": ("pid", None)}[name]
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", StribeckWarning)
+        sc, _ = load_with_provenance("step", controller, gains=gains)
+    g = sc.controller
+    if name.startswith("sat"):
+        est = g.estimation.model_copy(update={"compensation": "nocomp" not in name})
+        g = g.model_copy(update={"boundary_layer": BoundaryLayer(kind="sat", width=1e-4),
+                                 "estimation": est})
+    if name == "pd":
+        g = g.model_copy(update={"ki": 0.0})
+    rig = sc.rig.model_copy(update={"rate_estimator": TrackingObserver(bandwidth=25.0,
+                                                                       use_model=False)}) \
+        if name == "pd" else sc.rig
+    return controller, sc.with_(controller=g, rig=rig, duration=2.0)
+
+
+@pytest.mark.parametrize("name", ["paper-nftsm", "paper-aibsm", "paper-pid", "sat-nftsm",
+                                  "sat-aibsm-nocomp", "pd"])
+def test_other_configurations_match_every_sample(name, tmp_path) -> None:
+    controller, sc = _variant(name)
+    r = _simulate(sc)
+    ctl = build(render(spec_from_scenario(sc, controller), "double"), tmp_path)
+    u_py, u_c, x_py, x_c, rate_c = _replay(sc, r, ctl)
+    saturated = np.mean(np.abs(u_py) >= sc.rig.drive_limit)
+    print(f"{name}: max |ΔU| = {np.abs(u_c - u_py).max():.3g} V, saturated "
+          f"{100 * saturated:.0f} % of samples")
+    assert np.all(np.abs(u_c - u_py) <= np.maximum(RTOL * np.abs(u_py), ATOL_V))
+    np.testing.assert_allclose(x_c, x_py, rtol=RTOL, atol=1e-300)
+    np.testing.assert_allclose(rate_c, r.rate_meas, rtol=RTOL, atol=1e-12)
