@@ -18,7 +18,8 @@ import numpy as np
 from eots.codegen.build import CompiledController
 from eots.config.scenario import Scenario
 from eots.sim import engine
-from eots.sim.packing import pack, pack_rate_estimator
+from eots.sim.kernels import kernels_for
+from eots.sim.packing import pack, pack_rig
 from eots.sim.rate_estimators import MEMORY, estimate_rate
 from eots.sim.waveforms import reference_at
 
@@ -46,18 +47,16 @@ def close_loop(scenario: Scenario, ctl: CompiledController) -> LoopRun:
         raise ValueError(f"scenario {scenario.name!r} is not a sampled rig (rig.mode = "
                          f"{rig.mode!r})")
     k = pack(scenario)
+    kernels = kernels_for(k.kind)  # the engine compiled for this kind (its plant steps)
     ts = rig.sample_period
     substeps = max(1, math.ceil(ts / solver.step - 1e-9))
     n = round(scenario.duration / ts)
     h = ts / substeps
-    noise = (np.random.default_rng(rig.seed).normal(0.0, rig.angle_noise_std, n)
-             if rig.angle_noise_std > 0 else np.zeros(n))
-    est_kind, ep = pack_rate_estimator(rig, scenario)
+    r = pack_rig(scenario, substeps, n)
     memory = np.zeros(MEMORY)
-    plant = (k.plant, k.kind, k.controller, k.ref_kind, k.ref_params, k.ref_table,
-             k.dist_params, k.dist_table)
+    sig = k.signals
     W = np.zeros((engine._W_ROWS, engine.N_PLANT))
-    work = [np.zeros(engine.STATE_SIZE) for _ in range(3)]
+    work = [np.zeros(len(k.kind.states)) for _ in range(3)]
     out, tmp = np.zeros(engine._OUT_SIZE), np.zeros(engine._OUT_SIZE)
     X = np.array([scenario.initial_angle, scenario.initial_rate, 0.0])
     t_log, yd_log, angle_log, u_log = (np.empty(n) for _ in range(4))
@@ -66,26 +65,27 @@ def close_loop(scenario: Scenario, ctl: CompiledController) -> LoopRun:
     for i in range(n):
         t = i * ts
         t_log[i], angle_log[i] = t, X[0]
-        angle = X[0] + noise[i]
-        if rig.encoder_resolution > 0.0:
-            angle = rig.encoder_resolution * math.floor(angle / rig.encoder_resolution + 0.5)
+        angle = X[0] + r.noise[i]
+        if r.resolution > 0.0:
+            angle = r.resolution * math.floor(angle / r.resolution + 0.5)
         if ctl.has_rate_estimator:
             rate = ctl.rate_step(angle, u_apply)
         else:
-            rate = estimate_rate(est_kind, ep, memory, i, angle, ts, u_apply)
-        yd, yd1, yd2 = reference_at(k.ref_kind, k.ref_params, k.ref_table, t)
+            rate = estimate_rate(r.est_kind, r.est_params, memory, i, angle, ts, u_apply)
+        yd, yd1, yd2 = reference_at(sig.ref_kind, sig.ref_params, sig.ref_table, t)
         yd_log[i] = yd
         u_new = ctl.step(t, angle, rate, yd, yd1, yd2)
-        if rig.computation_delay:
+        if r.delay:
             u_apply, u_pending = u_pending, u_new
         else:
             u_apply = u_new
         u_log[i] = u_apply
         for j in range(substeps):
             tj = t + j * h
-            engine._start(X, tj, False, u_apply, *plant, W, *work, out)
-            engine._advance(X, tj, h, False, u_apply, *plant, W, *work, tmp)
-            if engine._check(X, solver.max_rate) != engine.OK:
+            kernels._start(X, tj, False, u_apply, k.plant, k.controller, sig, W, *work, out)
+            kernels._advance(X, tj, h, False, u_apply, k.plant, k.controller, sig, W, *work,
+                             tmp)
+            if kernels._check(X, solver.max_rate) != engine.OK:
                 m = i + 1
                 return LoopRun(t_log[:m], yd_log[:m], angle_log[:m], u_log[:m], tj + h)
     return LoopRun(t_log, yd_log, angle_log, u_log, None)

@@ -9,7 +9,6 @@ from pathlib import Path
 from typing import Any
 
 from eots.config.presets import (
-    ABLATIONS,
     ConfigError,
     load_scenario,
     preset_root,
@@ -18,6 +17,7 @@ from eots.config.presets import (
 )
 from eots.config.rig import RateEstimator
 from eots.config.scenario import Scenario
+from eots.control.registry import resolve_id
 
 
 def eots_version() -> str:
@@ -46,20 +46,30 @@ def _scenario_file(name_or_path: str | Path) -> Path:
     return path if path.suffix == ".toml" else preset_root() / "scenarios" / f"{path}.toml"
 
 
+def _flat(changes: dict[str, Any], prefix: str = "") -> str:
+    """``estimation.adaptation = false`` from ``{"estimation": {"adaptation": False}}``."""
+    parts = []
+    for key, value in changes.items():
+        if isinstance(value, dict):
+            parts.append(_flat(value, f"{prefix}{key}."))
+        else:
+            parts.append(f"{prefix}{key} = {str(value).lower()}")
+    return ", ".join(parts)
+
+
 def _tuning_line(family: str, controller_id: str) -> str:
     info = tuning_info(family)
     if not info:
         return "no [tuning] record"
-    base = ABLATIONS.get(controller_id, (controller_id, {}))[0]
+    kind, changes = resolve_id(controller_id)
+    base = kind.name
     result = info.get("results", {}).get(base, {})
     parts = [f"tuning {info.get('status', 'status not recorded')}"]
     for key in ("study", "date", "trials", "seed"):
         if key in result:
             parts.append(f"{key} {result[key]}")
-    if controller_id in ABLATIONS:
-        changes = ABLATIONS[controller_id][1].items()
-        change = ", ".join(f"{k} = {str(v).lower()}" for k, v in changes)
-        parts.append(f"ablation of {base} with estimation.{change}")
+    if changes:
+        parts.append(f"variant of {base} with {_flat(changes)}")
     return ", ".join(parts)
 
 
@@ -80,7 +90,7 @@ def load_with_provenance(scenario: str | Path, controller_id: str, *, gains: str
         gains_line = f"[controller] table of {config}"
     elif family:
         gains_line = (f"gains family {family!r} (presets/controllers/{family}.toml), "
-                      f"[{ABLATIONS.get(controller_id, (controller_id,))[0]}]; "
+                      f"[{resolve_id(controller_id)[0].name}]; "
                       + _tuning_line(family, controller_id))
     else:
         gains_line = f"[controller] table of {where}"

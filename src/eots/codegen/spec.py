@@ -13,11 +13,12 @@ from dataclasses import dataclass, field
 
 from eots.config.controllers import AIBSMGains, Gains, NFTSMGains, PIDGains
 from eots.config.plant import Axis
-from eots.config.presets import CONTROLLER_IDS
 from eots.config.rig import RateEstimator
 from eots.config.scenario import Scenario
 
 PRECISIONS = ("double", "float")
+#: the controller ids the C templates implement (the built-in kinds and their variants)
+CODEGEN_IDS = ("nftsm", "aibsm", "pid", "nftsm-nocomp", "nftsm-fixed")
 STATE_FIELDS = ("zhat", "muhat", "nuhat", "deltahat", "integral")
 
 
@@ -42,9 +43,12 @@ class ControllerSpec:
     provenance: dict[str, str] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
-        if self.controller_id not in CONTROLLER_IDS:
-            raise CodegenError(f"unknown controller {self.controller_id!r}; "
-                               f"valid: {', '.join(CONTROLLER_IDS)}")
+        if self.controller_id not in CODEGEN_IDS:
+            raise CodegenError(f"no C generator for controller {self.controller_id!r}; "
+                               f"valid: {', '.join(CODEGEN_IDS)}")
+        if self.gains.kind != self.controller_id.split("-")[0]:
+            raise CodegenError(f"controller {self.controller_id!r} needs {self.controller_id}"
+                               f" gains; got gains of kind {self.gains.kind!r}")
         if self.sample_period is None or not (math.isfinite(self.sample_period)
                                               and self.sample_period > 0):
             raise CodegenError(
