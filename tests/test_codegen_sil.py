@@ -69,17 +69,16 @@ def _replay(sc, r, ctl):
                            sample_period=sc.rig.sample_period, drive_limit=sc.rig.drive_limit)
     n = len(r.t)
     u_py, u_c, rate_c = np.empty(n), np.empty(n), np.empty(n)
-    names = list(py.state)
-    x_py, x_c = np.empty((n, len(names))), np.empty((n, len(names)))
+    assert tuple(py.state_names) == tuple(ctl.state)  # the same states, in the same order
+    x_py, x_c = np.empty((n, len(ctl.state))), np.empty((n, len(ctl.state)))
     ctl.reset()
     for k in range(n):
         rate_c[k] = ctl.rate_step(r.angle_meas[k], r.voltage[k - 1] if k else 0.0)
         args = (r.t[k], r.angle_meas[k], r.rate_meas[k], r.yd[k], r.yd_rate[k], r.yd_accel[k])
         u_py[k] = py.update(args[0], args[1], args[2], Reference(*args[3:]))
         u_c[k] = ctl.step(*args)
-        x_py[k] = list(py.state.values())
-        c_state = ctl.state
-        x_c[k] = [c_state[name] for name in names]  # KeyError if the names drift apart
+        x_py[k] = py.state_vector
+        x_c[k] = ctl.state_vector
     return u_py, u_c, x_py, x_c, rate_c
 
 

@@ -13,6 +13,8 @@ import shutil
 import subprocess
 from pathlib import Path
 
+import numpy as np
+
 from eots.codegen.render import GeneratedCode
 from eots.codegen.spec import STATE_FIELDS, CodegenError
 
@@ -71,6 +73,10 @@ class CompiledController:
         self._lib = ctypes.CDLL(str(library))
         prefix = f"eots_{code.spec.symbol}"
         self._state = state_type()
+        self._state_ref = ctypes.byref(self._state)
+        self._state_view = np.ctypeslib.as_array(
+            ctypes.cast(ctypes.pointer(self._state), ctypes.POINTER(real)),
+            shape=(len(STATE_FIELDS),))
         self._init = self._function(f"{prefix}_init", None, [ctypes.POINTER(state_type)])
         self._step = self._function(f"{prefix}_step", real,
                                     [ctypes.POINTER(state_type)] + [real] * 6)
@@ -81,6 +87,7 @@ class CompiledController:
                       for f in code.rate_fields]
             rate_type = type("RateState", (ctypes.Structure,), {"_fields_": fields})
             self._rate = rate_type()
+            self._rate_ref = ctypes.byref(self._rate)
             self._rate_init = self._function(f"{prefix}_rate_init", None,
                                              [ctypes.POINTER(rate_type)])
             self._rate_step = self._function(f"{prefix}_rate_step", real,
@@ -101,18 +108,22 @@ class CompiledController:
     def step(self, t: float, angle_meas: float, rate_meas: float, yd: float, yd_rate: float,
              yd_accel: float) -> float:
         """``eots_<id>_step``: U (V) for this sample."""
-        return self._step(ctypes.byref(self._state), t, angle_meas, rate_meas, yd, yd_rate,
-                          yd_accel)
+        return self._step(self._state_ref, t, angle_meas, rate_meas, yd, yd_rate, yd_accel)
 
     def rate_step(self, angle_meas: float, u_applied: float) -> float:
         """``eots_<id>_rate_step``: the rate estimate (rad/s) at this sample."""
         if self._rate is None:
             raise CodegenError("no rate estimator was generated for this controller")
-        return self._rate_step(ctypes.byref(self._rate), angle_meas, u_applied)
+        return self._rate_step(self._rate_ref, angle_meas, u_applied)
 
     @property
     def has_rate_estimator(self) -> bool:
         return self._rate is not None
+
+    @property
+    def state_vector(self) -> np.ndarray:
+        """A copy of the C state struct, ordered as :data:`STATE_FIELDS`."""
+        return self._state_view.astype(float)
 
     @property
     def state(self) -> dict[str, float]:
