@@ -114,6 +114,9 @@ def test_spec_refuses_missing_sample_period_or_drive_limit() -> None:
         ControllerSpec("nftsm", *args, sample_period=None, drive_limit=24.0)
     with pytest.raises(CodegenError, match="no C generator for controller 'lqr'; valid: nftsm"):
         ControllerSpec("lqr", *args, sample_period=1e-3, drive_limit=24.0)
+    with pytest.raises(CodegenError, match="'nftsm-fixed' needs nftsm gains; got gains of kind"):
+        ControllerSpec("nftsm-fixed", _scenario(controller="pid").controller,
+                       sc.controller_model, sample_period=1e-3, drive_limit=24.0)
     with pytest.raises(CodegenError, match=r"rig\.mode = 'ideal'"):
         spec_from_scenario(_scenario("sine-ideal"), "nftsm")
 

@@ -46,9 +46,10 @@ class ControllerSpec:
         if self.controller_id not in CODEGEN_IDS:
             raise CodegenError(f"no C generator for controller {self.controller_id!r}; "
                                f"valid: {', '.join(CODEGEN_IDS)}")
-        if self.gains.kind != self.controller_id.split("-")[0]:
-            raise CodegenError(f"controller {self.controller_id!r} needs {self.controller_id}"
-                               f" gains; got gains of kind {self.gains.kind!r}")
+        law = self.controller_id.split("-")[0]
+        if self.gains.kind != law:
+            raise CodegenError(f"controller {self.controller_id!r} needs {law} gains; got "
+                               f"gains of kind {self.gains.kind!r}")
         if self.sample_period is None or not (math.isfinite(self.sample_period)
                                               and self.sample_period > 0):
             raise CodegenError(
