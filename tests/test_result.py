@@ -61,7 +61,7 @@ def test_save_load_round_trip_is_exact(result: Result, tmp_path, suffix: str) ->
     assert back.scenario == result.scenario
     assert back.scenario["rig"]["drive_limit"] == 24.0
     if suffix == ".csv":
-        assert (tmp_path / "run.json").exists()  # the scenario travels in a sidecar
+        assert (tmp_path / "run.csv.json").exists()  # the scenario travels in a sidecar
 
 
 def test_unknown_extension_is_refused(result: Result, tmp_path) -> None:

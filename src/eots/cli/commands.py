@@ -1,29 +1,25 @@
-"""``eots run`` and ``eots list``."""
+"""``eots run`` and ``eots list``, and the small helpers every command module shares.
+
+Only typer and the standard library are imported here at module level: the other
+command modules import these helpers, and ``eots list`` must start fast.
+"""
 
 from __future__ import annotations
 
 import json
 import math
 from pathlib import Path
-from typing import Annotated
+from typing import Annotated, Any
 
 import typer
 
-from eots.cli.main import app
-from eots.config.presets import (
-    CONTROLLER_IDS,
-    ConfigError,
-    axis_names,
-    gains_families,
-    load_scenario,
-    scenario_names,
-)
+from eots.catalog import CONTROLLER_IDS, names
+from eots.cli.messages import EXIT_DIVERGED, announce_compiles, fail
 
+__all__ = ["check_controller", "fail", "number_or_quantity", "register"]
 
-def fail(message: str) -> typer.Exit:
-    """Print ``message`` to stderr and return the exit to raise."""
-    typer.echo(f"error: {message}", err=True)
-    return typer.Exit(code=2)
+TRACE_SUFFIXES = (".csv", ".parquet", ".pq")
+FIGURE_SUFFIXES = (".png", ".pdf", ".svg")
 
 
 def number_or_quantity(text: str) -> float | str:
@@ -40,61 +36,106 @@ def check_controller(controller: str) -> None:
         raise fail(f"unknown controller {controller!r}; valid: {', '.join(CONTROLLER_IDS)}")
 
 
-def _check_output(path: Path | None, suffixes: tuple[str, ...], option: str) -> None:
-    """Refuse an output path before the run: wrong extension or missing folder."""
+def check_output(path: Path | None, suffixes: tuple[str, ...], option: str) -> None:
+    """Refuse an output file before the run: wrong extension, a directory, a missing or
+    read-only folder."""
+    from eots.io.outputs import OutputError, check_file_target
+
     if path is None:
         return
     if path.suffix not in suffixes:
         raise fail(f"{option} {path}: unknown extension {path.suffix!r}; use {', '.join(suffixes)}")
-    if not path.parent.is_dir():
-        raise fail(f"{option} {path}: folder {path.parent} does not exist")
+    try:
+        check_file_target(path, option)
+    except OutputError as exc:
+        raise fail(str(exc)) from None
 
 
-@app.command("list")
 def list_presets() -> None:
     """Axis presets, scenarios, controllers and gain families."""
-    typer.echo("axes:        " + ", ".join(axis_names()))
-    typer.echo("scenarios:   " + ", ".join(scenario_names()))
+    typer.echo("axes:        " + ", ".join(names("axes")))
+    typer.echo("scenarios:   " + ", ".join(names("scenarios")))
     typer.echo("controllers: " + ", ".join(CONTROLLER_IDS))
-    typer.echo("gain families: " + ", ".join(gains_families()))
+    typer.echo("gain families: " + ", ".join(names("controllers")))
 
 
-@app.command()
 def run(
     scenario: Annotated[str, typer.Argument(help="scenario id (see `eots list`) or TOML file")],
     controller: Annotated[str, typer.Option(help="controller id")] = "nftsm",
     gains: Annotated[str | None, typer.Option(
         help="gains family instead of the scenario's (see `eots list`)")] = None,
     config: Annotated[Path | None, typer.Option(help="TOML overriding scenario tables")] = None,
-    save: Annotated[Path | None, typer.Option(help="trace file, .csv or .parquet")] = None,
-    plot: Annotated[Path | None, typer.Option(help="figure file, .png")] = None,
+    save: Annotated[Path | None, typer.Option(
+        help="trace file, .csv (scenario in FILE.csv.json) or .parquet")] = None,
+    plot: Annotated[Path | None, typer.Option(help="figure file, .png, .pdf or .svg")] = None,
     as_json: Annotated[bool, typer.Option("--json", help="print metrics as JSON")] = False,
 ) -> None:
-    """Simulate one scenario with one controller and print its metrics."""
-    from eots.analysis.metrics import summary
-    from eots.config.presets import read_toml
-    from eots.sim.simulate import SimulationDiverged, simulate
+    """Simulate one scenario with one controller and print its metrics.
 
+    A run that diverges prints the time and state of failure, saves the trace up to
+    that time if --save is given, and exits with code 4.
+    """
     check_controller(controller)
-    _check_output(save, (".csv", ".parquet", ".pq"), "--save")
-    _check_output(plot, (".png", ".pdf", ".svg"), "--plot")
+    check_output(save, TRACE_SUFFIXES, "--save")
+    check_output(plot, FIGURE_SUFFIXES, "--plot")
+    announce_compiles()
+    from eots.analysis.metrics import summary
+    from eots.config.presets import ConfigError, load_scenario, read_toml
+    from eots.io.outputs import OutputError
+    from eots.sim.simulate import simulate
+
     try:
         overrides = read_toml(config) if config else None
         sc = load_scenario(scenario, controller, gains=gains, overrides=overrides)
-        result = simulate(sc)
-    except (ConfigError, SimulationDiverged, ValueError) as exc:
+        result = simulate(sc, throw=False)
+    except (ConfigError, ValueError) as exc:
         raise fail(str(exc)) from None
+    try:
+        _write(result, save, plot)
+    except OutputError as exc:
+        raise fail(str(exc)) from None
+    if not result.success:
+        raise fail(result.message, code=EXIT_DIVERGED)
     metrics = summary(result)
-    if save:
-        result.save(save)
-    if plot:
-        fig = result.plot(("angle", "error", "voltage"))
-        fig.savefig(plot, dpi=120)
     if as_json:
-        typer.echo(json.dumps(metrics, indent=2, allow_nan=False,
-                              default=lambda v: None))
+        typer.echo(json.dumps({k: _json_value(v) for k, v in metrics.items()}, indent=2,
+                              allow_nan=False))
     else:
         for key, value in metrics.items():
-            shown = "—" if value is None or (isinstance(value, float) and math.isnan(value)) \
-                else f"{value:.6g}" if isinstance(value, float) else value
-            typer.echo(f"{key:28s} {shown}")
+            typer.echo(f"{key:28s} {_shown(value)}")
+
+
+def _write(result, save: Path | None, plot: Path | None) -> None:
+    """Write the trace and the figure; say on stderr what was written."""
+    from eots.io.outputs import atomic_write
+    from eots.sim.result import sidecar
+
+    partial = "" if result.success else f", up to t = {result.t[-1]:.6g} s (partial)"
+    if save:
+        result.save(save)
+        extra = f" and {sidecar(save)} (scenario)" if save.suffix == ".csv" else ""
+        typer.echo(f"wrote {save} ({len(result.t)} samples x {len(result.names)} signals"
+                   f"{partial}){extra}", err=True)
+    if plot:
+        fig = result.plot(("angle", "error", "voltage"))
+        with atomic_write(plot) as tmp:
+            fig.savefig(tmp, dpi=120)
+        typer.echo(f"wrote {plot}{partial}", err=True)
+
+
+def _json_value(value: Any) -> Any:
+    """Metrics for ``--json``: a non-finite number (a step that never settles) is null."""
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    return value
+
+
+def _shown(value: Any) -> str:
+    if value is None or (isinstance(value, float) and math.isnan(value)):
+        return "—"
+    return f"{value:.6g}" if isinstance(value, float) else str(value)
+
+
+def register(app: typer.Typer) -> None:
+    app.command("list")(list_presets)
+    app.command("run")(run)

@@ -1,32 +1,86 @@
-"""``eots`` command line: one typer app; each command group lives in its own module."""
+"""``eots`` command line: one typer app; each command group lives in its own module.
+
+Command modules are imported only when their command runs (or its own ``--help`` is
+asked for): ``eots --help`` lists the commands from :data:`COMMANDS` without importing
+pint, SciPy, numba or Optuna (docs/decisions.md "Start-up").
+"""
 
 from __future__ import annotations
 
-import warnings
+from importlib import import_module
+from typing import Annotated
 
+import click
 import typer
+from typer.core import TyperGroup
 
-app = typer.Typer(no_args_is_help=True, add_completion=False,
+from eots.cli import messages
+
+#: command -> (module with ``register(app)``, one-line help shown by ``eots --help``)
+COMMANDS = {
+    "list": ("eots.cli.commands", "Axis presets, scenarios, controllers and gain families."),
+    "run": ("eots.cli.commands", "Simulate one scenario with one controller and print its "
+                                 "metrics."),
+    "bounds": ("eots.cli.bounds", "Finite-time bounds of the NFTSM law (docs/model.md §4)."),
+    "identify": ("eots.cli.identify", "Identify LuGre friction from test data or the "
+                                      "simulated rig."),
+    "reproduce": ("eots.cli.reproduce", "Run every paper scenario for every controller; write "
+                                        "metrics, figures and report."),
+    "tune": ("eots.cli.tune", "Tune every controller of a family by the same plan "
+                              "(objective, budget, seed)."),
+    "campaign": ("eots.cli.campaign", "Many runs of one scenario: Monte Carlo, grid."),
+}
+
+
+def real_command(name: str) -> click.Command:
+    """The click command ``name``, built by importing its module."""
+    holder = typer.Typer()
+    import_module(COMMANDS[name][0]).register(holder)
+    return typer.main.get_group(holder).commands[name]
+
+
+class LazyCommand(click.Command):
+    """Stands in for a command in the listing; builds the real one when it is invoked."""
+
+    def __init__(self, name: str, help_text: str) -> None:
+        super().__init__(name, help=help_text, short_help=help_text)
+
+    def make_context(self, info_name, args, parent=None, **extra):
+        return real_command(self.name).make_context(info_name, args, parent=parent, **extra)
+
+
+class LazyGroup(TyperGroup):
+    def __init__(self, *args, **kwargs) -> None:
+        super().__init__(*args, **kwargs)
+        for name, (_, help_text) in COMMANDS.items():
+            self.commands.setdefault(name, LazyCommand(name, help_text))
+
+
+def _version(value: bool) -> None:
+    if value:
+        from importlib.metadata import version
+
+        typer.echo(f"eots {version('eots')}")
+        raise typer.Exit()
+
+
+app = typer.Typer(cls=LazyGroup, no_args_is_help=True, add_completion=False,
                   help="eots: precision pointing control of electro-optical targeting systems.")
 
 
-def _one_line_warning(message, category, filename, lineno, file=None, line=None) -> None:
-    """Warnings as ``warning: <text>`` on stderr, without source lines."""
-    typer.echo(f"warning: {message}", err=True)
+@app.callback()
+def main(
+    version: Annotated[bool, typer.Option("--version", callback=_version, is_eager=True,
+                                          help="print the version and exit")] = False,
+    quiet: Annotated[bool, typer.Option(
+        "--quiet", "-q", help="silence eots's known warnings (Stribeck, coarse encoder, ...); "
+                              "also EOTS_QUIET=1")] = False,
+) -> None:
+    """eots: precision pointing control of electro-optical targeting systems."""
+    messages.set_quiet(quiet)
 
 
-warnings.showwarning = _one_line_warning
-
-
-def _register() -> None:
-    from eots.cli import bounds, campaign, commands, identify, reproduce, tune
-
-    del commands  # registers `run` and `list` on import
-    for module in (bounds, identify, reproduce, tune, campaign):
-        module.register(app)
-
-
-_register()
+messages.install()
 
 if __name__ == "__main__":
     app()

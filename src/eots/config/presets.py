@@ -14,11 +14,11 @@ from typing import Any
 
 from pydantic import BaseModel, ValidationError
 
+from eots.catalog import CONTROLLER_IDS  # re-exported: one list, readable without pint
 from eots.config._base import first_error_line
 from eots.config.plant import Axis
 from eots.config.scenario import Scenario
 
-CONTROLLER_IDS = ("nftsm", "aibsm", "pid", "nftsm-nocomp", "nftsm-fixed")
 ABLATIONS = {
     "nftsm-nocomp": ("nftsm", {"compensation": False}),
     "nftsm-fixed": ("nftsm", {"adaptation": False}),

@@ -11,12 +11,13 @@ import multiprocessing
 import time
 import warnings
 from collections.abc import Callable, Iterable, Mapping, Sequence
-from concurrent.futures import ProcessPoolExecutor, as_completed
+from concurrent.futures import as_completed
 from dataclasses import dataclass, field
 from typing import Any
 
 from eots.analysis.metrics import summary
 from eots.config.presets import load_scenario
+from eots.parallel import process_pool
 from eots.reproduction.plan import QUICK_DURATION_S
 from eots.sim.result import Result
 from eots.sim.simulate import SimulationDiverged, simulate
@@ -96,7 +97,7 @@ def run_matrix(pairs: Iterable[tuple[str, str]], *, quick: bool = False, jobs: i
     else:
         first = one_per_mode(pairs, modes) if modes is not None else []
         context = multiprocessing.get_context("spawn")
-        with ProcessPoolExecutor(max_workers=jobs, mp_context=context) as pool:
+        with process_pool(jobs, mp_context=context) as pool:  # workers die with us
             for outcome in pool.map(run_one, *zip(*first, strict=True),
                                     [quick] * len(first)):
                 finish(outcome)

@@ -23,6 +23,11 @@ def _column(name: str) -> str:
     return f"{name} [{SIGNAL_UNITS.get(name, '-')}]"
 
 
+def sidecar(path: Path) -> Path:
+    """The JSON sidecar of a CSV trace: the file's own name plus ``.json``."""
+    return path.with_name(path.name + ".json")
+
+
 def _name(column: str) -> str:
     return column.split(" [", 1)[0]
 
@@ -71,13 +76,20 @@ class Result:
 
     def save(self, path: str | Path) -> Path:
         """Write CSV or Parquet, chosen by the extension; the scenario goes in a sidecar
-        ``.json`` for CSV and in the file's metadata for Parquet."""
+        named after the file (``trace.csv`` → ``trace.csv.json``) for CSV and in the
+        file's metadata for Parquet. Each file is written under a temporary name and
+        renamed when complete (:func:`eots.io.outputs.atomic_write`)."""
+        from eots.io.outputs import atomic_write
+
         path = Path(path)
         frame = self.to_frame()
-        meta = json.dumps({"scenario": self.scenario, "meta": self.meta}, default=str)
+        meta = json.dumps({"scenario": self.scenario, "meta": self.meta,
+                           "success": self.success, "message": self.message}, default=str)
         if path.suffix == ".csv":
-            frame.to_csv(path, index=False, float_format="%.17g")
-            path.with_suffix(".json").write_text(meta)
+            with atomic_write(sidecar(path)) as tmp:
+                tmp.write_text(meta)
+            with atomic_write(path) as tmp:
+                frame.to_csv(tmp, index=False, float_format="%.17g")
         elif path.suffix in (".parquet", ".pq"):
             import pyarrow as pa
             import pyarrow.parquet as pq
@@ -85,7 +97,8 @@ class Result:
             table = pa.Table.from_pandas(frame, preserve_index=False)
             table = table.replace_schema_metadata({**(table.schema.metadata or {}),
                                                    b"eots": meta.encode()})
-            pq.write_table(table, path)
+            with atomic_write(path) as tmp:
+                pq.write_table(table, tmp)
         else:
             raise ValueError(f"{path}: unknown extension {path.suffix!r}; use .csv or .parquet")
         return path
@@ -97,8 +110,9 @@ class Result:
         info: dict[str, Any] = {}
         if path.suffix == ".csv":
             frame = pd.read_csv(path)
-            side = path.with_suffix(".json")
-            if side.exists():
+            side = next((p for p in (sidecar(path), path.with_suffix(".json")) if p.exists()),
+                        None)  # ``trace.json``: the sidecar name before eots 0.2
+            if side is not None:
                 info = json.loads(side.read_text())
         elif path.suffix in (".parquet", ".pq"):
             import pyarrow.parquet as pq
@@ -110,7 +124,8 @@ class Result:
         else:
             raise ValueError(f"{path}: unknown extension {path.suffix!r}; use .csv or .parquet")
         signals = {_name(c): frame[c].to_numpy(dtype=float) for c in frame.columns}
-        return cls(signals, info.get("scenario", {}), info.get("meta", {}))
+        return cls(signals, info.get("scenario", {}), info.get("meta", {}),
+                   success=info.get("success", True), message=info.get("message", ""))
 
     def plot(self, signals: tuple[str, ...] = ("angle", "error", "voltage"), *,
              degrees: bool = True, ax=None):

@@ -1,0 +1,196 @@
+"""Atomic, non-destructive outputs (docs/decisions.md "Outputs").
+
+- :func:`check_file_target` refuses, before any work, a file output that cannot be
+  written (a directory, a missing or read-only folder).
+- :func:`atomic_write` yields a temporary path in the target's folder and renames it
+  onto the target only when the block succeeds, so a failed or killed command never
+  leaves a half-written file under the name the user gave.
+- :class:`OutputFolder` stages a command's files in a hidden folder inside the output
+  folder, then moves them into place and writes ``eots-manifest.json`` (what was
+  written, by which command and version, complete or not). It refuses a non-empty
+  folder that has no eots manifest unless ``force``, and removes the files of an
+  earlier eots run in the same folder that the new run does not write again.
+
+Every failure is an :class:`OutputError` with a one-line message.
+"""
+
+from __future__ import annotations
+
+import datetime as dt
+import json
+import os
+import secrets
+import shutil
+from collections.abc import Iterator
+from contextlib import contextmanager
+from pathlib import Path
+from typing import Any
+
+MANIFEST = "eots-manifest.json"
+STAGING_PREFIX = ".eots-staging-"
+TEMP_MARK = ".eots-tmp-"
+
+
+class OutputError(ValueError):
+    """An output that cannot be written, in one line."""
+
+
+def _version() -> str:
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        return version("eots")
+    except PackageNotFoundError:
+        return "unknown"
+
+
+def _now() -> str:
+    return dt.datetime.now(dt.UTC).isoformat(timespec="seconds")
+
+
+def _reason(exc: OSError) -> str:
+    return exc.strerror or str(exc)
+
+
+def check_file_target(path: Path, option: str) -> None:
+    """Refuse a file output ``path`` that cannot be written (before the work starts)."""
+    if path.is_dir():
+        raise OutputError(f"{option} {path}: is a directory; give a file name")
+    folder = path.parent
+    if not folder.is_dir():
+        raise OutputError(f"{option} {path}: folder {folder} does not exist")
+    if not os.access(folder, os.W_OK | os.X_OK):
+        raise OutputError(f"{option} {path}: folder {folder} is not writable")
+    if path.exists() and not os.access(path, os.W_OK):
+        raise OutputError(f"{option} {path}: the file exists and is read-only")
+
+
+def temporary_name(path: Path) -> Path:
+    """A hidden sibling of ``path`` with the same extension (matplotlib and pandas pick
+    the format from it): ``dir/.trace.eots-tmp-1a2b3c.csv``."""
+    return path.with_name(f".{path.stem}{TEMP_MARK}{secrets.token_hex(3)}{path.suffix}")
+
+
+@contextmanager
+def atomic_write(path: str | Path) -> Iterator[Path]:
+    """Yield a temporary path to write; rename it onto ``path`` if the block succeeds.
+
+    On an exception the temporary file is removed and ``path`` is left as it was. An
+    ``OSError`` (read-only folder, disk full) becomes an :class:`OutputError`.
+    """
+    path = Path(path)
+    tmp = temporary_name(path)
+    try:
+        yield tmp
+        os.replace(tmp, path)
+    except OSError as exc:
+        raise OutputError(f"cannot write {path}: {_reason(exc)}") from None
+    finally:
+        tmp.unlink(missing_ok=True)
+
+
+def read_manifest(folder: Path) -> dict[str, Any] | None:
+    """The manifest of an eots output folder, or ``None`` if it has none (or not ours)."""
+    try:
+        data = json.loads((folder / MANIFEST).read_text())
+    except (OSError, ValueError):
+        return None
+    return data if isinstance(data, dict) and data.get("eots_manifest") == 1 else None
+
+
+def _write_manifest(folder: Path, manifest: dict[str, Any]) -> None:
+    with atomic_write(folder / MANIFEST) as tmp:
+        tmp.write_text(json.dumps(manifest, indent=2) + "\n")
+
+
+class OutputFolder:
+    """A folder written by one command, atomically file by file, with a manifest.
+
+    Usage::
+
+        folder = OutputFolder(out, "eots reproduce --quick", force=False)
+        folder.check()                      # before the work: refuse early
+        with folder.staging() as tmp:       # write everything below ``tmp``
+            ...
+        # here the files are in ``out`` and the manifest says complete
+
+    While the files move into place the manifest says ``"complete": false``; a command
+    killed at any point leaves either the previous complete set or a manifest saying
+    the folder is incomplete, never a mix that looks complete.
+    """
+
+    def __init__(self, path: str | Path, command: str, *, force: bool = False,
+                 option: str = "--out") -> None:
+        self.path = Path(path)
+        self.command = command
+        self.force = force
+        self.option = option
+        self.files: list[str] = []
+
+    def check(self) -> None:
+        """Refuse a target that is a file, not writable, or a foreign non-empty folder."""
+        where = f"{self.option} {self.path}"
+        if self.path.exists() and not self.path.is_dir():
+            raise OutputError(f"{where} exists and is not a directory; give a folder")
+        if self.path.is_dir():
+            if not os.access(self.path, os.W_OK | os.X_OK):
+                raise OutputError(f"{where}: the folder is not writable")
+            foreign = [p.name for p in self.path.iterdir()
+                       if not p.name.startswith(STAGING_PREFIX)]
+            if foreign and read_manifest(self.path) is None and not self.force:
+                raise OutputError(
+                    f"{where} is a non-empty folder that eots did not create (no {MANIFEST}); "
+                    "give a new or empty folder, or --force to write into it")
+        else:
+            parent = _existing_parent(self.path)
+            if not os.access(parent, os.W_OK | os.X_OK):
+                raise OutputError(f"{where}: cannot create it, {parent} is not writable")
+
+    @contextmanager
+    def staging(self) -> Iterator[Path]:
+        """Yield an empty staging folder; on success move its files into place."""
+        self.check()
+        try:
+            self.path.mkdir(parents=True, exist_ok=True)
+            for old in self.path.glob(STAGING_PREFIX + "*"):  # left by a killed run
+                shutil.rmtree(old, ignore_errors=True)
+            tmp = self.path / f"{STAGING_PREFIX}{secrets.token_hex(4)}"
+            tmp.mkdir()
+        except OSError as exc:
+            raise OutputError(f"{self.option} {self.path}: {_reason(exc)}") from None
+        try:
+            yield tmp
+            self._commit(tmp)
+        finally:
+            shutil.rmtree(tmp, ignore_errors=True)
+
+    def _commit(self, tmp: Path) -> None:
+        previous = read_manifest(self.path)
+        new = sorted(p.relative_to(tmp).as_posix() for p in tmp.rglob("*") if p.is_file())
+        manifest = {"eots_manifest": 1, "command": self.command, "version": _version(),
+                    "started": _now(), "finished": None, "complete": False, "files": new}
+        try:
+            _write_manifest(self.path, manifest)
+            for name in new:
+                target = self.path / name
+                target.parent.mkdir(parents=True, exist_ok=True)
+                os.replace(tmp / name, target)
+            for name in (previous or {}).get("files", []):  # stale results of a run before
+                if name not in new and _inside(self.path, name):
+                    (self.path / name).unlink(missing_ok=True)
+            _write_manifest(self.path, manifest | {"finished": _now(), "complete": True})
+        except OSError as exc:
+            raise OutputError(f"{self.option} {self.path}: {_reason(exc)}") from None
+        self.files = new
+
+
+def _existing_parent(path: Path) -> Path:
+    parent = path.absolute().parent
+    while not parent.exists():
+        parent = parent.parent
+    return parent
+
+
+def _inside(folder: Path, name: str) -> bool:
+    """A manifest entry names a file below ``folder`` (not ``../x`` or ``/x``)."""
+    return (folder / name).resolve().is_relative_to(folder.resolve())
