@@ -78,15 +78,32 @@ def measures(result: Result, drive_limit: float | None) -> dict[str, float]:
     }
 
 
-def evaluate(scenario: Scenario) -> dict[str, float | bool | None]:
+STEP_METRICS = ("settling_time_s", "settling_time_001deg_s", "overshoot_pct",
+                "steady_state_error_deg")  # of eots.analysis.metrics.summary, for steps
+
+
+def evaluate(scenario: Scenario, *, step_metrics: bool = False
+             ) -> dict[str, float | bool | None]:
     """Simulate ``scenario`` and return its measures; a divergence is recorded as
-    ``diverged = True`` with ``diverged_at_s`` and every measure NaN."""
+    ``diverged = True`` with ``diverged_at_s`` and every measure NaN.
+
+    ``step_metrics``: for a step reference, add the settling times (2 % of the travel
+    and 0.01°), overshoot and steady-state error of :func:`eots.analysis.metrics.summary`
+    (NaN when the run does not settle), the measures a step is judged by.
+    """
+    is_step = step_metrics and scenario.reference.kind == "step"
     try:
         result = simulate(scenario)
     except SimulationDiverged as exc:
-        failed = dict.fromkeys(MEASURE_NAMES, math.nan)
+        failed = dict.fromkeys(MEASURE_NAMES + (STEP_METRICS if is_step else ()), math.nan)
         return failed | {"diverged": True, "diverged_at_s": exc.time}
-    return measures(result, scenario.rig.drive_limit) | {"diverged": False, "diverged_at_s": None}
+    out = measures(result, scenario.rig.drive_limit)
+    if is_step:
+        from eots.analysis.metrics import summary
+
+        step = summary(result)
+        out |= {k: math.nan if step[k] is None else float(step[k]) for k in STEP_METRICS}
+    return out | {"diverged": False, "diverged_at_s": None}
 
 
 @dataclass(frozen=True)

@@ -2,15 +2,18 @@
 
 from __future__ import annotations
 
+import math
 import warnings
 from collections.abc import Iterator
 from contextlib import contextmanager
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Annotated
 
 import typer
 
 from eots.cli.commands import check_controller, fail, number_or_quantity
+from eots.cli.messages import capped_workers, show_recorded
 
 campaign = typer.Typer(no_args_is_help=True, help="Many runs of one scenario: Monte Carlo, grid.")
 
@@ -20,9 +23,38 @@ DaskAddress = Annotated[str | None, typer.Option(
     "--dask", help="address of a running Dask scheduler, e.g. tcp://host:8786")]
 LocalCluster = Annotated[int | None, typer.Option(
     "--local-cluster", help="start a local Dask cluster of N worker processes")]
-Processes = Annotated[int, typer.Option(help="local process pool size (without Dask)")]
-Out = Annotated[Path | None, typer.Option(help="write one row per run to this CSV")]
-SUMMARY = ("rms_error_deg", "max_error_deg", "rms_control_V", "control_variation_V_per_s")
+Host = Annotated[str, typer.Option(
+    help="interface the local cluster's scheduler, workers and dashboard listen on")]
+Dashboard = Annotated[bool, typer.Option(
+    "--dashboard", help="serve the local cluster's dashboard on HOST:8787 (off by default)")]
+Processes = Annotated[int, typer.Option(
+    min=1, help="local process pool size (without Dask); capped at the CPU count")]
+Out = Annotated[Path | None, typer.Option(
+    help="write one row per run to this CSV; runs are kept in OUT.incomplete.jsonl as "
+         "they finish")]
+Resume = Annotated[bool, typer.Option(
+    "--resume", help="skip the runs an interrupted campaign into the same --out finished")]
+Force = Annotated[bool, typer.Option(
+    "--force", help="discard an unfinished campaign's runs in OUT.incomplete.jsonl")]
+TRACKING_SUMMARY = ("rms_error_deg", "max_error_deg", "rms_control_V",
+                    "control_variation_V_per_s")
+STEP_SUMMARY = ("settling_time_s", "settling_time_001deg_s", "overshoot_pct",
+                "steady_state_error_deg", "rms_control_V", "control_variation_V_per_s")
+CONNECT_TIMEOUT_S = 5
+
+
+@dataclass(frozen=True)
+class Where:
+    """Where and how the runs go (the options every campaign command shares)."""
+
+    dask: str | None
+    local_cluster: int | None
+    host: str
+    dashboard: bool
+    processes: int
+    out: Path | None
+    resume: bool
+    force: bool
 
 
 @campaign.command("montecarlo")
@@ -41,10 +73,18 @@ def montecarlo(
     duration: Duration = None,
     dask: DaskAddress = None,
     local_cluster: LocalCluster = None,
+    host: Host = "127.0.0.1",
+    dashboard: Dashboard = False,
     processes: Processes = 1,
     out: Out = None,
+    resume: Resume = False,
+    force: Force = False,
 ) -> None:
-    """Seeded perturbations of the true plant (μ, ν, J, disturbance, noise seeds)."""
+    """Seeded perturbations of the true plant (μ, ν, J, disturbance, noise seeds).
+
+    Prints the statistics over the runs: for a step reference the step measures
+    (settling times, overshoot, steady-state error), otherwise the error measures.
+    """
     from eots.campaigns.montecarlo import Spread, monte_carlo
     from eots.config._base import first_error_line
 
@@ -55,7 +95,8 @@ def montecarlo(
         cases = monte_carlo(base, runs, seed, spread)
     except ValueError as exc:  # pydantic's ValidationError included
         raise fail(first_error_line(exc)) from None
-    _run(cases, dask, local_cluster, processes, out)
+    where = Where(dask, local_cluster, host, dashboard, processes, out, resume, force)
+    _run(cases, where, f"eots campaign montecarlo {scenario}", per_point=False)
 
 
 @campaign.command("grid")
@@ -67,10 +108,17 @@ def grid(
     duration: Duration = None,
     dask: DaskAddress = None,
     local_cluster: LocalCluster = None,
+    host: Host = "127.0.0.1",
+    dashboard: Dashboard = False,
     processes: Processes = 1,
     out: Out = None,
+    resume: Resume = False,
+    force: Force = False,
 ) -> None:
-    """Every combination of the values given (numbers are SI; '24 V' carries a unit)."""
+    """Every combination of the values given (numbers are SI; '24 V' carries a unit).
+
+    Prints one row per grid point, then the statistics over the points.
+    """
     from eots.campaigns.grid import grid as make_grid
 
     base = _scenario(scenario, controller, duration)
@@ -78,7 +126,8 @@ def grid(
         cases = make_grid(base, dict(_assignment(p) for p in param))
     except ValueError as exc:
         raise fail(str(exc)) from None
-    _run(cases, dask, local_cluster, processes, out)
+    where = Where(dask, local_cluster, host, dashboard, processes, out, resume, force)
+    _run(cases, where, f"eots campaign grid {scenario}", per_point=True)
 
 
 def _scenario(scenario: str, controller: str, duration: str | None):
@@ -110,56 +159,134 @@ def _assignment(text: str) -> tuple[str, list[float | str]]:
 
 
 @contextmanager
-def _client(address: str | None, workers: int | None) -> Iterator[object | None]:
-    if address and workers:
+def _client(where: Where) -> Iterator[object | None]:
+    """No client, a client of a running scheduler, or a local cluster on ``where.host``
+    (loopback unless told otherwise; dashboard only with ``--dashboard``)."""
+    if where.dask and where.local_cluster:
         raise fail("give either --dask ADDRESS or --local-cluster N, not both")
-    if not (address or workers):
+    if not (where.dask or where.local_cluster):
         yield None
         return
     from distributed import Client, LocalCluster
 
-    if address:
-        with Client(address) as client:
+    if where.dask:
+        try:
+            client = Client(where.dask, timeout=CONNECT_TIMEOUT_S)
+        except (OSError, TimeoutError, ValueError, TypeError) as exc:
+            reason = " ".join(str(exc).split()) or type(exc).__name__
+            raise fail(f"--dask {where.dask}: cannot connect to a Dask scheduler within "
+                       f"{CONNECT_TIMEOUT_S} s ({reason[:160]}); give tcp://HOST:PORT of a "
+                       "running scheduler") from None
+        with client:
             yield client
-    else:
-        with LocalCluster(n_workers=workers, threads_per_worker=1) as cluster, \
-                Client(cluster) as client:
-            yield client
+        return
+    workers = capped_workers(where.local_cluster, "--local-cluster")
+    dashboard = f"{where.host}:8787" if where.dashboard else None
+    with LocalCluster(n_workers=workers, threads_per_worker=1, host=where.host,
+                      dashboard_address=dashboard, worker_dashboard_address=None) as cluster, \
+            Client(cluster) as client:
+        if where.dashboard:
+            typer.echo(f"dashboard: {client.dashboard_link}", err=True)
+        yield client
 
 
-def _run(cases, dask: str | None, local_cluster: int | None, processes: int,
-         out: Path | None) -> None:
+def _run(cases, where: Where, command: str, *, per_point: bool) -> None:
     from rich.console import Console
     from rich.progress import Progress
 
+    from eots.campaigns.journal import Journal
     from eots.campaigns.runner import run_cases, summarize
+    from eots.io.outputs import OutputError, atomic_write, check_file_target
 
-    console = Console()
-    with _client(dask, local_cluster) as client, Progress(console=console) as progress, \
-            warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always", UserWarning)
-        task = progress.add_task("runs", total=len(cases))
+    if where.resume and where.out is None:
+        raise fail("--resume needs --out: the finished runs are kept beside that CSV")
+    if where.out is not None:
+        if where.out.suffix != ".csv":
+            raise fail(f"--out {where.out}: unknown extension {where.out.suffix!r}; use .csv")
         try:
-            frame = run_cases(cases, client=client, processes=processes,
-                              on_done=lambda: progress.advance(task))
+            check_file_target(where.out, "--out")
+        except OutputError as exc:
+            raise fail(str(exc)) from None
+    processes = capped_workers(where.processes, "--processes")
+    columns = STEP_SUMMARY if cases[0].scenario.reference.kind == "step" else TRACKING_SUMMARY
+    err = Console(stderr=True)
+    with _client(where) as client:
+        journal = Journal(where.out, cases, command) if where.out else None
+        try:
+            finished = journal.open(resume=where.resume, force=where.force) if journal else {}
+        except OutputError as exc:
+            raise fail(str(exc)) from None
+        if finished:
+            err.print(f"resuming: {len(finished)} of {len(cases)} runs already done "
+                      f"({journal.path})", markup=False)
+        complete = False
+        try:
+            with Progress(console=err) as progress, \
+                    warnings.catch_warnings(record=True) as caught:
+                warnings.simplefilter("always", UserWarning)
+                task = progress.add_task("runs", total=len(cases), completed=len(finished))
+                frame = run_cases(cases, client=client, processes=processes,
+                                  finished=finished, on_run=journal.add if journal else None,
+                                  on_done=lambda: progress.advance(task))
+            complete = True
         except ValueError as exc:
             raise fail(str(exc)) from None
-    for message in sorted({str(w.message) for w in caught}):  # once each, not per run
-        console.print(f"warning: {message}", markup=False)
-    if out:
-        out.parent.mkdir(parents=True, exist_ok=True)
-        frame.to_csv(out, index=False)
-        console.print(f"wrote {out} ({len(frame)} runs)")
-    console.print(_table(summarize(frame, SUMMARY)))
+        except KeyboardInterrupt:
+            kept = f"; the finished runs are kept in {journal.path}, add --resume" \
+                if journal else ""
+            raise fail(f"interrupted{kept}", code=130) from None
+        finally:
+            if journal:
+                journal.close(complete=False)
+    show_recorded(caught)
+    if where.out:
+        try:
+            with atomic_write(where.out) as tmp:
+                frame.to_csv(tmp, index=False)
+        except OutputError as exc:
+            raise fail(f"{exc}; the runs are kept in {journal.path}") from None
+        journal.close(complete=complete)
+        err.print(f"wrote {where.out} ({len(frame)} runs)", markup=False)
+    tables = [_points_table(frame, cases, columns)] if per_point else []
+    for table in [*tables, _stats_table(summarize(frame, columns))]:
+        _print_whole(table)
 
 
-def _table(stats):
+def _print_whole(table) -> None:
+    """Print ``table`` on stdout wide enough that no column name or number is cut."""
+    from rich.console import Console
+    from rich.measure import Measurement
+
+    console = Console()
+    needed = Measurement.get(console, console.options.update(width=10_000), table).maximum
+    Console(width=max(console.width, needed)).print(table)
+
+
+def _points_table(frame, cases, columns):
+    """One row per grid point: its values, whether it diverged, its measures."""
     from rich.table import Table
 
-    table = Table("measure", *map(str, stats.columns))
-    for name, row in stats.iterrows():
-        table.add_row(str(name), *(f"{v:.4g}" for v in row))
+    params = list(cases[0].params)
+    table = Table("case", *params, "diverged", *columns, title="grid points")
+    for _, row in frame.iterrows():
+        table.add_row(str(row["case"]), *(_cell(row[p]) for p in params),
+                      "yes" if row["diverged"] else "no", *(_cell(row[c]) for c in columns))
     return table
+
+
+def _stats_table(stats):
+    from rich.table import Table
+
+    table = Table("measure", *map(str, stats.columns), title="over the runs that finished")
+    for name, row in stats.iterrows():
+        table.add_row(str(name), *(_cell(v) for v in row))
+    return table
+
+
+def _cell(value) -> str:
+    if isinstance(value, float):
+        return "—" if math.isnan(value) else f"{value:.4g}"
+    return str(value)
 
 
 def register(app: typer.Typer) -> None:
