@@ -21,7 +21,7 @@ from eots.campaigns.objective import (
     saturation_fraction,
 )
 from eots.campaigns.spaces import SPACES
-from eots.campaigns.tuning import Plan, _violations, tune
+from eots.campaigns.tuning import Plan, PlanMismatch, _violations, tune
 from eots.cli.main import app
 from eots.config.controllers import AIBSMGains, NFTSMGains, PIDGains
 from eots.config.presets import ConfigError, gains_data, load_scenario, tuning_info
@@ -106,8 +106,17 @@ def test_tiny_tuning_is_seeded_repeatable_and_stored(tmp_path) -> None:
     assert first.value == min(feasible)
     assert first.gains == second.gains
     NFTSMGains.model_validate(first.gains)
-    # a rerun into the same file replaces the study instead of appending to it
+    # a rerun of the same plan resumes: its budget is met, nothing is added or lost
     tune(tiny_plan(trials=2), "nftsm", tmp_path / "a.db")
+    assert len(optuna.load_study(study_name=first.study_name, storage=first.storage).trials) == 4
+    # a larger budget continues the study; --fresh replaces it
+    tune(tiny_plan(trials=5), "nftsm", tmp_path / "a.db")
+    assert len(optuna.load_study(study_name=first.study_name, storage=first.storage).trials) == 5
+    tune(tiny_plan(trials=2), "nftsm", tmp_path / "a.db", fresh=True)
+    assert len(optuna.load_study(study_name=first.study_name, storage=first.storage).trials) == 2
+    # another plan (seed) is refused, naming what differs, and the study is kept
+    with pytest.raises(PlanMismatch, match=r"differs in seed \(5 stored, 6 now\)"):
+        tune(tiny_plan(trials=2, seed=6), "nftsm", tmp_path / "a.db")
     assert len(optuna.load_study(study_name=first.study_name, storage=first.storage).trials) == 2
 
 
@@ -168,14 +177,14 @@ def test_cli_tune_runs_and_guards_the_budget(tmp_path) -> None:
     db = tmp_path / "cli.db"
     result = runner.invoke(app, ["tune", "--family", "step", "--controller", "pid", "--trials",
                                  "2", "--storage", str(db)])
-    assert result.exit_code == 0, result.output
+    assert result.exit_code in (0, 3), result.output  # 3: no feasible trial among 2
     assert db.exists()
     assert len(optuna.load_study(study_name="step-pid", storage=f"sqlite:///{db}").trials) == 2
     refused = runner.invoke(app, ["tune", "--family", "step", "--trials", "2", "--write",
                                   "--storage", str(db)])
     assert refused.exit_code == 2
     assert "own budget" in refused.output
-    unknown = runner.invoke(app, ["tune", "--controller", "nftsm-fixed"])
+    unknown = runner.invoke(app, ["tune", "--family", "step", "--controller", "nftsm-fixed"])
     assert unknown.exit_code == 2
     assert "nftsm, aibsm, pid" in unknown.output
 

@@ -21,6 +21,7 @@ second: a chattering limit cycle that the plant's inertia hides from the angle).
 
 from __future__ import annotations
 
+import json
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -28,9 +29,11 @@ from pathlib import Path
 from typing import Any
 
 import optuna
+from optuna.trial import TrialState
 
 from eots.campaigns.objective import Objective, evaluate
 from eots.campaigns.spaces import SPACES
+from eots.campaigns.storage import open_storage
 from eots.config.presets import (
     ConfigError,
     load_scenario,
@@ -115,10 +118,55 @@ def study_name(family: str, controller: str) -> str:
     return f"{family}-{controller}"
 
 
-def tune(plan: Plan, controller: str, storage: Path,
-         on_trial: Callable[[optuna.Study, optuna.trial.FrozenTrial], None] | None = None
-         ) -> Outcome:
-    """Run ``plan`` for ``controller``; the study (replaced if present) goes to ``storage``."""
+class PlanMismatch(ValueError):
+    """A stored study was made by another plan; it is neither resumed nor replaced."""
+
+
+class NoFeasibleTrial(RuntimeError):
+    """Every trial of a study diverged or failed the rig check."""
+
+
+def plan_record(plan: Plan, controller: str) -> dict[str, Any]:
+    """What makes two studies the same search (everything but the budget ``trials``)."""
+    space = SPACES[plan.scenario_for(controller, plan.scenario).controller.kind]
+    return {"family": plan.family, "controller": controller, "scenario": plan.scenario,
+            "check_scenario": plan.check_scenario, "duration": plan.duration,
+            "objective": plan.objective.describe(), "seed": plan.seed, "fixed": plan.fixed,
+            "rig_max_late_saturation": plan.rig_max_late_saturation,
+            "rig_max_late_rms_error": plan.rig_max_late_rms_error,
+            "rig_max_late_control_variation": plan.rig_max_late_control_variation,
+            "space": [[p.name, p.low, p.high] for p in space.params]}
+
+
+def check_resumable(plan: Plan, controller: str, storage: optuna.storages.BaseStorage) -> int:
+    """Finished trials of the stored study of ``plan`` (0 if none); a study made by
+    another plan is a :class:`PlanMismatch` naming what differs."""
+    name = study_name(plan.family, controller)
+    if name not in {s.study_name for s in storage.get_all_studies()}:
+        return 0
+    study = optuna.load_study(study_name=name, storage=storage)
+    stored = study.user_attrs.get("plan")
+    wanted = json.loads(json.dumps(plan_record(plan, controller)))
+    if stored != wanted:
+        what = ("it records no plan" if stored is None else "differs in " + ", ".join(
+            f"{k} ({stored.get(k)!r} stored, {wanted[k]!r} now)" for k in wanted
+            if stored.get(k) != wanted[k]))
+        raise PlanMismatch(f"study {name!r} in the storage was made by another plan: {what}; "
+                           "rerun with that plan to resume it, --fresh to replace it, or "
+                           "use another --storage")
+    return len(study.get_trials(deepcopy=False, states=(TrialState.COMPLETE,)))
+
+
+def tune(plan: Plan, controller: str, storage: Path | optuna.storages.BaseStorage,
+         on_trial: Callable[[optuna.Study, optuna.trial.FrozenTrial], None] | None = None,
+         *, fresh: bool = False) -> Outcome:
+    """Run ``plan`` for ``controller`` in ``storage`` (an SQLite path or an Optuna storage).
+
+    A stored study of the same plan is resumed up to ``plan.trials`` finished trials
+    (Optuna's ``load_if_exists``; several processes may share it: the budget is counted
+    over the study, ``MaxTrialsCallback``); one of another plan is a
+    :class:`PlanMismatch`; ``fresh`` replaces it. No feasible trial: :class:`NoFeasibleTrial`.
+    """
     if controller not in TUNABLE:
         raise ValueError(f"controller {controller!r} is not tuned (ablations reuse the "
                          f"nftsm gains); tunable: {', '.join(TUNABLE)}")
@@ -126,17 +174,21 @@ def tune(plan: Plan, controller: str, storage: Path,
     rig = plan.scenario_for(controller, plan.check_scenario) if plan.check_scenario else None
     space = SPACES[scored.controller.kind]
     nominal = scored.controller_model
-    url = f"sqlite:///{Path(storage).resolve()}"
+    if not isinstance(storage, optuna.storages.BaseStorage):
+        storage = open_storage(Path(storage))
     name = study_name(plan.family, controller)
-    Path(storage).parent.mkdir(parents=True, exist_ok=True)
-    if name in optuna.get_all_study_names(url):
-        optuna.delete_study(study_name=name, storage=url)
-    study = optuna.create_study(storage=url, study_name=name, direction="minimize",
-                                sampler=optuna.samplers.TPESampler(seed=plan.seed))
-    study.set_user_attr("objective", plan.objective.describe())
-    study.set_user_attr("scenario", f"{plan.scenario} ({plan.duration})")
-    study.set_user_attr("check_scenario", plan.check_scenario)
-    study.enqueue_trial(space.start)
+    if fresh and name in {s.study_name for s in storage.get_all_studies()}:
+        optuna.delete_study(study_name=name, storage=storage)
+    done = check_resumable(plan, controller, storage)
+    study = optuna.create_study(storage=storage, study_name=name, direction="minimize",
+                                sampler=optuna.samplers.TPESampler(seed=plan.seed),
+                                load_if_exists=True)
+    if "plan" not in study.user_attrs:  # a new study
+        study.set_user_attr("plan", plan_record(plan, controller))
+        study.set_user_attr("objective", plan.objective.describe())
+        study.set_user_attr("scenario", f"{plan.scenario} ({plan.duration})")
+        study.set_user_attr("check_scenario", plan.check_scenario)
+        study.enqueue_trial(space.start)
 
     def objective(trial: optuna.Trial) -> float:
         gains = space.build(space.suggest(trial), plan.fixed, nominal)
@@ -155,9 +207,15 @@ def tune(plan: Plan, controller: str, storage: Path,
             trial.set_constraint(key, value)
         return plan.objective(run)
 
-    study.optimize(objective, n_trials=plan.trials,
-                   callbacks=[on_trial] if on_trial else None)
-    return _outcome(plan, controller, study, url)
+    if done < plan.trials:
+        budget = optuna.study.MaxTrialsCallback(plan.trials, states=(TrialState.COMPLETE,))
+        study.optimize(objective, n_trials=plan.trials - done,
+                       callbacks=[budget, *([on_trial] if on_trial else [])])
+    return _outcome(plan, controller, study, storage_url(storage))
+
+
+def storage_url(storage: optuna.storages.BaseStorage) -> str:
+    return getattr(storage, "url", "") or str(storage)
 
 
 def _violations(plan: Plan, run: dict[str, Any], check: dict[str, Any] | None,
@@ -184,8 +242,8 @@ def _outcome(plan: Plan, controller: str, study: optuna.Study, url: str) -> Outc
     feasible = [t for t in trials if t.value is not None and math.isfinite(t.value)
                 and all(v <= 0 for v in t.constraints.values())]
     if not feasible:
-        raise RuntimeError(f"{study.study_name}: no feasible trial among {len(trials)}; "
-                           "widen the budget or check the plan")
+        raise NoFeasibleTrial(f"{study.study_name}: no feasible trial among {len(trials)}; "
+                              "widen the budget or check the plan")
     best = min(feasible, key=lambda t: t.value)
     return Outcome(family=plan.family, controller=controller, gains=best.user_attrs["gains"],
                    value=float(best.value), trial=best.number, trials=len(trials),

@@ -1,0 +1,69 @@
+"""The Optuna SQLite storage of ``eots tune``, checked before use (Optuna's RDB storage).
+
+A storage that cannot be used is a :class:`StorageError` with one line, and a file that
+is not an SQLite database is never opened (so never changed). Trials record a heartbeat;
+a trial left running by a killed process is marked failed by the next run on the
+storage after :data:`GRACE_S` (Optuna's ``fail_stale_trials``). SQLite waits up to
+:data:`LOCK_TIMEOUT_S` for another process's write, so two runs can share one file.
+"""
+
+from __future__ import annotations
+
+import os
+import warnings
+from pathlib import Path
+
+import optuna
+
+SQLITE_MAGIC = b"SQLite format 3\x00"
+HEARTBEAT_S = 30
+GRACE_S = 90
+LOCK_TIMEOUT_S = 60
+
+
+class StorageError(ValueError):
+    """A ``--storage`` that cannot be used, in one line."""
+
+
+def check_storage_file(path: Path) -> None:
+    """Refuse a directory, a non-SQLite file, or a folder that cannot hold the file."""
+    where = f"--storage {path}"
+    if path.is_dir():
+        raise StorageError(f"{where} is a directory; give an SQLite file name, e.g. tuning.db")
+    if path.exists():
+        with path.open("rb") as fh:
+            head = fh.read(len(SQLITE_MAGIC))
+        if head and head != SQLITE_MAGIC:
+            raise StorageError(f"{where} is not an SQLite database (left unchanged); give a "
+                               "new file name or an Optuna SQLite storage")
+        if not os.access(path, os.W_OK):
+            raise StorageError(f"{where} is read-only")
+    folder = path.absolute().parent
+    while not folder.exists():
+        folder = folder.parent
+    if not os.access(folder, os.W_OK | os.X_OK):
+        raise StorageError(f"{where}: folder {folder} is not writable")
+
+
+def open_storage(path: Path) -> optuna.storages.RDBStorage:
+    """The checked storage, created (with its folder) if needed."""
+    import sqlalchemy.exc
+
+    check_storage_file(path)
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        with warnings.catch_warnings():  # heartbeats are "experimental" since Optuna 2.9
+            warnings.simplefilter("ignore", optuna.exceptions.ExperimentalWarning)
+            return optuna.storages.RDBStorage(
+                f"sqlite:///{path.resolve()}", heartbeat_interval=HEARTBEAT_S,
+                grace_period=GRACE_S, engine_kwargs={"connect_args": {"timeout": LOCK_TIMEOUT_S}})
+    except (OSError, sqlalchemy.exc.SQLAlchemyError) as exc:
+        raise StorageError(f"--storage {path}: cannot be used as an Optuna storage "
+                           f"({storage_reason(exc)})") from None
+
+
+def storage_reason(exc: BaseException) -> str:
+    """The first line of a database error, without SQLAlchemy's background link."""
+    orig = getattr(exc, "orig", None)
+    text = str(orig if orig is not None else exc)
+    return text.splitlines()[0][:200] if text else type(exc).__name__
