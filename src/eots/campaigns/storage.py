@@ -9,11 +9,12 @@ storage after :data:`GRACE_S` (Optuna's ``fail_stale_trials``). SQLite waits up 
 
 from __future__ import annotations
 
-import os
 import warnings
 from pathlib import Path
 
 import optuna
+
+from eots.io.outputs import existing_parent, unwritable
 
 SQLITE_MAGIC = b"SQLite format 3\x00"
 HEARTBEAT_S = 30
@@ -36,13 +37,10 @@ def check_storage_file(path: Path) -> None:
         if head and head != SQLITE_MAGIC:
             raise StorageError(f"{where} is not an SQLite database (left unchanged); give a "
                                "new file name or an Optuna SQLite storage")
-        if not os.access(path, os.W_OK):
-            raise StorageError(f"{where} is read-only")
-    folder = path.absolute().parent
-    while not folder.exists():
-        folder = folder.parent
-    if not os.access(folder, os.W_OK | os.X_OK):
-        raise StorageError(f"{where}: folder {folder} is not writable")
+    folder = existing_parent(path)
+    reason = unwritable(folder) if folder.is_dir() else "not a directory"
+    if reason:  # SQLite writes a journal beside the file
+        raise StorageError(f"{where}: cannot write in folder {folder} ({reason})")
 
 
 def open_storage(path: Path) -> optuna.storages.RDBStorage:

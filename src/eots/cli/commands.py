@@ -110,17 +110,17 @@ def _write(result, save: Path | None, plot: Path | None) -> None:
     from eots.io.outputs import atomic_write
     from eots.sim.result import sidecar
 
-    partial = "" if result.success else f", up to t = {result.t[-1]:.6g} s (partial)"
+    span = f"t = 0 to {result.t[-1]:.6g} s" + ("" if result.success else ", partial: diverged")
     if save:
         result.save(save)
-        extra = f" and {sidecar(save)} (scenario)" if save.suffix == ".csv" else ""
-        typer.echo(f"wrote {save} ({len(result.t)} samples x {len(result.names)} signals"
-                   f"{partial}){extra}", err=True)
+        extra = f", scenario in {sidecar(save)}" if save.suffix == ".csv" else ""
+        typer.echo(f"wrote {save}: {len(result.t)} samples x {len(result.names)} signals, "
+                   f"{span}{extra}", err=True)
     if plot:
         fig = result.plot(("angle", "error", "voltage"))
         with atomic_write(plot) as tmp:
             fig.savefig(tmp, dpi=120)
-        typer.echo(f"wrote {plot}{partial}", err=True)
+        typer.echo(f"wrote {plot}: {span}", err=True)
 
 
 def _json_value(value: Any) -> Any:

@@ -7,12 +7,13 @@ pint, SciPy, numba or Optuna (docs/decisions.md "Start-up").
 
 from __future__ import annotations
 
+import os
 from importlib import import_module
 from typing import Annotated
 
-import click
 import typer
-from typer.core import TyperGroup
+from typer._click import exceptions as click  # typer vendors click: its exceptions
+from typer.core import TyperCommand, TyperGroup
 
 from eots.cli import messages
 
@@ -32,14 +33,14 @@ COMMANDS = {
 }
 
 
-def real_command(name: str) -> click.Command:
+def real_command(name: str) -> TyperCommand | TyperGroup:
     """The click command ``name``, built by importing its module."""
     holder = typer.Typer()
     import_module(COMMANDS[name][0]).register(holder)
     return typer.main.get_group(holder).commands[name]
 
 
-class LazyCommand(click.Command):
+class LazyCommand(TyperCommand):
     """Stands in for a command in the listing; builds the real one when it is invoked."""
 
     def __init__(self, name: str, help_text: str) -> None:
@@ -50,10 +51,40 @@ class LazyCommand(click.Command):
 
 
 class LazyGroup(TyperGroup):
+    """The ``eots`` group: lazy commands, and every error as one line on stderr."""
+
     def __init__(self, *args, **kwargs) -> None:
         super().__init__(*args, **kwargs)
         for name, (_, help_text) in COMMANDS.items():
             self.commands.setdefault(name, LazyCommand(name, help_text))
+
+    def main(self, args=None, prog_name=None, complete_var=None, standalone_mode=True,
+             **extra):
+        if not standalone_mode:
+            return super().main(args, prog_name, complete_var, standalone_mode=False, **extra)
+        try:
+            code = super().main(args, prog_name, complete_var, standalone_mode=False, **extra)
+        except click.NoArgsIsHelpError as exc:  # the help is printed already
+            raise SystemExit(exc.exit_code) from None
+        except click.UsageError as exc:  # unknown option, bad value, missing argument
+            where = f" (see '{exc.ctx.command_path} --help')" if exc.ctx else ""
+            raise SystemExit(_error(exc.format_message() + where, exc.exit_code)) from None
+        except click.ClickException as exc:
+            raise SystemExit(_error(exc.format_message(), exc.exit_code)) from None
+        except typer.Abort:
+            raise SystemExit(_error("aborted", 130)) from None
+        except Exception as exc:  # a bug: one line, the traceback with EOTS_DEBUG=1
+            if os.environ.get("EOTS_DEBUG"):
+                raise
+            raise SystemExit(_error(f"internal error, please report it: "
+                                    f"{type(exc).__name__}: {exc} (EOTS_DEBUG=1 shows the "
+                                    "traceback)", 1)) from None
+        raise SystemExit(code if isinstance(code, int) else 0)
+
+
+def _error(message: str, code: int) -> int:
+    typer.echo(f"error: {' '.join(message.split())}", err=True)
+    return code
 
 
 def _version(value: bool) -> None:

@@ -52,6 +52,18 @@ def _reason(exc: OSError) -> str:
     return exc.strerror or str(exc)
 
 
+def unwritable(folder: Path) -> str | None:
+    """Why files cannot be created in ``folder`` (by trying, which ``os.access`` cannot
+    tell for root or read-only mounts), or ``None`` if they can."""
+    probe = folder / f".eots-probe-{secrets.token_hex(4)}"
+    try:
+        probe.touch(exist_ok=False)
+    except OSError as exc:
+        return _reason(exc)
+    probe.unlink(missing_ok=True)
+    return None
+
+
 def check_file_target(path: Path, option: str) -> None:
     """Refuse a file output ``path`` that cannot be written (before the work starts)."""
     if path.is_dir():
@@ -59,10 +71,9 @@ def check_file_target(path: Path, option: str) -> None:
     folder = path.parent
     if not folder.is_dir():
         raise OutputError(f"{option} {path}: folder {folder} does not exist")
-    if not os.access(folder, os.W_OK | os.X_OK):
-        raise OutputError(f"{option} {path}: folder {folder} is not writable")
-    if path.exists() and not os.access(path, os.W_OK):
-        raise OutputError(f"{option} {path}: the file exists and is read-only")
+    reason = unwritable(folder)
+    if reason:
+        raise OutputError(f"{option} {path}: cannot write in folder {folder} ({reason})")
 
 
 def temporary_name(path: Path) -> Path:
@@ -133,8 +144,9 @@ class OutputFolder:
         if self.path.exists() and not self.path.is_dir():
             raise OutputError(f"{where} exists and is not a directory; give a folder")
         if self.path.is_dir():
-            if not os.access(self.path, os.W_OK | os.X_OK):
-                raise OutputError(f"{where}: the folder is not writable")
+            reason = unwritable(self.path)
+            if reason:
+                raise OutputError(f"{where}: cannot write in the folder ({reason})")
             foreign = [p.name for p in self.path.iterdir()
                        if not p.name.startswith(STAGING_PREFIX)]
             if foreign and read_manifest(self.path) is None and not self.force:
@@ -142,9 +154,10 @@ class OutputFolder:
                     f"{where} is a non-empty folder that eots did not create (no {MANIFEST}); "
                     "give a new or empty folder, or --force to write into it")
         else:
-            parent = _existing_parent(self.path)
-            if not os.access(parent, os.W_OK | os.X_OK):
-                raise OutputError(f"{where}: cannot create it, {parent} is not writable")
+            parent = existing_parent(self.path)
+            reason = unwritable(parent) if parent.is_dir() else "not a directory"
+            if reason:
+                raise OutputError(f"{where}: cannot create it in {parent} ({reason})")
 
     @contextmanager
     def staging(self) -> Iterator[Path]:
@@ -184,7 +197,7 @@ class OutputFolder:
         self.files = new
 
 
-def _existing_parent(path: Path) -> Path:
+def existing_parent(path: Path) -> Path:
     parent = path.absolute().parent
     while not parent.exists():
         parent = parent.parent
