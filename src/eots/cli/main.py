@@ -22,7 +22,8 @@ COMMANDS = {
     "list": ("eots.cli.commands", "Axis presets, scenarios, controllers and gain families."),
     "run": ("eots.cli.commands", "Simulate one scenario with one controller and print its "
                                  "metrics."),
-    "bounds": ("eots.cli.bounds", "Finite-time bounds of the NFTSM law (docs/model.md §4)."),
+    "bounds": ("eots.cli.bounds", "Sliding time on s = 0 (closed form); with --k3 --k4 --s0 "
+                                  "--rho-min, the reaching-time bound too."),
     "identify": ("eots.cli.identify", "Identify LuGre friction from test data or the "
                                       "simulated rig."),
     "reproduce": ("eots.cli.reproduce", "Run every paper scenario for every controller; write "
