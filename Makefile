@@ -17,7 +17,7 @@ test: $(STAMP)
 	$(BIN)/pytest -q -n 2
 
 reproduce: $(STAMP)
-	$(BIN)/eots reproduce --out out
+	$(BIN)/eots reproduce --out out --force  # out/ is the Makefile's own folder (make clean deletes it)
 
 bench: $(STAMP)
 	$(BIN)/python benchmarks/bench_engine.py

@@ -115,6 +115,37 @@ def test_summarize_on_known_numbers() -> None:
     assert stats["median"] == pytest.approx(10.5)
     assert stats["p95"] == pytest.approx(np.percentile(np.arange(1.0, 21.0), 95))
     assert stats["max"] == 20.0
+    assert stats["n"] == 20  # the diverged run has no value
+
+
+def test_summarize_counts_runs_without_a_value() -> None:
+    """A step that never settles has no settling time: ``n`` says how many have one."""
+    frame = pd.DataFrame({"diverged": [False] * 4, "settling_time_s": [0.5, np.nan, 0.7, np.nan]})
+    stats = summarize(frame, ["settling_time_s"]).loc["settling_time_s"]
+    assert (stats["runs"], stats["n"]) == (4, 2)
+    assert stats["mean"] == pytest.approx(0.6)
+
+
+def test_finished_cases_are_not_rerun_and_each_run_is_reported(short_step) -> None:
+    cases = grid(short_step, {"axis.friction.mu": [0.8, 1.2]})
+    sentinel = {"diverged": False, "rms_error_deg": -1.0}
+    seen = []
+    frame = run_cases(cases, finished={0: sentinel}, on_run=lambda i, run: seen.append(i))
+    assert seen == [1]  # case 0 came from the journal
+    assert frame.loc[0, "rms_error_deg"] == -1.0
+    assert frame.loc[1, "rms_error_deg"] > 0
+    assert "settling_time_s" in frame.columns  # a step campaign measures the step
+
+
+def test_step_metrics_come_from_the_metrics_module(short_step) -> None:
+    from eots.analysis.metrics import summary
+    from eots.sim.simulate import simulate
+
+    run = evaluate(short_step, step_metrics=True)
+    expected = summary(simulate(short_step))
+    for key in ("overshoot_pct", "steady_state_error_deg"):
+        assert run[key] == pytest.approx(expected[key], rel=1e-12)
+    assert "settling_time_s" not in evaluate(short_step)  # tuning keeps its measures
 
 
 def test_cli_campaigns_write_one_row_per_run(tmp_path) -> None:

@@ -19,6 +19,7 @@ import tomli_w
 
 from eots.campaigns.tuning import Outcome, Plan
 from eots.config.presets import preset_root, read_toml
+from eots.io.outputs import atomic_write
 
 TABLE_ORDER = ("tuning", "nftsm", "aibsm", "pid")
 KEPT_MEASURES = ("rms_error_deg", "itae_deg", "max_error_deg", "late_rms_error_deg",
@@ -52,7 +53,8 @@ def write_outcomes(plan: Plan, outcomes: Sequence[Outcome], path: Path | None = 
     data["tuning"] = tuning
     ordered = {key: data[key] for key in TABLE_ORDER if key in data}
     ordered |= {key: value for key, value in data.items() if key not in ordered}
-    path.write_text(HEADER.format(family=plan.family) + "\n" + tomli_w.dumps(ordered))
+    with atomic_write(path) as tmp:
+        tmp.write_text(HEADER.format(family=plan.family) + "\n" + tomli_w.dumps(ordered))
     return path
 
 

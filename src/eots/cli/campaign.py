@@ -13,7 +13,7 @@ from typing import Annotated
 import typer
 
 from eots.cli.commands import check_controller, fail, number_or_quantity
-from eots.cli.messages import capped_workers, show_recorded
+from eots.cli.messages import announce_compiles, capped_workers, show_recorded
 
 campaign = typer.Typer(no_args_is_help=True, help="Many runs of one scenario: Monte Carlo, grid.")
 
@@ -208,6 +208,7 @@ def _run(cases, where: Where, command: str, *, per_point: bool) -> None:
         except OutputError as exc:
             raise fail(str(exc)) from None
     processes = capped_workers(where.processes, "--processes")
+    announce_compiles()  # in this process; pool workers compile silently under the bar
     columns = STEP_SUMMARY if cases[0].scenario.reference.kind == "step" else TRACKING_SUMMARY
     err = Console(stderr=True)
     with _client(where) as client:
