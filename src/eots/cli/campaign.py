@@ -82,8 +82,9 @@ def montecarlo(
 ) -> None:
     """Seeded perturbations of the true plant (μ, ν, J, disturbance, noise seeds).
 
-    Prints the statistics over the runs: for a step reference the step measures
-    (settling times, overshoot, steady-state error), otherwise the error measures.
+    Prints the statistics over the runs:
+    for a step reference the step measures (settling times, overshoot, steady-state error),
+    otherwise the error measures.
     """
     from eots.campaigns.montecarlo import Spread, monte_carlo
     from eots.config._base import first_error_line

@@ -72,8 +72,8 @@ def run(
 ) -> None:
     """Simulate one scenario with one controller and print its metrics.
 
-    A run that diverges prints the time and state of failure, saves the trace up to
-    that time if --save is given, and exits with code 4.
+    A run that diverges prints the time and state of failure,
+    saves the trace up to that time if --save is given, and exits with code 4.
     """
     check_controller(controller)
     check_output(save, TRACE_SUFFIXES, "--save")

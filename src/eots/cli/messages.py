@@ -10,8 +10,6 @@ time and state of failure are printed, the partial trace saved if asked).
 from __future__ import annotations
 
 import os
-import sys
-import time
 import warnings
 from collections.abc import Iterable
 
@@ -67,35 +65,11 @@ def install() -> None:
     warnings.showwarning = show_warning
 
 
-_depth = 0
-
-
 def announce_compiles() -> None:
-    """Print a line on stderr when a compiled kernel is built (not loaded from numba's
-    cache): 'compiling run_rig (first use after an install or upgrade) ...' and its time.
-    Kernels called from the one being compiled are part of it and not announced."""
-    from numba.core import event
+    """Say on stderr when a compiled kernel is built (:mod:`eots.sim.compile_notice`)."""
+    from eots.sim.compile_notice import announce_compiles as install_notice
 
-    class Announcer(event.Listener):
-        def on_start(self, ev: event.Event) -> None:
-            global _depth
-            _depth += 1
-            if _depth == 1:
-                self.start = time.perf_counter()
-                name = getattr(ev.data["dispatcher"], "__name__", "kernel")
-                print(f"compiling {name} (first use after an install or an engine change; "
-                      "cached afterwards) ...", file=sys.stderr, flush=True)
-
-        def on_end(self, ev: event.Event) -> None:
-            global _depth
-            _depth -= 1
-            if _depth == 0:
-                print(f"  compiled in {time.perf_counter() - self.start:.1f} s",
-                      file=sys.stderr, flush=True)
-
-    if not getattr(announce_compiles, "installed", False):
-        event.register("numba:compile", Announcer())
-        announce_compiles.installed = True
+    install_notice()
 
 
 def capped_workers(requested: int | None, option: str) -> int | None:

@@ -18,7 +18,7 @@ def tune(
     controller: Annotated[str | None, typer.Option(
         help="nftsm, aibsm or pid (default: all three)")] = None,
     trials: Annotated[int | None, typer.Option(
-        help="trials per controller (default: the family's [tuning] budget)")] = None,
+        help="trials per controller (default: the budget in the family's tuning table)")] = None,
     seed: Annotated[int | None, typer.Option(help="sampler seed (default: the family's)")] = None,
     storage: Annotated[Path, typer.Option(
         help="Optuna SQLite file; a study of the same plan in it is resumed")] = Path(
@@ -31,8 +31,8 @@ def tune(
 ) -> None:
     """Tune every controller of a family by the same plan (objective, budget, seed).
 
-    Every controller is tuned even if one finds no feasible trial; the command then
-    exits with code 3 after summarising the others.
+    Every controller is tuned even if one finds no feasible trial;
+    the command then exits with code 3, after summarising the others.
     """
     import optuna
     from rich.console import Console

@@ -74,6 +74,8 @@ def check_file_target(path: Path, option: str) -> None:
     reason = unwritable(folder)
     if reason:
         raise OutputError(f"{option} {path}: cannot write in folder {folder} ({reason})")
+    if path.exists() and not os.access(path, os.W_OK):  # replacing it would bypass that
+        raise OutputError(f"{option} {path}: the file exists and is read-only")
 
 
 def temporary_name(path: Path) -> Path:

@@ -1,0 +1,42 @@
+"""A line on stderr when a numba kernel is compiled rather than loaded from the cache.
+
+numba's ``numba:compile`` event fires only on a cache miss, so the notice appears on the
+first run after an install or a change to the kernel sources, never on a cached start.
+Kernels compiled as part of another one are not announced separately.
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+
+from numba.core import event
+
+_depth = 0
+_installed = False
+
+
+class _Announcer(event.Listener):
+    def on_start(self, ev: event.Event) -> None:
+        global _depth
+        _depth += 1
+        if _depth == 1:
+            self.start = time.perf_counter()
+            name = getattr(ev.data["dispatcher"], "__name__", "kernel")
+            print(f"compiling {name} (first use after an install or an engine change; "
+                  "cached afterwards) ...", file=sys.stderr, flush=True)
+
+    def on_end(self, ev: event.Event) -> None:
+        global _depth
+        _depth -= 1
+        if _depth == 0:
+            print(f"  compiled in {time.perf_counter() - self.start:.1f} s", file=sys.stderr,
+                  flush=True)
+
+
+def announce_compiles() -> None:
+    """Register the notice (once per process)."""
+    global _installed
+    if not _installed:
+        event.register("numba:compile", _Announcer())
+        _installed = True
