@@ -581,3 +581,10 @@ def test_the_listed_help_is_the_command_help(name) -> None:
     """``eots --help`` shows COMMANDS' text without importing; it must match the command's."""
     real = real_command(name)
     assert " ".join((real.help or "").split()).startswith(COMMANDS[name][1])
+
+
+def test_the_fast_controller_list_is_the_registry() -> None:
+    from eots.catalog import BUILTIN_CONTROLLER_IDS
+    from eots.control.registry import controller_ids
+
+    assert controller_ids() == BUILTIN_CONTROLLER_IDS

@@ -1,5 +1,7 @@
-"""Names of the shipped presets and controller ids, readable without importing the
-configuration machinery (pint, pydantic), so that ``eots list`` and ``--help`` start fast.
+"""Names of the shipped presets and built-in controller ids, readable without importing
+the configuration machinery or the controller registry (pint, pydantic, numba), so that
+``eots list`` starts fast. The registry (:func:`eots.control.registry.controller_ids`)
+is the authority; a test checks that the built-in ids here are the ones it registers.
 """
 
 from __future__ import annotations
@@ -7,7 +9,7 @@ from __future__ import annotations
 from importlib.resources import files
 from pathlib import Path
 
-CONTROLLER_IDS = ("nftsm", "aibsm", "pid", "nftsm-nocomp", "nftsm-fixed")
+BUILTIN_CONTROLLER_IDS = ("nftsm", "aibsm", "pid", "nftsm-nocomp", "nftsm-fixed")
 
 
 def preset_root() -> Path:

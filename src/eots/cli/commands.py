@@ -13,7 +13,7 @@ from typing import Annotated, Any
 
 import typer
 
-from eots.catalog import CONTROLLER_IDS, names
+from eots.catalog import BUILTIN_CONTROLLER_IDS, names
 from eots.cli.messages import EXIT_DIVERGED, announce_compiles, fail
 
 __all__ = ["check_controller", "fail", "number_or_quantity", "register"]
@@ -32,8 +32,10 @@ def number_or_quantity(text: str) -> float | str:
 
 def check_controller(controller: str) -> None:
     """Refuse an unknown controller id, listing the valid ones."""
-    if controller not in CONTROLLER_IDS:
-        raise fail(f"unknown controller {controller!r}; valid: {', '.join(CONTROLLER_IDS)}")
+    from eots.control.registry import controller_ids
+
+    if controller not in controller_ids():
+        raise fail(f"unknown controller {controller!r}; valid: {', '.join(controller_ids())}")
 
 
 def check_output(path: Path | None, suffixes: tuple[str, ...], option: str) -> None:
@@ -55,7 +57,7 @@ def list_presets() -> None:
     """Axis presets, scenarios, controllers and gain families."""
     typer.echo("axes:        " + ", ".join(names("axes")))
     typer.echo("scenarios:   " + ", ".join(names("scenarios")))
-    typer.echo("controllers: " + ", ".join(CONTROLLER_IDS))
+    typer.echo("controllers: " + ", ".join(BUILTIN_CONTROLLER_IDS))
     typer.echo("gain families: " + ", ".join(names("controllers")))
 
 
