@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import json
 import math
+import sys
 from pathlib import Path
 from typing import Annotated, Any
 
@@ -57,8 +58,15 @@ def list_presets() -> None:
     """Axis presets, scenarios, controllers and gain families."""
     typer.echo("axes:        " + ", ".join(names("axes")))
     typer.echo("scenarios:   " + ", ".join(names("scenarios")))
-    typer.echo("controllers: " + ", ".join(BUILTIN_CONTROLLER_IDS))
+    typer.echo("controllers: " + ", ".join(_controller_ids()))
     typer.echo("gain families: " + ", ".join(names("controllers")))
+
+
+def _controller_ids() -> tuple[str, ...]:
+    """The registry's ids if it is loaded (kinds registered in this process), else the
+    built-in ones, which a fresh process registers (a test checks they agree)."""
+    registry = sys.modules.get("eots.control.registry")
+    return registry.controller_ids() if registry else BUILTIN_CONTROLLER_IDS
 
 
 def run(
