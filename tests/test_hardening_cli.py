@@ -588,3 +588,35 @@ def test_the_fast_controller_list_is_the_registry() -> None:
     from eots.control.registry import controller_ids
 
     assert controller_ids() == BUILTIN_CONTROLLER_IDS
+
+
+def test_worker_counts_above_the_cores_are_capped(capsys) -> None:
+    cores = os.cpu_count()
+    assert messages.capped_workers(cores + 62, "--jobs") == cores
+    assert f"--jobs {cores + 62} is more than the {cores} CPU cores" in capsys.readouterr().err
+    assert messages.capped_workers(1, "--jobs") == 1
+    assert messages.capped_workers(None, "--jobs") is None
+
+
+@pytest.mark.slow
+def test_local_cluster_listens_on_loopback_without_dashboard() -> None:
+    """Every socket of the cluster is on 127.0.0.1, and the dashboard page is not served
+    (distributed always keeps an HTTP server for its health routes)."""
+    import urllib.error
+    import urllib.request
+
+    import psutil
+
+    from eots.cli.campaign import Where, _client
+
+    where = Where(dask=None, local_cluster=1, host="127.0.0.1", dashboard=False, processes=1,
+                  out=None, resume=False, force=False)
+    with _client(where) as client:
+        info = client.scheduler_info()
+        me = psutil.Process()
+        listening = [c.laddr.ip for p in (me, *me.children(recursive=True))
+                     for c in p.net_connections(kind="inet") if c.status == psutil.CONN_LISTEN]
+        assert listening and set(listening) == {"127.0.0.1"}, listening
+        port = info["services"]["dashboard"]
+        with pytest.raises(urllib.error.HTTPError, match="404"):
+            urllib.request.urlopen(f"http://127.0.0.1:{port}/status", timeout=10)
