@@ -49,11 +49,11 @@ class Friction(Model):
     projection of μ̂, ν̂ uses.
     """
 
-    sigma0: Dimensional("N*m/rad") = Field(gt=0, description="bristle stiffness")
+    sigma0: Dimensional("N*m/rad") = Field(ge=0, description="bristle stiffness; 0: none")
     sigma1: Dimensional("N*m*s/rad") = Field(ge=0, description="bristle damping")
     sigma2: Dimensional("N*m*s/rad") = Field(ge=0, description="viscous friction")
-    coulomb: Dimensional("N*m") = Field(gt=0, description="Fc")
-    stiction: Dimensional("N*m") = Field(gt=0, description="Fs")
+    coulomb: Dimensional("N*m") = Field(ge=0, description="Fc")
+    stiction: Dimensional("N*m") = Field(ge=0, description="Fs")
     stribeck_velocity: Dimensional("rad/s") = Field(gt=0, description="ωs")
     mu: float = Field(default=1.0, gt=0, description="true bristle-term scale μ")
     nu: float = Field(default=1.0, ge=0, description="true viscous-term scale ν")
@@ -62,6 +62,11 @@ class Friction(Model):
 
     @model_validator(mode="after")
     def _check(self) -> Friction:
+        lugre = (self.sigma0, self.coulomb, self.stiction)
+        if min(lugre) == 0 and (max(lugre) > 0 or self.sigma1 > 0):
+            raise ValueError("LuGre needs sigma0, coulomb, stiction > 0; no LuGre friction needs "
+                             "sigma0 = sigma1 = coulomb = stiction = 0; got (sigma0, coulomb, "
+                             f"stiction, sigma1) = {(*lugre, self.sigma1)}")
         for name in ("mu", "nu"):
             value, b = getattr(self, name), getattr(self, f"{name}_bounds")
             if not b.low <= value <= b.high:
@@ -82,7 +87,7 @@ class Friction(Model):
     @property
     def bristle_bound(self) -> float:
         """max(Fs, Fc)/σ0: the largest physical bristle deflection (docs/model.md §3a.2)."""
-        return max(self.stiction, self.coulomb) / self.sigma0
+        return max(self.stiction, self.coulomb) / self.sigma0 if self.sigma0 > 0 else 0.0
 
     @field_validator("stribeck_velocity")
     @classmethod

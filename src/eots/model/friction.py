@@ -25,8 +25,11 @@ def stribeck_g(omega: float, sigma0: float, fc: float, fs: float, omega_s: float
     """g(ω) = (Fc + (Fs − Fc) exp(−(ω/ωs)²)) / σ0 (eq. 4).
 
     Beyond |ω| ≈ 27 ωs the exponential underflows to 0: it is then skipped (same result,
-    one exp() less per call, and the engine makes two calls per stage).
+    one exp() less per call, and the engine makes two calls per stage). Without bristles
+    (σ0 = Fc = Fs = 0, the ``frictionless`` axis) g = ∞: z' = ω and F_f has no z term.
     """
+    if sigma0 == 0.0:
+        return math.inf
     r = omega / omega_s
     x = r * r
     dip = (fs - fc) * math.exp(-x) if x < _EXP_UNDERFLOW else 0.0

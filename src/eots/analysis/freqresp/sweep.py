@@ -1,0 +1,202 @@
+"""A sine-stream sweep over frequencies and amplitudes (docs/frequency.md).
+
+>>> fr = frequency_response(scenario, input="disturbance", output="error",
+...                         frequencies=log_frequencies(0.1, 200, 30), amplitudes=[0.1])
+>>> fr[0].magnitude_db, fr[0].phase_deg, fr[0].to_dict()
+
+Each (frequency, amplitude) is an independent run (:func:`eots.analysis.freqresp.point.
+measure`); ``jobs`` > 1 spreads them over a local process pool.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from collections.abc import Sequence
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from eots.analysis.freqresp.excitation import (
+    INPUT_UNITS,
+    INPUTS,
+    OUTPUT_UNITS,
+    OUTPUTS,
+    Background,
+    FrequencyResponseError,
+    Input,
+    Output,
+    SettleRule,
+)
+from eots.analysis.freqresp.point import Point, measure
+from eots.config.scenario import Scenario
+
+
+@dataclass(frozen=True)
+class FrequencyResponse:
+    """The measured response of one scenario at one input amplitude.
+
+    ``response`` is complex, in output SI units per input SI unit (rad/rad, rad/(N m),
+    V/rad, V/(N m)); magnitudes in dB are 20 log10 of it.
+    """
+
+    scenario: str
+    controller: str
+    mode: str
+    input: str
+    output: str
+    amplitude: float
+    points: tuple[Point, ...]
+
+    @property
+    def frequency_hz(self) -> np.ndarray:
+        return np.array([p.frequency for p in self.points])
+
+    @property
+    def response(self) -> np.ndarray:
+        return np.array([p.response for p in self.points])
+
+    @property
+    def magnitude_db(self) -> np.ndarray:
+        return 20 * np.log10(np.abs(self.response))
+
+    @property
+    def phase_deg(self) -> np.ndarray:
+        """Phase unwrapped along frequency, the first point in (−180°, 180°]."""
+        return np.degrees(np.unwrap(np.angle(self.response)))
+
+    @property
+    def harmonic_distortion(self) -> np.ndarray:
+        return np.array([p.distortion for p in self.points])
+
+    @property
+    def settled(self) -> np.ndarray:
+        return np.array([p.settled for p in self.points])
+
+    @property
+    def failures(self) -> list[str]:
+        return [p.message for p in self.points if p.message]
+
+    def at(self, frequency: float) -> complex:
+        """The response at a measured frequency (within 1e-9 relative)."""
+        for p in self.points:
+            if math.isclose(p.frequency, frequency, rel_tol=1e-9):
+                return p.response
+        raise KeyError(f"{frequency:g} Hz was not measured")
+
+    def bandwidth_hz(self, level_db: float = -3.0) -> float | None:
+        """The lowest frequency where the magnitude crosses ``level_db`` downwards,
+        interpolated in log frequency; ``None`` if it stays above over the sweep."""
+        f, m = self.frequency_hz, self.magnitude_db
+        below = np.nonzero(m < level_db)[0]
+        if below.size == 0:
+            return None
+        i = below[0]
+        if i == 0:
+            return float(f[0])
+        x = (level_db - m[i - 1]) / (m[i] - m[i - 1])
+        return float(10 ** (np.log10(f[i - 1]) + x * (np.log10(f[i]) - np.log10(f[i - 1]))))
+
+    def to_dict(self) -> dict[str, Any]:
+        """The ``eots freqresp --json`` object (docs/frequency.md §3); NaN → null."""
+        def clean(values) -> list[float | None]:
+            return [float(v) if math.isfinite(v) else None for v in values]
+
+        return {
+            "frequency_hz": clean(self.frequency_hz),
+            "magnitude_db": clean(self.magnitude_db),
+            "phase_deg": clean(self.phase_deg),
+            "harmonic_distortion": clean(self.harmonic_distortion),
+            "settled": [bool(s) for s in self.settled],
+            "input": self.input,
+            "output": self.output,
+            "amplitude": self.amplitude,
+            "scenario": self.scenario,
+            "controller": self.controller,
+            "mode": self.mode,
+            "units": {"frequency": "Hz", "amplitude": INPUT_UNITS[self.input],
+                      "magnitude": f"dB re 1 {OUTPUT_UNITS[self.output]}/"
+                                   f"({INPUT_UNITS[self.input]})",
+                      "phase": "deg", "harmonic_distortion": "fraction of AC output energy"},
+            "failures": self.failures,
+        }
+
+
+def log_frequencies(fmin: float, fmax: float, points: int) -> np.ndarray:
+    """``points`` frequencies spaced evenly in log between fmin and fmax (Hz)."""
+    if not 0 < fmin < fmax:
+        raise FrequencyResponseError(f"need 0 < fmin < fmax; got fmin = {fmin:g} Hz, "
+                                     f"fmax = {fmax:g} Hz")
+    if points < 2:
+        raise FrequencyResponseError(f"points must be ≥ 2; got {points}")
+    return np.geomspace(fmin, fmax, points)
+
+
+def check_sweep(scenario: Scenario, input: str, output: str, frequencies: Sequence[float],
+                amplitudes: Sequence[float], rule: SettleRule) -> None:
+    """One-line errors for a sweep that cannot be run (docs/frequency.md §4)."""
+    if input not in INPUTS:
+        raise FrequencyResponseError(f"unknown input {input!r}; valid: {', '.join(INPUTS)}")
+    if output not in OUTPUTS:
+        raise FrequencyResponseError(f"unknown output {output!r}; valid: {', '.join(OUTPUTS)}")
+    if len(frequencies) == 0 or len(amplitudes) == 0:
+        raise FrequencyResponseError("need at least one frequency and one amplitude")
+    for f in frequencies:
+        if not (math.isfinite(f) and f > 0):
+            raise FrequencyResponseError(f"frequencies must be finite and > 0 Hz; got {f:g}")
+    for a in amplitudes:
+        if not (math.isfinite(a) and a > 0):
+            raise FrequencyResponseError(
+                f"amplitudes must be > 0 {INPUT_UNITS[input]}; got {a:g}")
+    if scenario.rig.mode == "rig":
+        nyquist = 0.5 / scenario.rig.sample_period
+        high = max(frequencies)
+        if high >= nyquist:
+            raise FrequencyResponseError(
+                f"{high:g} Hz is at or above the rig's Nyquist frequency {nyquist:g} Hz "
+                f"(sample period {scenario.rig.sample_period:g} s); use frequencies below it")
+    low = min(frequencies)
+    need = rule.shortest_run(low)
+    if need > rule.max_duration:
+        raise FrequencyResponseError(
+            f"{low:g} Hz needs a run of at least {need:g} s (settle "
+            f"{rule.first_settle(low):g} s + 2 × {rule.window_periods(low)} periods), longer "
+            f"than the maximum run length {rule.max_duration:g} s; raise the maximum or the "
+            "lowest frequency")
+
+
+def frequency_response(scenario: Scenario, *, input: Input = "disturbance",
+                       output: Output = "error", frequencies: Sequence[float],
+                       amplitudes: Sequence[float], rule: SettleRule = SettleRule(),
+                       background: Background = "quiet",
+                       jobs: int = 1) -> list[FrequencyResponse]:
+    """Measure the response at every frequency, for each amplitude (SI: rad or N m).
+
+    One :class:`FrequencyResponse` per amplitude, in the order given. ``jobs`` worker
+    processes (at most the CPU count) share the runs.
+    """
+    frequencies = [float(f) for f in frequencies]
+    amplitudes = [float(a) for a in amplitudes]
+    check_sweep(scenario, input, output, frequencies, amplitudes, rule)
+    cores = os.cpu_count() or 1
+    if not 1 <= jobs <= cores:
+        raise FrequencyResponseError(f"jobs must lie between 1 and {cores} (the CPU count); "
+                                     f"got {jobs}")
+    tasks = [(scenario, input, output, f, a, rule, background)
+             for a in amplitudes for f in frequencies]
+    if jobs == 1:
+        points = [measure(*task) for task in tasks]
+    else:
+        with ProcessPoolExecutor(max_workers=jobs) as pool:
+            points = list(pool.map(_measure, tasks))
+    controller = scenario.controller_id or scenario.controller.kind
+    n = len(frequencies)
+    return [FrequencyResponse(scenario.name, controller, scenario.rig.mode, input, output, a,
+                              tuple(points[i * n:(i + 1) * n]))
+            for i, a in enumerate(amplitudes)]
+
+
+def _measure(task: tuple) -> Point:
+    return measure(*task)
