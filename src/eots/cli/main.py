@@ -24,6 +24,9 @@ def _register() -> None:
     del commands  # registers `run` and `list` on import
     for module in (bounds, identify, reproduce, tune, campaign):
         module.register(app)
+    from eots.cli import freqresp, report_frequency
+    freqresp.register(app)
+    report_frequency.register(app)
 
 
 _register()

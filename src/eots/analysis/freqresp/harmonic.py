@@ -2,11 +2,13 @@
 
 The output over a window of whole periods of the input sin(2π f t) is fitted by
 
-    y(t) ≈ a sin(2π f t) + b cos(2π f t) + c + d (t − t̄)
+    y(t) ≈ a sin(2π f t) + b cos(2π f t) + c
 
 (scipy.linalg.lstsq). The phasor Y = a + j b is the first harmonic relative to the input's
-phase; c and d absorb a bias and a slow drift, which are not part of the response at f.
-The distortion is the fraction of the remaining (AC) energy the first harmonic leaves
+phase; c absorbs a bias (the operating point). Over whole periods the regressors are
+orthogonal to every other harmonic, so harmonics do not leak into Y (a drift regressor
+would make them leak; a drift is instead caught by the settle rule's two windows).
+The distortion is the fraction of the AC energy (y − c) the first harmonic leaves
 unexplained: 0 for a linear loop, towards 1 when the response is mostly other frequencies.
 """
 
@@ -38,15 +40,14 @@ def first_harmonic(t: np.ndarray, y: np.ndarray, frequency: float) -> Harmonic:
     if t.size < 8:
         raise ValueError(f"a harmonic fit needs at least 8 samples; got {t.size}")
     w = 2 * math.pi * frequency
-    centred = t - t.mean()
-    basis = np.column_stack([np.sin(w * t), np.cos(w * t), np.ones_like(t), centred])
+    basis = np.column_stack([np.sin(w * t), np.cos(w * t), np.ones_like(t)])
     coef, *_ = lstsq(basis, y)
-    a, b, c, d = coef
+    a, b, c = coef
     residual = y - basis @ coef
-    ac = y - c - d * centred
+    ac = y - c
     ac_energy = float(ac @ ac)
     residual_energy = float(residual @ residual)
     distortion = residual_energy / ac_energy if ac_energy > 0 else 0.0
-    dof = max(t.size - 4, 1)
+    dof = max(t.size - 3, 1)
     standard_error = math.sqrt(2.0 * residual_energy / dof / t.size)
     return Harmonic(complex(a, b), standard_error, min(1.0, distortion))

@@ -42,10 +42,10 @@ class Point:
 
 def _windows(t: np.ndarray, y: np.ndarray, frequency: float, periods: int,
              end: float) -> tuple[Harmonic, Harmonic]:
-    """First harmonics over [end − 2W, end − W) and [end − W, end], W = periods/f."""
+    """First harmonics over [end − 2W, end − W) and [end − W, end), W = periods/f."""
     width = periods / frequency
     tol = 1e-9 * max(1.0, end)
-    last = t >= end - width - tol
+    last = (t >= end - width - tol) & (t < end - tol)
     before = (t >= end - 2 * width - tol) & (t < end - width - tol)
     return first_harmonic(t[before], y[before], frequency), \
         first_harmonic(t[last], y[last], frequency)

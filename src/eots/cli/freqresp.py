@@ -1,0 +1,150 @@
+"""``eots freqresp``: the measured frequency response of a scenario's loop
+(docs/frequency.md)."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from eots.cli.commands import check_controller, fail
+
+DEFAULT_AMPLITUDE = {"reference": "0.1 deg", "disturbance": "0.1 N*m"}
+
+
+def parse_list(text: str, option: str) -> list[str]:
+    """Comma-separated items, none empty."""
+    items = [item.strip() for item in text.split(",")]
+    if not all(items):
+        raise fail(f"{option} {text!r}: empty item; give comma-separated values")
+    return items
+
+
+def parse_amplitudes(text: str, input: str) -> list[float]:
+    """``0.01deg,0.1deg`` → SI floats (rad or N m); bare numbers are SI."""
+    from eots.analysis.freqresp.excitation import INPUT_UNITS
+    from eots.units import UnitError, to_si
+
+    out = []
+    for item in parse_list(text, "--amplitude"):
+        try:
+            value = to_si(_number_or_text(item), INPUT_UNITS[input], what="--amplitude")
+        except UnitError as exc:
+            raise fail(str(exc)) from None
+        if not (math.isfinite(value) and value > 0):
+            raise fail(f"--amplitude {item!r}: amplitudes must be > 0; got {value:g} "
+                       f"{INPUT_UNITS[input]}")
+        out.append(value)
+    return out
+
+
+def parse_frequencies(text: str) -> list[float]:
+    out = []
+    for item in parse_list(text, "--frequencies"):
+        try:
+            out.append(float(item))
+        except ValueError:
+            raise fail(f"--frequencies: {item!r} is not a number (Hz)") from None
+    return out
+
+
+def _number_or_text(item: str) -> float | str:
+    try:
+        return float(item)
+    except ValueError:
+        return item
+
+
+def freqresp(
+    scenario: Annotated[str, typer.Argument(help="scenario id (see `eots list`) or TOML file")],
+    controller: Annotated[str, typer.Option(help="controller id")] = "nftsm",
+    gains: Annotated[str | None, typer.Option(help="gains family instead of the scenario's")]
+    = None,
+    config: Annotated[Path | None, typer.Option(help="TOML overriding scenario tables")] = None,
+    axis: Annotated[str | None, typer.Option(help="axis preset or TOML instead of the "
+                                             "scenario's, e.g. frictionless")] = None,
+    input: Annotated[str, typer.Option("--input", help="reference | disturbance")]
+    = "disturbance",
+    output: Annotated[str, typer.Option(help="error | angle | voltage")] = "error",
+    fmin: Annotated[float, typer.Option(help="lowest frequency, Hz")] = 0.1,
+    fmax: Annotated[float, typer.Option(help="highest frequency, Hz")] = 200.0,
+    points: Annotated[int, typer.Option(help="frequencies, log-spaced")] = 30,
+    frequencies: Annotated[str | None, typer.Option(
+        help="comma-separated frequencies in Hz, instead of --fmin/--fmax/--points")] = None,
+    amplitude: Annotated[str | None, typer.Option(
+        help="test-sine amplitude(s) with unit, comma-separated: '0.01deg,0.1deg' "
+             "(reference) or '0.1 N*m' (disturbance) [default: 0.1 deg | 0.1 N*m]")] = None,
+    background: Annotated[str, typer.Option(
+        help="quiet: test sine alone on the operating point; scenario: added to the "
+             "scenario's own reference and disturbance")] = "quiet",
+    max_duration: Annotated[float, typer.Option(help="longest run per frequency, s")] = 600.0,
+    as_json: Annotated[bool, typer.Option("--json", help="print the response as JSON")]
+    = False,
+    plot: Annotated[Path | None, typer.Option(help="Bode plot file, .png/.pdf/.svg")] = None,
+    jobs: Annotated[int, typer.Option(help="worker processes (≤ CPU count)")] = 1,
+) -> None:
+    """Sine-stream frequency response of the closed loop, measured on the simulation."""
+    from eots.analysis.freqresp import (
+        FrequencyResponseError,
+        SettleRule,
+        frequency_response,
+        log_frequencies,
+    )
+    from eots.analysis.freqresp.excitation import INPUTS
+    from eots.cli.commands import _check_output
+    from eots.config.presets import ConfigError, load_axis, load_scenario, read_toml
+
+    check_controller(controller)
+    if input not in INPUTS:
+        raise fail(f"--input {input!r}: valid: {', '.join(INPUTS)}")
+    if background not in ("quiet", "scenario"):
+        raise fail(f"--background {background!r}: valid: quiet, scenario")
+    _check_output(plot, (".png", ".pdf", ".svg"), "--plot")
+    amplitudes = parse_amplitudes(amplitude or DEFAULT_AMPLITUDE[input], input)
+    try:
+        freqs = parse_frequencies(frequencies) if frequencies else \
+            list(log_frequencies(fmin, fmax, points))
+        rule = SettleRule(max_duration=max_duration)
+        overrides = read_toml(config) if config else None
+        sc = load_scenario(scenario, controller, gains=gains, overrides=overrides)
+        if axis:
+            sc = sc.with_(axis=load_axis(axis), nominal=None)
+        responses = frequency_response(sc, input=input, output=output, frequencies=freqs,
+                                       amplitudes=amplitudes, rule=rule,
+                                       background=background, jobs=jobs)
+    except (ConfigError, FrequencyResponseError, ValueError) as exc:
+        raise fail(str(exc)) from None
+    for message in sorted({w for r in responses for p in r.points for w in p.warnings}):
+        typer.echo(f"warning: {message}", err=True)
+    for r in responses:
+        for message in r.failures:
+            typer.echo(f"warning: {message}", err=True)
+        unsettled = [f"{p.frequency:g}" for p in r.points if not p.settled and not p.message]
+        if unsettled:
+            typer.echo(f"warning: not settled within {max_duration:g} s at "
+                       f"{', '.join(unsettled)} Hz (amplitude {r.amplitude:g})", err=True)
+    if plot:
+        from eots.analysis.freqresp.plot import bode
+
+        bode(responses).savefig(plot, dpi=120)
+    if as_json:
+        docs = [r.to_dict() for r in responses]
+        typer.echo(json.dumps(docs[0] if len(docs) == 1 else docs, indent=1))
+        return
+    for r in responses:
+        typer.echo(f"{r.input} → {r.output}, amplitude {r.amplitude:g} "
+                   f"{r.to_dict()['units']['amplitude']} ({r.mode}); magnitude in "
+                   f"{r.to_dict()['units']['magnitude']}")
+        typer.echo(f"{'f [Hz]':>10} {'|G| [dB]':>10} {'phase [°]':>10} {'distortion':>10} "
+                   "settled")
+        for p, m, ph in zip(r.points, r.magnitude_db, r.phase_deg, strict=True):
+            typer.echo(f"{p.frequency:10.4g} {m:10.3f} {ph:10.2f} {p.distortion:10.2e} "
+                       f"{'yes' if p.settled else 'no'}")
+
+
+def register(app: typer.Typer) -> None:
+    """Add ``eots freqresp`` to ``app``."""
+    app.command("freqresp")(freqresp)

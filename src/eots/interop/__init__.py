@@ -1,0 +1,34 @@
+"""python-control interoperability (docs/frequency.md §6).
+
+>>> import control
+>>> from eots.interop import to_nlsys, linearize, OperatingPoint
+>>> sys = to_nlsys(scenario)                       # control.NonlinearIOSystem
+>>> lin = linearize(scenario, OperatingPoint())     # control.StateSpace, at rest
+>>> control.frequency_response(lin[lin.find_output("error"), lin.find_input("disturbance")])
+"""
+
+from eots.interop.linearize import (
+    NotStationaryWarning,
+    OperatingPoint,
+    linearize,
+    steady_bristle,
+)
+from eots.interop.nlsys import (
+    INPUTS,
+    OUTPUTS,
+    ProjectionIgnoredWarning,
+    initial_state,
+    to_nlsys,
+)
+
+__all__ = [
+    "INPUTS",
+    "OUTPUTS",
+    "NotStationaryWarning",
+    "OperatingPoint",
+    "ProjectionIgnoredWarning",
+    "initial_state",
+    "linearize",
+    "steady_bristle",
+    "to_nlsys",
+]
