@@ -10,7 +10,7 @@ import control
 import numpy as np
 import pytest
 
-from eots import load_axis, load_scenario
+from eots import load_scenario
 from eots.analysis.freqresp import (
     FrequencyResponseError,
     SettleRule,

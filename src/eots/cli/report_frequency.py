@@ -19,7 +19,7 @@ def frequency(
     reference_amplitudes: Annotated[str, typer.Option(help="two amplitudes with unit")]
     = "0.1deg,1deg",
     disturbance_amplitudes: Annotated[str, typer.Option(help="two amplitudes with unit")]
-    = "0.1 N*m,1 N*m",
+    = "0.1 N*m,2 N*m",
     fmin: Annotated[float, typer.Option(help="lowest frequency, Hz")] = 0.1,
     fmax: Annotated[float, typer.Option(help="highest frequency, Hz")] = 200.0,
     points: Annotated[int, typer.Option(help="log-spaced frequencies (1 Hz is added)")] = 20,

@@ -4,11 +4,12 @@
 with, ``plot`` draws Bode plots.
 """
 
-from eots.analysis.freqresp.excitation import FrequencyResponseError, SettleRule
+from eots.analysis.freqresp.excitation import DEFAULT_RULE, FrequencyResponseError, SettleRule
 from eots.analysis.freqresp.point import Point
 from eots.analysis.freqresp.sweep import FrequencyResponse, frequency_response, log_frequencies
 
 __all__ = [
+    "DEFAULT_RULE",
     "FrequencyResponse",
     "FrequencyResponseError",
     "Point",

@@ -81,6 +81,9 @@ class SettleRule:
         return self.first_settle(frequency) + 2 * self.window_periods(frequency) / frequency
 
 
+DEFAULT_RULE = SettleRule()
+
+
 def plant_step(scenario: Scenario) -> float:
     """The engine's plant step h: ``solver.step``, or the rig's sample period split into
     whole substeps."""

@@ -19,7 +19,7 @@ from eots.analysis.freqresp.sweep import FrequencyResponse
 def bode(responses: Sequence[FrequencyResponse], *, labels: Sequence[str] | None = None,
          overlays: Sequence[tuple[np.ndarray, np.ndarray, str]] = (), title: str | None = None):
     """A 3-panel figure; ``overlays`` are (frequency_hz, complex response, label) curves
-    (e.g. a closed form) drawn as dashed lines. Returns the figure."""
+    (e.g. a closed form) drawn in black, dashed, dotted, dash-dotted. Returns the figure."""
     fig, (mag, ph, dist) = plt.subplots(3, 1, sharex=True, figsize=(8, 7.5),
                                         gridspec_kw={"height_ratios": [3, 3, 1.6]})
     first = responses[0]
@@ -34,9 +34,9 @@ def bode(responses: Sequence[FrequencyResponse], *, labels: Sequence[str] | None
                       (dist, 100 * r.harmonic_distortion)):
             ax.plot(f[ok], y[ok], "o", ms=3.5, color=colour)
             ax.plot(f[~ok], y[~ok], "o", ms=5, mfc="none", color=colour)
-    for f, g, label in overlays:
-        mag.semilogx(f, 20 * np.log10(np.abs(g)), "k--", lw=0.9, label=label)
-        ph.semilogx(f, np.degrees(np.unwrap(np.angle(g))), "k--", lw=0.9)
+    for (f, g, label), style in zip(overlays, ("--", ":", "-."), strict=False):
+        mag.semilogx(f, 20 * np.log10(np.abs(g)), "k" + style, lw=0.9, label=label)
+        ph.semilogx(f, np.degrees(np.unwrap(np.angle(g))), "k" + style, lw=0.9)
     unit = f"{OUTPUT_UNITS[first.output]}/({INPUT_UNITS[first.input]})"
     mag.set_ylabel(f"|{first.output}/{first.input}| [dB re 1 {unit}]", fontsize=8)
     ph.set_ylabel("phase [deg]", fontsize=8)

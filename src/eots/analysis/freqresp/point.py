@@ -10,6 +10,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from eots.analysis.freqresp.excitation import (
+    DEFAULT_RULE,
     Background,
     Input,
     Output,
@@ -59,7 +60,7 @@ def agree(a: Harmonic, b: Harmonic, tolerance: float) -> bool:
 
 
 def measure(base: Scenario, input: Input, output: Output, frequency: float,
-            amplitude: float, rule: SettleRule = SettleRule(),
+            amplitude: float, rule: SettleRule = DEFAULT_RULE,
             background: Background = "quiet") -> Point:
     """Run ``base`` with the test sine at ``frequency`` until settled; see :class:`SettleRule`."""
     settle = rule.first_settle(frequency)

@@ -20,6 +20,7 @@ from typing import Any
 import numpy as np
 
 from eots.analysis.freqresp.excitation import (
+    DEFAULT_RULE,
     INPUT_UNITS,
     INPUTS,
     OUTPUT_UNITS,
@@ -169,7 +170,7 @@ def check_sweep(scenario: Scenario, input: str, output: str, frequencies: Sequen
 
 def frequency_response(scenario: Scenario, *, input: Input = "disturbance",
                        output: Output = "error", frequencies: Sequence[float],
-                       amplitudes: Sequence[float], rule: SettleRule = SettleRule(),
+                       amplitudes: Sequence[float], rule: SettleRule = DEFAULT_RULE,
                        background: Background = "quiet",
                        jobs: int = 1) -> list[FrequencyResponse]:
     """Measure the response at every frequency, for each amplitude (SI: rad or N m).
