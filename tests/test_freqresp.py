@@ -17,6 +17,7 @@ from eots.analysis.freqresp import (
     frequency_response,
 )
 from eots.analysis.freqresp.analytic import pid_disturbance_to_error
+from eots.analysis.freqresp.excitation import excited
 from eots.analysis.freqresp.harmonic import first_harmonic
 from eots.config.plant import StribeckWarning
 from eots.interop import OperatingPoint, linearize
@@ -69,13 +70,15 @@ def test_rig_pid_shows_zoh_and_delay_lag(loops) -> None:
     assert lag.max() > 5 * RIG_PHASE_DEG
 
 
-def test_first_harmonic_phasor_and_distortion() -> None:
-    t = np.arange(0, 2.0, 1e-3)
+def test_first_harmonic_phasor_drift_and_distortion() -> None:
+    t = np.arange(0, 2.0, 1e-3)  # 10 whole periods at 5 Hz
     w = 2 * math.pi * 5.0
-    y = 0.3 + 2 * np.sin(w * t + 0.4) + 0.5 * np.sin(3 * w * t)  # 10 whole periods
-    h = first_harmonic(t, y, 5.0)
-    assert abs(h.phasor - 2 * np.exp(0.4j)) < 1e-9
-    assert h.distortion == pytest.approx(0.5**2 / (2**2 + 0.5**2), rel=1e-9)
+    fundamental = 2 * np.sin(w * t + 0.4)
+    h = first_harmonic(t, 0.3 + 0.05 * t + fundamental, 5.0)  # bias and drift removed
+    assert abs(h.phasor - 2 * np.exp(0.4j)) < 1e-12 and h.distortion < 1e-20
+    h = first_harmonic(t, fundamental + 0.5 * np.sin(3 * w * t), 5.0)
+    assert abs(h.phasor / (2 * np.exp(0.4j)) - 1) < 1e-3  # 3rd harmonic leaks via t − t̄
+    assert h.distortion == pytest.approx(0.5**2 / (2**2 + 0.5**2), rel=1e-3)
 
 
 def test_bad_inputs_are_one_line_errors(loops) -> None:
@@ -107,3 +110,24 @@ def test_unsettled_point_is_flagged(loops) -> None:
                              frequencies=[10.0], amplitudes=[0.1],
                              rule=SettleRule(max_duration=5.0))
     assert fr.points[0].settled and fr.points[0].duration == pytest.approx(1.6)
+
+
+def test_excited_scenarios_quiet_and_scenario_backgrounds() -> None:
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        base = load_scenario("sine", "nftsm")
+    quiet = excited(base, "disturbance", 7.0, 0.2, 2.00049)
+    assert quiet.reference.kind == "ramp" and quiet.reference.rate == 0.0
+    assert quiet.disturbance.constant == base.disturbance.constant
+    assert quiet.disturbance.noise is None
+    assert [(s.amplitude, s.frequency) for s in quiet.disturbance.sines] == [(0.2, 7.0)]
+    assert quiet.duration == pytest.approx(2.001)  # whole 1 ms samples
+    assert quiet.rig == base.rig
+    kept = excited(base, "reference", 7.0, 0.01, 2.0, background="scenario")
+    assert kept.disturbance == base.disturbance
+    assert [c.frequency for c in kept.reference.components] == [0.01, 7.0]
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        step = load_scenario("step", "pid")
+    with pytest.raises(FrequencyResponseError, match="has a step reference"):
+        excited(step, "reference", 7.0, 0.01, 2.0, background="scenario")

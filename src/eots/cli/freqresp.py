@@ -76,7 +76,7 @@ def freqresp(
         help="comma-separated frequencies in Hz, instead of --fmin/--fmax/--points")] = None,
     amplitude: Annotated[str | None, typer.Option(
         help="test-sine amplitude(s) with unit, comma-separated: '0.01deg,0.1deg' "
-             "(reference) or '0.1 N*m' (disturbance) [default: 0.1 deg | 0.1 N*m]")] = None,
+             "(reference) or '0.1 N*m' (disturbance); default 0.1 deg or 0.1 N*m")] = None,
     background: Annotated[str, typer.Option(
         help="quiet: test sine alone on the operating point; scenario: added to the "
              "scenario's own reference and disturbance")] = "quiet",

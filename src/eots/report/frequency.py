@@ -81,17 +81,18 @@ def _row_cells(track: FrequencyResponse, reject: FrequencyResponse) -> list[str]
     bandwidth = f"> {track.frequency_hz[-1]:g}" if bw is None else f"{bw:.3g}"
     r1 = abs(reject.at(REJECTION_HZ))
     unsettled = int((~track.settled).sum() + (~reject.settled).sum())
-    worst = max(np.nanmax(track.harmonic_distortion), np.nanmax(reject.harmonic_distortion))
+    distortion = reject.points[list(reject.frequency_hz).index(REJECTION_HZ)].distortion
     return [track.controller, f"{math.degrees(track.amplitude):.3g}°", bandwidth,
             f"{np.nanmax(track.magnitude_db):.2f}", f"{reject.amplitude:.3g} N m",
-            f"{20 * math.log10(r1):.1f}", f"{math.degrees(r1):.3g}", f"{100 * worst:.1f}",
+            f"{20 * math.log10(r1):.1f}", f"{math.degrees(r1):.3g}", f"{100 * distortion:.1f}",
             str(unsettled)]
 
 
 HEADER = ["controller", "reference amplitude", "bandwidth (−3 dB) [Hz]",
           "peak |θ/yd| [dB]", "disturbance amplitude",
           f"|e/Δ| at {REJECTION_HZ:g} Hz [dB re 1 rad/(N m)]",
-          f"|e/Δ| at {REJECTION_HZ:g} Hz [°/(N m)]", "max distortion [%]",
+          f"|e/Δ| at {REJECTION_HZ:g} Hz [°/(N m)]",
+          f"distortion of e at {REJECTION_HZ:g} Hz [%]",
           "points not settled"]
 
 
