@@ -192,5 +192,7 @@ def _figures(out: Path, plan: Plan, tracking, rejection, check, exact,
 
 
 def _env(html: bool) -> jinja2.Environment:
-    return jinja2.Environment(autoescape=html, undefined=jinja2.StrictUndefined,
-                              keep_trailing_newline=True)
+    env = jinja2.Environment(autoescape=html, undefined=jinja2.StrictUndefined,
+                             keep_trailing_newline=True)
+    env.filters["cell"] = lambda value: str(value).replace("|", r"\|")  # Markdown cells
+    return env
