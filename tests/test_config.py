@@ -111,7 +111,7 @@ def test_unreadable_files_are_named(tmp_path) -> None:
         load_axis(broken)
     with pytest.raises(ConfigError, match=r"nope\.toml: no such file"):
         load_axis(tmp_path / "nope.toml")
-    with pytest.raises(ConfigError, match=r"preset 'paper-2020'; valid: paper-2019, "
+    with pytest.raises(ConfigError, match=r"preset 'paper-2020'; valid: frictionless, paper-2019, "
                                           "paper-2019-swapped"):
         load_axis("paper-2020")
 

@@ -117,8 +117,12 @@ def freqresp(
                                        background=background, jobs=jobs)
     except (ConfigError, FrequencyResponseError, ValueError) as exc:
         raise fail(str(exc)) from None
-    for message in sorted({w for r in responses for p in r.points for w in p.warnings}):
-        typer.echo(f"warning: {message}", err=True)
+    by_kind: dict[str, list[str]] = {}
+    for kind, message in sorted({w for r in responses for p in r.points for w in p.warnings}):
+        by_kind.setdefault(kind, []).append(message)
+    for messages in by_kind.values():  # one line per kind of warning
+        more = f" (and {len(messages) - 1} similar)" if len(messages) > 1 else ""
+        typer.echo(f"warning: {messages[0]}{more}", err=True)
     for r in responses:
         for message in r.failures:
             typer.echo(f"warning: {message}", err=True)

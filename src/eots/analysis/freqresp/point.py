@@ -28,7 +28,8 @@ class Point:
 
     ``response``: first harmonic of the output per unit input amplitude (SI/SI);
     ``settled``: whether the two windows agreed (:class:`SettleRule`); ``duration``: the
-    last run's length, s; ``message``: why a run failed (empty if it did not).
+    last run's length, s; ``message``: why a run failed (empty if it did not);
+    ``warnings``: (category, text) of the warnings the runs raised.
     """
 
     frequency: float
@@ -38,7 +39,7 @@ class Point:
     settled: bool
     duration: float
     message: str = ""
-    warnings: tuple[str, ...] = field(default=())
+    warnings: tuple[tuple[str, str], ...] = field(default=())
 
 
 def _windows(t: np.ndarray, y: np.ndarray, frequency: float, periods: int,
@@ -65,14 +66,14 @@ def measure(base: Scenario, input: Input, output: Output, frequency: float,
     """Run ``base`` with the test sine at ``frequency`` until settled; see :class:`SettleRule`."""
     settle = rule.first_settle(frequency)
     periods = rule.window_periods(frequency)
-    seen: set[str] = set()
+    seen: set[tuple[str, str]] = set()
     while True:
         duration = settle + 2 * periods / frequency
         scenario = excited(base, input, frequency, amplitude, duration, background)
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")
             result = simulate(scenario, throw=False)
-        seen.update(str(w.message) for w in caught)
+        seen.update((w.category.__name__, str(w.message)) for w in caught)
         if not result.success:
             return Point(frequency, amplitude, complex("nan"), math.nan, False,
                          scenario.duration, result.message, tuple(sorted(seen)))
