@@ -53,8 +53,7 @@ def main() -> None:
     print(f"sweep: {args.points} frequencies 0.1–200 Hz, rig NFTSM ('sine'), disturbance → "
           f"error at 0.1 N m, --jobs {args.jobs}")
     print(f"wall time {wall:.2f} s (target < {TARGET_S:g} s: "
-          f"{'met' if wall < TARGET_S else 'NOT met'}); CPU {cpu:.2f} s in all processes "
-          f"(the wall time on an otherwise idle machine is about CPU / jobs); "
+          f"{'met' if wall < TARGET_S else 'NOT met'}); CPU {cpu:.2f} s in all processes; "
           f"{simulated:.0f} s simulated; "
           f"{len(longer)} points needed a longer settle; "
           f"{int((~fr.settled).sum())} not settled")
