@@ -43,9 +43,12 @@ class GimbalAxis(Model):
 class Sensors(Model):
     """Which rate each controller reads on the rig: ``encoder`` (the rig's rate estimator
     on the encoder angle), ``gyro`` (the axis's rate gyro) or ``blend`` (``blend`` × gyro
-    + (1 − ``blend``) × encoder-derived)."""
+    + (1 − ``blend``) × encoder-derived). ``azimuth_gyro``: ``cross-elevation`` (on the
+    elevation gimbal, the LOS cross-elevation rate with the sec θe correction, the usual
+    EOTS layout) or ``azimuth-axis`` (on the azimuth gimbal, about its axis; docs/gimbal.md §4)."""
 
     rate_source: Literal["encoder", "gyro", "blend"] = "gyro"
+    azimuth_gyro: Literal["cross-elevation", "azimuth-axis"] = "cross-elevation"
     blend: float = Field(default=0.5, ge=0, le=1)
 
 

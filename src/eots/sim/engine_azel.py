@@ -7,8 +7,12 @@ Like :mod:`eots.sim.engine` (whose ETDRK4 stages it reuses) this module is a tem
 State X = [θa, θe, θa', θe', za, ze, φa, φe, q0, q1, q2, q3, azimuth controller states…,
 elevation controller states…] (ideal mode; rig mode integrates the first 12 alone):
 gimbal angles and rates relative to their carriers, bristle deflections, the inertial
-angles φ about each gimbal axis (∫ of the gyro rates ω_Az, ω_Ey, docs/gimbal.md §4) and
-the base attitude quaternion. The momenta p_i = J_i(θe) θi' + μ_i σ1_i z_i replace the
+angles φ the controllers hold (∫ of the rates their gyros measure, docs/gimbal.md §4) and
+the base attitude quaternion. The elevation gyro measures q_E about the elevation axis;
+the azimuth gyro either the LOS cross-elevation rate r_E, secant-corrected to r_E/cos θe
+(``plant.xel_gyro`` = 1, a gyro on the elevation gimbal: holding it holds the LOS, eq.
+G13), or the rate r_A about the azimuth axis (0, a gyro on the azimuth gimbal: holding it
+leaves the LOS turning at sin θe p_A). The momenta p_i = J_i(θe) θi' + μ_i σ1_i z_i replace the
 rates inside a step (docs/gimbal.md §3, eq. G10), so each z's relaxation is again the
 only stiff term. The controllers track references in the inertial angles φ: their angle
 input is φ_i (rig: the quantised encoder angle plus the base's contribution, taken from
@@ -75,6 +79,16 @@ def _base_at(table, t):
 
 
 @njit(cache=True, inline="always")
+def _gyros(plant, th_a, th_e, rate_a, rate_e, wx, wy, wz):
+    """The inertial rates the two gyros measure (without their sensor errors)."""
+    r_a, q_e = gyro_rates(th_a, th_e, rate_a, rate_e, wx, wy, wz)
+    if plant.xel_gyro != 0.0:
+        _, r_e = los_rates(th_a, th_e, rate_a, rate_e, wx, wy, wz)
+        return r_e / math.cos(th_e), q_e
+    return r_a, q_e
+
+
+@njit(cache=True, inline="always")
 def _axis_signals(ideal, sig, t):
     if ideal:
         yd, yd1, yd2 = reference_at(sig.ref_kind, sig.ref_params, sig.ref_table, t)
@@ -108,7 +122,7 @@ def _azel_rates(W, ideal, ua_hold, ue_hold, plant, cps, sig_a, sig_e, base, xca,
     rate_a = (W[_XS, 2] - Pa.mu * Pa.sigma1 * z_a) / ja
     rate_e = (W[_XS, 3] - Pe.mu * Pe.sigma1 * z_e) / je
     wx, wy, wz, wxd, wyd, wzd = base
-    g_a, g_e = gyro_rates(th_a, th_e, rate_a, rate_e, wx, wy, wz)
+    g_a, g_e = _gyros(plant, th_a, th_e, rate_a, rate_e, wx, wy, wz)
     if ideal:
         n = xca.size
         ua = _law(W, N_AZEL, cps.az, W[_XS, 6], g_a, sig_a, xca, dxc, rlc, out_a)
@@ -316,7 +330,7 @@ def _azel_rig_loop(X, plant, cps, signals, steps, rig_a, rig_e, sensors, logs, W
     for k in range(steps.count):
         t = k * ts
         wx, wy, wz, _, _, _ = _base_at(plant.base, t)
-        g_a, g_e = gyro_rates(Xp[0], Xp[1], Xp[2], Xp[3], wx, wy, wz)
+        g_a, g_e = _gyros(plant, Xp[0], Xp[1], Xp[2], Xp[3], wx, wy, wz)
         meas[0], meas[1] = _measure(k, 0, sensors, rig_a, est_a, Xp[0], Xp[6], g_a, gyro_state,
                                     ua, ts)
         meas[2], meas[3] = _measure(k, 1, sensors, rig_e, est_e, Xp[1], Xp[7], g_e, gyro_state,

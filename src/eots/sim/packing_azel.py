@@ -20,13 +20,15 @@ RATE_SOURCES = {"encoder": 0, "gyro": 1, "blend": 2}  # engine_azel.RATE_*
 
 
 class AzElPlant(NamedTuple):
-    """Both axes' plant records, the gimbal record and the base motion table
-    [t, ωx, ωy, ωz, ωx', ωy', ωz']."""
+    """Both axes' plant records, the gimbal record, the base motion table
+    [t, ωx, ωy, ωz, ωx', ωy', ωz'] and where the azimuth gyro sits (1: on the elevation
+    gimbal, measuring the LOS cross-elevation rate; 0: on the azimuth gimbal)."""
 
     az: np.void
     el: np.void
     gimbal: np.void
     base: np.ndarray
+    xel_gyro: float
 
 
 class AzElControllers(NamedTuple):
@@ -74,7 +76,8 @@ def pack_azel(scenario: GimbalScenario) -> PackedAzEl:
                       el=plant_vector(scenario.elevation.axis),
                       gimbal=gimbal_record(scenario.gimbal),
                       base=np.ascontiguousarray(base_motion_table(scenario.base_motion,
-                                                                  scenario.duration)))
+                                                                  scenario.duration)),
+                      xel_gyro=float(scenario.sensors.azimuth_gyro == "cross-elevation"))
     state0 = np.concatenate([kind.initial(a.controller) for a in scenario.axes])
     return PackedAzEl(kind, plant, controllers,
                       AzElSignals(*(_signals(a, scenario.duration) for a in scenario.axes)),
