@@ -120,6 +120,10 @@ def summary(result: Result, *, reaching_threshold: float | None = None) -> dict[
     (peak-to-peak error in the steady window, steps), ``reaching_threshold``,
     ``friction_estimate_rms_error_Nm`` (RMS of F̂ − F_f) and ``final_error_deg``.
     """
+    if result.meta.get("axes") == 2:  # a gimbal run: LOS metrics (docs/gimbal.md §7)
+        from eots.analysis.gimbal_metrics import gimbal_summary
+
+        return gimbal_summary(result)
     t, e, yd, u = result.t, result.error, result.yd, result.voltage
     reference = result.scenario.get("reference", {})
     controller = result.scenario.get("controller", {})

@@ -334,6 +334,7 @@ def check_gyro(gyro: Gyro, sample_period: float, field: str = "gyro") -> None:
 
 
 def _preset(kind: str, name_or_path: str | Path) -> tuple[Path, dict]:
+    """(path, raw TOML data) of a preset name in ``presets/<kind>`` or a TOML file."""
     from eots.config.presets import ConfigError, preset_root, read_toml
 
     path = Path(name_or_path)

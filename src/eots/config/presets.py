@@ -15,6 +15,7 @@ from typing import Any
 from pydantic import BaseModel, ValidationError
 
 from eots.config._base import first_error_line
+from eots.config.gimbal_presets import gimbal_scenario_data, is_gimbal_data
 from eots.config.plant import Axis
 from eots.config.scenario import Scenario
 
@@ -121,8 +122,9 @@ def scenario_data(name_or_path: str | Path, controller: str = "nftsm",
     ``gains`` names a gains family that replaces the scenario's own (``eots list``).
     """
     path = _resolve("scenarios", name_or_path)
-    data = read_toml(path)
-    data = dict(data)
+    data = dict(read_toml(path))
+    if is_gimbal_data(data):
+        return gimbal_scenario_data(data, path, controller, gains)
     axis = data.get("axis", "paper-2019")
     axis_dict = axis_data(axis) if isinstance(axis, str) else dict(axis)
     truth = data.pop("truth", {})
@@ -145,13 +147,21 @@ def scenario_data(name_or_path: str | Path, controller: str = "nftsm",
 def load_scenario(name_or_path: str | Path, controller: str = "nftsm", *,
                   gains: str | None = None,
                   overrides: dict[str, Any] | None = None) -> Scenario:
-    """A validated :class:`Scenario` from a preset id or file, for ``controller``.
+    """A validated :class:`Scenario` from a preset id or file, for ``controller`` (a
+    :class:`~eots.config.gimbal_scenario.GimbalScenario` for a two-axis file).
 
     ``gains`` picks another gains family (e.g. ``"paper"``, the printed law's
     configuration); ``overrides`` is merged table by table (e.g.
     ``{"rig": {"drive_limit": "24 V"}}``).
     """
     data = scenario_data(name_or_path, controller, gains)
+    if is_gimbal_data(data):  # two axes (docs/gimbal.md): a GimbalScenario
+        from eots.config.gimbal_scenario import GimbalScenario
+
+        for key, value in (overrides or {}).items():
+            data[key] = _merge(data[key], value) if isinstance(value, dict) and isinstance(
+                data.get(key), dict) else value
+        return validate(GimbalScenario, data, f"scenario {name_or_path!s}")
     for key, value in (overrides or {}).items():
         if isinstance(value, dict) and isinstance(data.get(key), dict):
             data[key] = _merge(data[key], value)
