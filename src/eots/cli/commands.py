@@ -79,6 +79,8 @@ def run(
         help="trace file, .csv (scenario in FILE.csv.json) or .parquet")] = None,
     plot: Annotated[Path | None, typer.Option(help="figure file, .png, .pdf or .svg")] = None,
     as_json: Annotated[bool, typer.Option("--json", help="print metrics as JSON")] = False,
+    allow_large: Annotated[bool, typer.Option(
+        help="run even above 1e8 plant steps or 2 GiB of logs")] = False,
 ) -> None:
     """Simulate one scenario with one controller and print its metrics.
 
@@ -97,7 +99,7 @@ def run(
     try:
         overrides = read_toml(config) if config else None
         sc = load_scenario(scenario, controller, gains=gains, overrides=overrides)
-        result = simulate(sc, throw=False)
+        result = simulate(sc, throw=False, allow_large=allow_large)
     except (ConfigError, ValueError) as exc:
         raise fail(str(exc)) from None
     try:
@@ -127,7 +129,9 @@ def _write(result, save: Path | None, plot: Path | None) -> None:
         typer.echo(f"wrote {save}: {len(result.t)} samples x {len(result.names)} signals, "
                    f"{span}{extra}", err=True)
     if plot:
-        fig = result.plot(("angle", "error", "voltage"))
+        signals = (("los_el", "los_xel", "voltage_az", "voltage_el") if result.meta.get("axes") == 2
+                   else ("angle", "error", "voltage"))
+        fig = result.plot(signals)
         with atomic_write(plot) as tmp:
             fig.savefig(tmp, dpi=120)
         typer.echo(f"wrote {plot}: {span}", err=True)

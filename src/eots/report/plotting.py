@@ -10,7 +10,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 
-from eots.sim.result import SIGNAL_UNITS, Result
+from eots.sim.result import Result, unit_of
 
 LABELS = {
     "angle": "angle", "yd": "reference", "error": "error e1 = y − yd", "rate": "rate",
@@ -22,7 +22,7 @@ ANGULAR = {"rad": "deg", "rad/s": "deg/s", "rad/s**2": "deg/s²"}
 
 
 def _scaled(name: str, degrees: bool) -> tuple[float, str]:
-    unit = SIGNAL_UNITS.get(name, "-")
+    unit = unit_of(name)
     if degrees and unit in ANGULAR:
         return 180.0 / math.pi, ANGULAR[unit]
     return 1.0, unit.replace("**2", "²")

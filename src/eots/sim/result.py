@@ -16,11 +16,24 @@ SIGNAL_UNITS: dict[str, str] = {
     "disturbance": "N*m", "angle_meas": "rad", "rate_meas": "rad/s", "sliding": "-",
     "friction_est": "N*m", "zhat": "rad", "muhat": "-", "nuhat": "-", "deltahat": "N*m",
     "integral": "rad*s", "error": "rad",
+    # two-axis runs (docs/gimbal.md): shared signals; per-axis ones carry _az / _el
+    "los_el": "rad", "los_xel": "rad", "base_rate_x": "rad/s", "base_rate_y": "rad/s",
+    "base_rate_z": "rad/s", "los_rate_el": "rad/s", "los_rate_xel": "rad/s",
+    "locked_rate_el": "rad/s", "locked_rate_xel": "rad/s", "inertial_angle": "rad",
+    "inertial_rate": "rad/s",
 }
 
 
+def unit_of(name: str) -> str:
+    """The SI unit of signal ``name`` (a two-axis signal's _az / _el suffix dropped)."""
+    if name in SIGNAL_UNITS:
+        return SIGNAL_UNITS[name]
+    base, _, suffix = name.rpartition("_")
+    return SIGNAL_UNITS.get(base, "-") if suffix in ("az", "el") else "-"
+
+
 def _column(name: str) -> str:
-    return f"{name} [{SIGNAL_UNITS.get(name, '-')}]"
+    return f"{name} [{unit_of(name)}]"
 
 
 def sidecar(path: Path) -> Path:

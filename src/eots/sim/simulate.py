@@ -9,6 +9,7 @@ import numpy as np
 
 from eots.config.gimbal_scenario import GimbalScenario
 from eots.config.scenario import Scenario
+from eots.sim.budget import check_budget
 from eots.sim.engine import LOG_COLUMNS, N_LOG, N_PLANT, OK, PLANT_STATES, TOO_FAST
 from eots.sim.kernels import kernels_for
 from eots.sim.packing import pack, pack_rig, pack_steps
@@ -36,18 +37,21 @@ def _steps(span: float, step: float, what: str) -> int:
     return round(n)
 
 
-def simulate(scenario: Scenario | GimbalScenario, *, throw: bool = True) -> Result:
+def simulate(scenario: Scenario | GimbalScenario, *, throw: bool = True,
+             allow_large: bool = False) -> Result:
     """Run ``scenario`` on the compiled engine and return its :class:`Result`.
 
     A diverging run raises :class:`SimulationDiverged` with the time and state of
     failure; with ``throw=False`` it returns the partial :class:`Result` instead, with
     ``success = False`` and the same text in ``message`` (diffrax's ``throw=False``).
     A :class:`~eots.config.gimbal_scenario.GimbalScenario` runs on the two-axis engine.
+    Runs above 1e8 plant steps or 2 GiB of logs are refused (:mod:`eots.sim.budget`)
+    unless ``allow_large``.
     """
     if isinstance(scenario, GimbalScenario):
         from eots.sim.simulate_azel import simulate_azel
 
-        return simulate_azel(scenario, _steps, throw, SimulationDiverged)
+        return simulate_azel(scenario, _steps, throw, SimulationDiverged, allow_large)
     k = pack(scenario)
     states = k.kind.states
     X = np.zeros(N_PLANT + len(states))
@@ -59,6 +63,8 @@ def simulate(scenario: Scenario | GimbalScenario, *, throw: bool = True) -> Resu
         h = solver.step
         n = _steps(scenario.duration, h, "duration / solver.step")
         every = max(1, _steps(solver.log_period, h, "solver.log_period / solver.step"))
+        check_budget(n, n // every + 1, N_LOG + len(states), step_field="solver.step",
+                     allow_large=allow_large)
         logs = np.empty((N_LOG + len(states), n // every + 1))
         rows, status, t_end = kernels.run_ideal(X, k.plant, k.controller, k.signals,
                                                 pack_steps(h, n, every, solver.max_rate), logs)
@@ -68,6 +74,8 @@ def simulate(scenario: Scenario | GimbalScenario, *, throw: bool = True) -> Resu
         n = _steps(scenario.duration, ts, "duration / rig.sample_period")
         h = ts / substeps
         every = max(1, _steps(solver.log_period, h, "solver.log_period / plant step"))
+        check_budget(n * substeps, n * substeps // every + 1, N_LOG + len(states),
+                     step_field="solver.step", allow_large=allow_large)
         _warn_coarse_encoder(scenario)
         logs = np.empty((N_LOG + len(states), n * substeps // every + 1))
         rows, status, t_end = kernels.run_rig(X, k.plant, k.controller, k.signals,

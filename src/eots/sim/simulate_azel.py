@@ -7,6 +7,7 @@ import math
 import numpy as np
 
 from eots.config.gimbal_scenario import GimbalScenario
+from eots.sim.budget import check_budget
 from eots.sim.engine import OK, TOO_FAST
 from eots.sim.engine_azel import AXIS_COLUMNS, AZEL_SHARED_COLUMNS, AZEL_STATES, N_AZEL
 from eots.sim.kernels import kernels_for
@@ -23,7 +24,8 @@ def column_names(states: tuple[str, ...]) -> tuple[str, ...]:
     return (*AZEL_SHARED_COLUMNS, *per_axis)
 
 
-def simulate_azel(scenario: GimbalScenario, steps_of, throw: bool, diverged) -> Result:
+def simulate_azel(scenario: GimbalScenario, steps_of, throw: bool, diverged,
+                  allow_large: bool = False) -> Result:
     """Run the two-axis engine (``steps_of(span, step, what)`` checks whole multiples;
     ``diverged(message, time, state)`` is the exception raised when ``throw``)."""
     k = pack_azel(scenario)
@@ -39,6 +41,8 @@ def simulate_azel(scenario: GimbalScenario, steps_of, throw: bool, diverged) -> 
         h = solver.step
         n = steps_of(scenario.duration, h, "duration / solver.step")
         every = max(1, steps_of(solver.log_period, h, "solver.log_period / solver.step"))
+        check_budget(n, n // every + 1, rows_total, step_field="solver.step",
+                     allow_large=allow_large)
         logs = np.empty((rows_total, n // every + 1))
         rows, status, t_end = kernels.run_azel_ideal(
             X, k.plant, k.controllers, k.signals, pack_steps(h, n, every, solver.max_rate), logs)
@@ -48,6 +52,8 @@ def simulate_azel(scenario: GimbalScenario, steps_of, throw: bool, diverged) -> 
         n = steps_of(scenario.duration, ts, "duration / rig.sample_period")
         h = ts / substeps
         every = max(1, steps_of(solver.log_period, h, "solver.log_period / plant step"))
+        check_budget(n * substeps, n * substeps // every + 1, rows_total,
+                     step_field="solver.step", allow_large=allow_large)
         logs = np.empty((rows_total, n * substeps // every + 1))
         rig_a, rig_e, sensors = pack_azel_rig(scenario, substeps, n)
         rows, status, t_end = kernels.run_azel_rig(
