@@ -23,7 +23,7 @@ def is_gimbal_data(data: dict[str, Any]) -> bool:
 def gimbal_scenario_data(data: dict[str, Any], path: Path, controller: str,
                          gains: str | None) -> dict[str, Any]:
     """Raw two-axis data with the gimbal, base-motion, axis and gains presets filled in."""
-    from eots.config.presets import ConfigError, axis_data, gains_data
+    from eots.config.presets import ConfigError, axis_table, gains_data
 
     data = dict(data)
     if not isinstance(data["axes"], list):
@@ -37,12 +37,7 @@ def gimbal_scenario_data(data: dict[str, Any], path: Path, controller: str,
     axes = []
     for raw in data["axes"]:
         axis = dict(raw)
-        name = axis.get("axis", "paper-2019")
-        table = axis_data(name) if isinstance(name, str) else dict(name)
-        truth = axis.pop("truth", {})
-        if truth:
-            table["friction"] = dict(table.get("friction", {})) | truth
-        axis["axis"] = table
+        axis["axis"] = axis_table(axis.get("axis", "paper-2019"), axis.pop("truth", {}))
         if "controller" not in axis or gains is not None:
             if family is None:
                 raise ConfigError(f"{path}: needs 'gains = <family>' or [axes.controller] tables")

@@ -78,6 +78,14 @@ def axis_data(name_or_path: str | Path) -> dict[str, Any]:
     return read_toml(_resolve("axes", name_or_path))
 
 
+def axis_table(axis: str | dict[str, Any], truth: dict[str, Any]) -> dict[str, Any]:
+    """An axis preset name or table, with the true μ, ν of ``truth`` in its friction."""
+    table = axis_data(axis) if isinstance(axis, str) else dict(axis)
+    if truth:
+        table["friction"] = dict(table.get("friction", {})) | truth
+    return table
+
+
 def load_axis(name_or_path: str | Path, *, warn: bool = True) -> Axis:
     """An :class:`Axis` from a preset name or a TOML file; warns when Fs < Fc."""
     path = _resolve("axes", name_or_path)
@@ -125,12 +133,7 @@ def scenario_data(name_or_path: str | Path, controller: str = "nftsm",
     data = dict(read_toml(path))
     if is_gimbal_data(data):
         return gimbal_scenario_data(data, path, controller, gains)
-    axis = data.get("axis", "paper-2019")
-    axis_dict = axis_data(axis) if isinstance(axis, str) else dict(axis)
-    truth = data.pop("truth", {})
-    if truth:
-        axis_dict["friction"] = dict(axis_dict.get("friction", {})) | truth
-    data["axis"] = axis_dict
+    data["axis"] = axis_table(data.get("axis", "paper-2019"), data.pop("truth", {}))
     family = data.pop("gains", None)
     if gains is not None:
         family = gains

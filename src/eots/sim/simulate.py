@@ -51,7 +51,7 @@ def simulate(scenario: Scenario | GimbalScenario, *, throw: bool = True,
     if isinstance(scenario, GimbalScenario):
         from eots.sim.simulate_azel import simulate_azel
 
-        return simulate_azel(scenario, _steps, throw, SimulationDiverged, allow_large)
+        return simulate_azel(scenario, _steps, throw, allow_large)
     k = pack(scenario)
     states = k.kind.states
     X = np.zeros(N_PLANT + len(states))
@@ -84,15 +84,8 @@ def simulate(scenario: Scenario | GimbalScenario, *, throw: bool = True,
                                               logs)
     message = ""
     if status != OK:
-        names = (*PLANT_STATES, *states)
-        state = dict(zip(names, map(float, X), strict=True))
-        why = (f"|rate| exceeded solver.max_rate = {solver.max_rate:g} rad/s"
-               if status == TOO_FAST else "the state became non-finite")
-        message = (f"scenario {scenario.name!r} ({scenario.controller.kind}) diverged at t = "
-                   f"{t_end:.6g} s: {why}; state: "
-                   + ", ".join(f"{n}={v:.4g}" for n, v in state.items()))
-        if throw:
-            raise SimulationDiverged(message, t_end, state)
+        message = divergence(f"scenario {scenario.name!r} ({scenario.controller.kind})", status,
+                             t_end, (*PLANT_STATES, *states), X, solver.max_rate, throw)
     # contiguous rows, no copy
     signals = dict(zip((*LOG_COLUMNS, *states), logs[:, :rows], strict=True))
     if rig.mode == "ideal":
@@ -102,6 +95,19 @@ def simulate(scenario: Scenario | GimbalScenario, *, throw: bool = True,
                   {"step_s": h, "mode": rig.mode, "controller": scenario.controller_id
                    or scenario.controller.kind, "status": "diverged" if status != OK else "ok"},
                   success=status == OK, message=message)
+
+
+def divergence(what: str, status: int, t_end: float, names, X, max_rate: float,
+               throw: bool) -> str:
+    """The message of a diverged run (time, cause, state); raised if ``throw``."""
+    state = dict(zip(names, map(float, X), strict=True))
+    why = (f"|rate| exceeded solver.max_rate = {max_rate:g} rad/s" if status == TOO_FAST
+           else "the state became non-finite")
+    message = (f"{what} diverged at t = {t_end:.6g} s: {why}; state: "
+               + ", ".join(f"{n}={v:.4g}" for n, v in state.items()))
+    if throw:
+        raise SimulationDiverged(message, t_end, state)
+    return message
 
 
 def _warn_coarse_encoder(scenario: Scenario) -> None:

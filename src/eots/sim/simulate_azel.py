@@ -8,7 +8,7 @@ import numpy as np
 
 from eots.config.gimbal_scenario import GimbalScenario
 from eots.sim.budget import check_budget
-from eots.sim.engine import OK, TOO_FAST
+from eots.sim.engine import OK
 from eots.sim.engine_azel import AXIS_COLUMNS, AZEL_SHARED_COLUMNS, AZEL_STATES, N_AZEL
 from eots.sim.kernels import kernels_for
 from eots.sim.packing import pack_steps
@@ -24,10 +24,11 @@ def column_names(states: tuple[str, ...]) -> tuple[str, ...]:
     return (*AZEL_SHARED_COLUMNS, *per_axis)
 
 
-def simulate_azel(scenario: GimbalScenario, steps_of, throw: bool, diverged,
+def simulate_azel(scenario: GimbalScenario, steps_of, throw: bool,
                   allow_large: bool = False) -> Result:
-    """Run the two-axis engine (``steps_of(span, step, what)`` checks whole multiples;
-    ``diverged(message, time, state)`` is the exception raised when ``throw``)."""
+    """Run the two-axis engine (``steps_of(span, step, what)`` checks whole multiples)."""
+    from eots.sim.simulate import divergence
+
     k = pack_azel(scenario)
     states = k.kind.states
     n_c = len(states)
@@ -62,14 +63,8 @@ def simulate_azel(scenario: GimbalScenario, steps_of, throw: bool, diverged,
     message = ""
     if status != OK:
         names = (*AZEL_STATES, *(f"{s}_{a}" for a in ("az", "el") for s in states))
-        state = dict(zip(names, map(float, X), strict=True))
-        why = (f"|rate| exceeded solver.max_rate = {solver.max_rate:g} rad/s"
-               if status == TOO_FAST else "the state became non-finite")
-        message = (f"scenario {scenario.name!r} ({k.kind.name}, two axes) diverged at t = "
-                   f"{t_end:.6g} s: {why}; state: "
-                   + ", ".join(f"{n}={v:.4g}" for n, v in state.items()))
-        if throw:
-            raise diverged(message, t_end, state)
+        message = divergence(f"scenario {scenario.name!r} ({k.kind.name}, two axes)", status,
+                             t_end, names, X, solver.max_rate, throw)
     signals = dict(zip(column_names(states), logs[:, :rows], strict=True))
     for a in ("az", "el"):
         signals[f"error_{a}"] = signals[f"inertial_angle_{a}"] - signals[f"yd_{a}"]
