@@ -20,5 +20,6 @@ def test_preset_runs_and_tracks(scenario: str, controller: str) -> None:
         warnings.simplefilter("ignore", UserWarning)
         sc = load_scenario(scenario, controller, overrides={"duration": "0.5 s"})
     r = simulate(sc)
-    assert np.all(np.isfinite(r.angle))
+    angles = ("angle_az", "angle_el") if r.meta.get("axes") == 2 else ("angle",)
+    assert all(np.all(np.isfinite(r[name])) for name in angles)
     assert r.t[-1] == pytest.approx(0.5, abs=2e-3)

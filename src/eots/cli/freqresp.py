@@ -94,7 +94,7 @@ def freqresp(
         log_frequencies,
     )
     from eots.analysis.freqresp.excitation import INPUTS
-    from eots.cli.commands import _check_output
+    from eots.cli.commands import FIGURE_SUFFIXES, check_output
     from eots.config.presets import ConfigError, load_axis, load_scenario, read_toml
 
     check_controller(controller)
@@ -102,7 +102,7 @@ def freqresp(
         raise fail(f"--input {input!r}: valid: {', '.join(INPUTS)}")
     if background not in ("quiet", "scenario"):
         raise fail(f"--background {background!r}: valid: quiet, scenario")
-    _check_output(plot, (".png", ".pdf", ".svg"), "--plot")
+    check_output(plot, FIGURE_SUFFIXES, "--plot")
     amplitudes = parse_amplitudes(amplitude or DEFAULT_AMPLITUDE[input], input)
     try:
         freqs = parse_frequencies(frequencies) if frequencies else \

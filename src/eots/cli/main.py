@@ -31,11 +31,11 @@ COMMANDS = {
     "tune": ("eots.cli.tune", "Tune every controller of a family by the same plan "
                               "(objective, budget, seed)."),
     "campaign": ("eots.cli.campaign", "Many runs of one scenario: Monte Carlo, grid."),
-    "freqresp": ("eots.cli.freqresp", "Sine-stream frequency response of the nonlinear loop "
-                                      "(first harmonic, distortion)."),
-    "report": ("eots.cli.report_frequency", "Extra reports: frequency (bandwidth, rejection)."),
-    "codegen": ("eots.cli.codegen", "C99 code of one controller's sample step, checked "
-                                    "against the Python controller."),
+    "freqresp": ("eots.cli.freqresp", "Sine-stream frequency response of the closed loop, "
+                                      "measured on the simulation."),
+    "report": ("eots.cli.report_frequency", "report pages beyond `eots reproduce`"),
+    "codegen": ("eots.cli.codegen", "Write C99 code of one controller's sample step, its "
+                                    "constants from the configuration."),
 }
 
 

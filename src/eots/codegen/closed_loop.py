@@ -52,7 +52,7 @@ def close_loop(scenario: Scenario, ctl: CompiledController) -> LoopRun:
     substeps = max(1, math.ceil(ts / solver.step - 1e-9))
     n = round(scenario.duration / ts)
     h = ts / substeps
-    r = pack_rig(scenario, substeps, n)
+    r = pack_rig(scenario.rig, scenario.controller_model, substeps, n)
     memory = np.zeros(MEMORY)
     sig = k.signals
     W = np.zeros((engine._W_ROWS, engine.N_PLANT))
