@@ -10,10 +10,10 @@ from __future__ import annotations
 import base64
 import datetime as dt
 import os
+import re
 import subprocess
 import time
 import warnings
-from collections import Counter
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from importlib.metadata import version
@@ -22,7 +22,7 @@ from typing import Any
 
 from eots.config.presets import load_scenario, tuning_info
 from eots.config.scenario import Scenario
-from eots.report import assumptions, figures, tables, templates
+from eots.report import assumptions, explain, figures, tables, templates
 from eots.reproduction.collect import (
     metrics_by_scenario,
     metrics_document,
@@ -31,7 +31,9 @@ from eots.reproduction.collect import (
 )
 from eots.reproduction.plan import CONTROLLERS, QUICK_DURATION_S, SCENARIOS
 from eots.reproduction.runner import Outcome, run_matrix
-from eots.reproduction.verdicts import MARGIN, TOLERANCE, Verdict, evaluate_all
+from eots.reproduction.scorecard import Score, scorecard
+from eots.reproduction.scorecard import headline as scorecard_headline
+from eots.reproduction.verdicts import MARGIN, METRIC_NAMES, TOLERANCE, Verdict, evaluate_all
 
 PAPER = ("Yue et al., \"A Finite-Time Robust Adaptive Sliding Mode Control for "
          "Electro-Optical Targeting System With Friction Compensation\", IEEE Access 2019")
@@ -78,7 +80,7 @@ def reproduce(out: Path, *, quick: bool = False, jobs: int | None = None,
     runs_done = time.perf_counter()
     metrics = metrics_by_scenario(outcomes)
     verdicts = evaluate_all(metrics, modes)
-    figure_entries = _write_figures(out, outcomes, modes, step)
+    figure_entries = _write_figures(out, outcomes, modes, metrics, step)
     elapsed = time.perf_counter() - start
     phases = {"runs_s": round(runs_done - start, 2),
               "figures_s": round(elapsed - (runs_done - start), 2)}
@@ -113,38 +115,63 @@ def _commit() -> str | None:
     return done.stdout.strip() or None
 
 
-def _write_figures(out: Path, outcomes: Sequence[Outcome], modes: dict[str, str],
+def _write_figures(out: Path, outcomes: Sequence[Outcome], modes: dict[str, str], metrics,
                    step: Callable[[str], None]) -> list[dict[str, str]]:
     entries = []
     for s in SCENARIOS:
         results = {o.controller: o.result for o in outcomes if o.scenario == s.id and o.ok}
-        for name, build, what in (
-                (figures.figure_name(s), figures.paper_figure,
-                 f"{s.figure} like: {s.experiment} ('{s.id}', {modes[s.id]})"),
-                (figures.errors_name(s), figures.errors_figure,
-                 f"tracking error of every controller: '{s.id}' ({modes[s.id]})")):
-            path = figures.save(build(s, modes[s.id], results), out / "figures" / name)
-            entries.append({"path": f"figures/{name}", "caption": what,
+        for name, build, title in (
+                (figures.figure_name(s), figures.paper_figure, figures.paper_title),
+                (figures.errors_name(s), figures.errors_figure, figures.errors_title)):
+            path = figures.save(build(s, modes[s.id], results, metrics.get(s.id, {})),
+                                out / "figures" / name)
+            entries.append({"path": f"figures/{name}", "caption": title(s, modes[s.id]),
                             "base64": base64.b64encode(path.read_bytes()).decode("ascii")})
             step(f"figure {name}")
     return entries
 
 
-def headline(verdicts: Sequence[Verdict], modes: dict[str, str]) -> str:
-    """Where NFTSM beats the AIBSM baseline and where it does not (issue 4 item 7)."""
-    by_id = {v.claim_id: v for v in verdicts}
-    checks = [c for cid in ("sim-sine-error", "superior-overall") if cid in by_id
-              for c in by_id[cid].checks]
-    if not checks:
-        return ""
-    wins = [f"{c.scenario} ({modes[c.scenario]})" for c in checks if c.holds]
-    losses = [f"{c.scenario} ({modes[c.scenario]})" for c in checks if not c.holds]
-    text = (f"NFTSM beats the AIBSM baseline in {len(wins)} of {len(checks)} scenarios"
-            + (f": {', '.join(wins)}" if wins else ""))
-    if losses:
-        text += (f". It does not in {', '.join(losses)}, under the assumptions and gains "
-                 "printed below (rules: sim-sine-error and superior-overall).")
-    return text
+def headline(metrics, modes: dict[str, str]) -> str:
+    """NFTSM against AIBSM on every error metric of each scenario (issue 9 item 4)."""
+    return scorecard_headline(scorecard(metrics, modes))
+
+
+def summary_rows(verdicts: Sequence[Verdict]) -> list[list[str]]:
+    """The summary table: claim, verdict (with its reading) and the short numbers."""
+    rows = []
+    for v in verdicts:
+        verdict = v.verdict + (f" — {v.reading}" if v.reading else "")
+        numbers = "; ".join(f"{c.scenario} {'✓' if c.holds else '✗'} {c.short}"
+                            for c in v.checks)
+        rows.append([f"{v.claim_id}: {v.claim}", verdict, numbers])
+    return rows
+
+
+def scorecard_table(scores: Sequence[Score]) -> dict:
+    return {"header": ["scenario", "loop", "NFTSM vs AIBSM", "NFTSM better on",
+                       "NFTSM worse on", "within 5 %", "NFTSM vs AIBSM, each metric"],
+            "rows": [[s.scenario, s.mode, s.outcome,
+                      *(", ".join(METRIC_NAMES[m] for m in k) or "—"
+                        for k in (s.better, s.worse, s.even)),
+                      "; ".join(s.numbers)] for s in scores]}
+
+
+SCENARIO_PREFIX = re.compile(r"scenario '[^']*': ")
+
+
+def distinct_warnings(outcomes: Sequence[Outcome]) -> list[dict[str, Any]]:
+    """Each distinct warning once (the scenario name taken out of its text), with the
+    scenarios and the number of runs that raised it."""
+    seen: dict[str, dict[str, Any]] = {}
+    for o in outcomes:
+        for w in o.warnings:
+            entry = seen.setdefault(SCENARIO_PREFIX.sub("", w),
+                                    {"scenarios": [], "runs": 0})
+            entry["runs"] += 1
+            if o.scenario not in entry["scenarios"]:
+                entry["scenarios"].append(o.scenario)
+    return [{"message": m, "count": e["runs"], "scenarios": ", ".join(e["scenarios"])}
+            for m, e in sorted(seen.items())]
 
 
 def _gains_caveat(families: Sequence[str]) -> str:
@@ -162,7 +189,6 @@ def _context(presets: dict[str, Scenario], outcomes: Sequence[Outcome], metrics,
     families: dict[str, list[str]] = {}
     for sid in presets:
         families.setdefault(assumptions.gains_family(sid) or "(inline)", []).append(sid)
-    warned = Counter(w for o in outcomes for w in o.warnings)
     amplitudes = {o.scenario: o.metrics["reference_amplitude_deg"] for o in outcomes if o.ok}
     return {
         "title": "eots reproduction of Yue et al. (IEEE Access 2019)",
@@ -172,7 +198,11 @@ def _context(presets: dict[str, Scenario], outcomes: Sequence[Outcome], metrics,
         "quick": meta["quick"],
         "prose": templates.prose(margin=round(100 * MARGIN), tolerance=round(100 * TOLERANCE),
                                  quick_duration=QUICK_DURATION_S),
-        "verdicts": verdicts, "headline": headline(verdicts, meta["modes"]),
+        "verdicts": verdicts, "headline": headline(metrics, meta["modes"]),
+        "summary": {"header": ["claim", "verdict", "numbers per scenario (✓ holds, ✗ not)"],
+                    "rows": summary_rows(verdicts)},
+        "scorecard": scorecard_table(scorecard(metrics, meta["modes"])),
+        "friction": explain.friction_paragraphs(outcomes),
         "gains_caveat": _gains_caveat([f for f in families if f != "(inline)"]),
         "paper_tables": [tables.step_table(metrics), tables.paper_table(metrics, "sine"),
                          tables.paper_table(metrics, "multisine")],
@@ -189,5 +219,5 @@ def _context(presets: dict[str, Scenario], outcomes: Sequence[Outcome], metrics,
                              "rows": assumptions.gains_rows(f)}}
                   for f, sids in families.items() if f != "(inline)"],
         "diverged": [o for o in outcomes if not o.ok],
-        "warnings": [{"message": m, "count": n} for m, n in sorted(warned.items())],
+        "warnings": distinct_warnings(outcomes),
     }

@@ -6,6 +6,7 @@ import math
 from collections.abc import Sequence
 
 import matplotlib
+import numpy as np
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
@@ -58,3 +59,31 @@ def plot_signals(results: Sequence[Result], signals: Sequence[str], *, labels=No
         fig.suptitle(title, fontsize=10)
     fig.tight_layout()
     return fig
+
+
+WINDOWS = 600
+"""Windows per run for the envelopes of long, chattering signals."""
+
+
+def envelope(t: np.ndarray, x: np.ndarray, windows: int = WINDOWS, *,
+             reduce: str = "range") -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(window mid-times, min, max) of ``x`` over ``windows`` equal windows, or with
+    ``reduce="mean"`` (mid-times, mean, mean). Short signals come back unchanged."""
+    per = len(x) // windows
+    if per < 2:
+        return t, x, x
+    n = per * windows
+    times = t[:n].reshape(windows, per).mean(axis=1)
+    blocks = x[:n].reshape(windows, per)
+    if reduce == "mean":
+        mean = blocks.mean(axis=1)
+        return times, mean, mean
+    return times, blocks.min(axis=1), blocks.max(axis=1)
+
+
+def window_label(t: np.ndarray, windows: int = WINDOWS) -> str:
+    """The envelope's window length, for axis labels ("0.1 s window", "1 sample")."""
+    per = len(t) // windows
+    if per < 2:
+        return "sample"
+    return f"{per * float(t[1] - t[0]):.2g} s window"

@@ -17,6 +17,7 @@ from typing import Any
 
 from eots.analysis.metrics import summary
 from eots.config.presets import load_scenario
+from eots.reproduction.friction_peak import friction_peak
 from eots.reproduction.plan import QUICK_DURATION_S
 from eots.sim.result import Result
 from eots.sim.simulate import SimulationDiverged, simulate
@@ -36,6 +37,7 @@ class Outcome:
     result: Result | None = None
     warnings: list[str] = field(default_factory=list)
     elapsed_s: float = 0.0
+    friction_peak: dict[str, Any] | None = None
 
     @property
     def ok(self) -> bool:
@@ -57,7 +59,8 @@ def run_one(scenario_id: str, controller: str, quick: bool = False) -> Outcome:
         else:
             kept = {k: result.signals[k] for k in FIGURE_SIGNALS}
             outcome = Outcome(scenario_id, controller, "ok", metrics=summary(result),
-                              result=Result(kept, {}, dict(result.meta)))
+                              result=Result(kept, {}, dict(result.meta)),
+                              friction_peak=friction_peak(result, scenario))
     outcome.warnings = sorted({f"{w.category.__name__}: {w.message}" for w in caught})
     outcome.elapsed_s = time.perf_counter() - start
     return outcome

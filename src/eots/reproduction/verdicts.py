@@ -27,17 +27,37 @@ from eots.reproduction.plan import SCENARIO_BY_ID
 MARGIN = 0.05
 TOLERANCE = 0.5
 
+METRIC_UNITS = {
+    "rms_error_deg": "°", "max_error_deg": "°", "max_error_pct": " % of amplitude",
+    "peak_to_peak_error_deg": "°", "settling_time_s": " s", "settling_time_001deg_s": " s",
+    "overshoot_pct": " % of travel", "steady_state_error_deg": "°",
+    "steady_state_oscillation_deg": "°", "friction_estimate_rms_error_Nm": " N m",
+}
+"""The unit every metric a verdict quotes is printed with."""
+METRIC_NAMES = {
+    "rms_error_deg": "RMS e", "max_error_deg": "max |e|", "max_error_pct": "max |e| %",
+    "peak_to_peak_error_deg": "peak-to-peak e", "settling_time_s": "2 % settling",
+    "settling_time_001deg_s": "0.01° settling", "overshoot_pct": "overshoot",
+    "steady_state_error_deg": "steady-state |e|",
+    "steady_state_oscillation_deg": "steady-state peak-to-peak",
+    "friction_estimate_rms_error_Nm": "RMS F̂ − F_f",
+}
+
 Metrics = Mapping[str, Mapping[str, Mapping[str, Any] | None]]
 """scenario id → controller id → metrics (``None`` when the run diverged)."""
 
 
 @dataclass(frozen=True)
 class Check:
-    """A claim's check in one scenario."""
+    """A claim's check in one scenario: the full ``evidence``, a ``short`` form for the
+    summary table and, for a check against a paper figure that fails, ``side`` =
+    "better" or "worse" (eots's value below or above the paper's tolerance band)."""
 
     scenario: str
     holds: bool
     evidence: str
+    short: str = ""
+    side: str = ""
 
 
 @dataclass(frozen=True)
@@ -49,13 +69,26 @@ class Verdict:
     verdict: str
     checks: tuple[Check, ...]
 
+    @property
+    def reading(self) -> str:
+        """What a failed check against a paper figure means: eots does better (not a
+        failure of the controller) or worse than the paper; "" otherwise."""
+        sides = {c.side for c in self.checks if not c.holds}
+        if sides == {"better"}:
+            return ("eots does better than the paper's figure (lower is better): the "
+                    "paper's number is not reproduced, the controller does not fail")
+        if sides == {"worse"}:
+            return "eots does worse than the paper's figure"
+        return ""
+
     def as_dict(self) -> dict[str, Any]:
         return {"claim_id": self.claim_id, "source": self.source, "claim": self.claim,
-                "rule": self.rule, "verdict": self.verdict,
+                "rule": self.rule, "verdict": self.verdict, "reading": self.reading,
                 "checks": [c.__dict__ for c in self.checks]}
 
 
-Test = Callable[[Mapping[str, Mapping[str, Any] | None], str], tuple[bool, str]]
+Test = Callable[[Mapping[str, Mapping[str, Any] | None], str], tuple]
+"""(runs, scenario) → (holds, evidence, short[, side]): the fields of a :class:`Check`."""
 
 
 @dataclass(frozen=True)
@@ -94,28 +127,36 @@ def show(v: float, unit: str = "") -> str:
     return f"{v:.4g}{unit}"
 
 
+def show_metric(key: str, v: float) -> str:
+    """``v`` with the unit of metric ``key``."""
+    return show(v, METRIC_UNITS.get(key, ""))
+
+
 def _ratio(a: float, b: float) -> str:
     if math.isinf(a) or math.isinf(b) or b == 0:
         return "n/a"
     return f"{a / b:.2g}"
 
 
-def beats_on(rival: str, keys: tuple[tuple[str, str], ...], *, paper: str | None = None,
+def beats_on(rival: str, keys: tuple[str, ...], *, paper: str | None = None,
              controller: str = "nftsm") -> Test:
-    """``controller`` beats ``rival`` on every (key, unit); optional paper ratios."""
+    """``controller`` beats ``rival`` on every metric of ``keys``; optional paper ratios."""
 
     def test(runs, scenario):
-        parts, holds = [], True
-        for key, unit in keys:
+        parts, short, holds = [], [], True
+        for key in keys:
             a, b = value(runs, controller, key), value(runs, rival, key)
             holds &= beats(a, b)
-            text = (f"{key}: {controller} {show(a, unit)} vs {rival} {show(b, unit)} "
-                    f"(ratio {_ratio(a, b)}")
+            text = (f"{METRIC_NAMES[key]}: {controller} {show_metric(key, a)} vs {rival} "
+                    f"{show_metric(key, b)} (ratio {_ratio(a, b)}")
+            brief = f"{METRIC_NAMES[key]} ×{_ratio(a, b)}"
             if paper:
                 p = TABLES[paper]
                 text += f"; paper {p[PROPOSED][key] / p[REF3][key]:.2f}"
+                brief += f" (paper ×{p[PROPOSED][key] / p[REF3][key]:.2f})"
             parts.append(text + ")")
-        return holds, "; ".join(parts)
+            short.append(brief)
+        return holds, "; ".join(parts), ", ".join(short)
 
     return test
 
@@ -126,7 +167,7 @@ def beats_primary(rival: str, *, step_key: str, tracking_key: str = "rms_error_d
 
     def test(runs, scenario):
         key = step_key if SCENARIO_BY_ID[scenario].is_step else tracking_key
-        return beats_on(rival, ((key, ""),), controller=controller)(runs, scenario)
+        return beats_on(rival, (key,), controller=controller)(runs, scenario)
 
     return test
 
@@ -136,13 +177,19 @@ def near_paper(keys: tuple[str, ...], reference: Mapping[str, float],
     """Every metric of ``controller`` within ``TOLERANCE`` of the paper's value."""
 
     def test(runs, scenario):
-        parts, holds = [], True
+        parts, short, holds, sides = [], [], True, set()
         for key in keys:
             a, target = value(runs, controller, key), reference[key]
-            holds &= near(a, target)
-            parts.append(f"{key}: eots {show(a)} vs paper {target:g}"
-                         f" (ratio {_ratio(a, target)})")
-        return holds, "; ".join(parts)
+            ok = near(a, target)
+            holds &= ok
+            if not ok:
+                sides.add("better" if a < target else "worse")
+            unit = METRIC_UNITS.get(key, "")
+            parts.append(f"{METRIC_NAMES[key]}: eots {show_metric(key, a)} vs paper "
+                         f"{target:g}{unit} (ratio {_ratio(a, target)})")
+            short.append(f"{show_metric(key, a)} vs paper {target:g}{unit}")
+        side = "" if holds else (sides.pop() if len(sides) == 1 else "mixed")
+        return holds, "; ".join(parts), ", ".join(short), side
 
     return test
 
@@ -154,9 +201,11 @@ def at_most(key: str, bound: Callable[[Mapping[str, Any]], float], what: str,
     def test(runs, scenario):
         metrics = runs.get(controller)
         if metrics is None:
-            return False, f"{controller} diverged"
+            return False, f"{controller} diverged", "diverged"
         a, b = value(runs, controller, key), bound(metrics)
-        return a <= b, f"{key}: {controller} {show(a)} (bound {b:.4g}: {what})"
+        unit = METRIC_UNITS.get(key, "")
+        return (a <= b, f"{METRIC_NAMES[key]}: {controller} {show_metric(key, a)} "
+                f"(bound {b:.4g}{unit}: {what})", f"{show_metric(key, a)} (bound {b:.2g}{unit})")
 
     return test
 
@@ -172,17 +221,17 @@ CLAIMS: tuple[Claim, ...] = (
     Claim("sim-sine-error", "§IV, Fig. 3(b)",
           "in simulation the proposed controller's tracking error is smaller than [3]'s",
           "NFTSM beats AIBSM on RMS and on max |e|", ("sim-sine",),
-          beats_on("aibsm", (("rms_error_deg", "°"), ("max_error_deg", "°")))),
+          beats_on("aibsm", ("rms_error_deg", "max_error_deg"))),
     Claim("sim-sine-friction", "§IV, Fig. 3(d–f)",
           "the proposed friction observer estimates the friction better than [3]'s",
           "NFTSM beats AIBSM on the RMS of F̂ − F_f", ("sim-sine",),
-          beats_on("aibsm", (("friction_estimate_rms_error_Nm", " N m"),))),
+          beats_on("aibsm", ("friction_estimate_rms_error_Nm",))),
     Claim("step-settling", "§V-A, Fig. 6(a)", "the axis reaches the 20° set angle in about 0.9 s",
           f"NFTSM's 2 % settling time within ±{TOLERANCE:.0%} of {STEP['settling_time_s']} s",
           STEP_PAIR, near_paper(("settling_time_s",), STEP)),
     Claim("step-overshoot", "§V-A, Fig. 6(a)", "the step response has no overshoot",
           f"NFTSM's overshoot ≤ one encoder count ({ENCODER_RESOLUTION_DEG}°) of the travel",
-          STEP_PAIR, at_most("overshoot_pct", _one_count_pct, "one count, %")),
+          STEP_PAIR, at_most("overshoot_pct", _one_count_pct, "one count")),
     Claim("step-steady-state", "§V-A, Fig. 6(c)", "the steady-state error is about 0.01°",
           f"NFTSM's max |e| over the last 20 % of the run ≤ "
           f"{STEP['steady_state_error_deg'] * (1 + TOLERANCE):g}°",
@@ -191,22 +240,21 @@ CLAIMS: tuple[Claim, ...] = (
                              "0.01° + 50 %")),
     Claim("step-faster", "§V-A", "the proposed controller converges faster than [3]",
           "NFTSM beats AIBSM on the 2 % settling time", STEP_PAIR,
-          beats_on("aibsm", (("settling_time_s", " s"),))),
+          beats_on("aibsm", ("settling_time_s",))),
     Claim("step-vibration", "§V-A, Fig. 6(a)",
           "[3] oscillates in steady state; the proposed controller does not",
           "NFTSM beats AIBSM on the peak-to-peak error over the last 20 % of the run",
-          STEP_PAIR, beats_on("aibsm", (("steady_state_oscillation_deg", "°"),))),
+          STEP_PAIR, beats_on("aibsm", ("steady_state_oscillation_deg",))),
     Claim("sine-better", "§V-B, Table 2", "max |e| and RMS error are smaller than [3]'s",
           "NFTSM beats AIBSM on max |e| and on RMS", ("sine", "sine-ideal"),
-          beats_on("aibsm", (("max_error_deg", "°"), ("rms_error_deg", "°")), paper="sine")),
+          beats_on("aibsm", ("max_error_deg", "rms_error_deg"), paper="sine")),
     Claim("sine-magnitude", "§V-B, Table 2", "max |e| 0.78° (3.9 %), RMS 0.2789°",
           f"NFTSM's max |e|, % and RMS within ±{TOLERANCE:.0%} of the paper's", ("sine",),
           near_paper(("max_error_deg", "max_error_pct", "rms_error_deg"),
                      TABLES["sine"][PROPOSED])),
     Claim("multisine-better", "§V-C, Table 3", "max |e| and RMS error are smaller than [3]'s",
           "NFTSM beats AIBSM on max |e| and on RMS", ("multisine", "multisine-ideal"),
-          beats_on("aibsm", (("max_error_deg", "°"), ("rms_error_deg", "°")),
-                   paper="multisine")),
+          beats_on("aibsm", ("max_error_deg", "rms_error_deg"), paper="multisine")),
     Claim("multisine-magnitude", "§V-C, Table 3", "max |e| 1.13° (3.9 %), RMS 0.3081°",
           f"NFTSM's max |e|, % and RMS within ±{TOLERANCE:.0%} of the paper's", ("multisine",),
           near_paper(("max_error_deg", "max_error_pct", "rms_error_deg"),
@@ -231,7 +279,8 @@ CLAIMS: tuple[Claim, ...] = (
 
 def evaluate(claim: Claim, metrics: Metrics, modes: Mapping[str, str]) -> Verdict:
     """Check ``claim`` in each of its scenarios present in ``metrics`` and conclude."""
-    checks = tuple(Check(s, *claim.test(metrics[s], s)) for s in claim.scenarios if s in metrics)
+    checks = tuple(Check(s, *claim.test(metrics[s], s)) for s in claim.scenarios
+                   if s in metrics)
     return Verdict(claim.claim_id, claim.source, claim.claim, claim.rule,
                    conclude(checks, modes), checks)
 

@@ -107,7 +107,10 @@ class Result:
 
     def plot(self, signals: tuple[str, ...] = ("angle", "error", "voltage"), *,
              degrees: bool = True, ax=None):
-        """Stacked plots of ``signals`` against time; angles in degrees by default."""
+        """Stacked plots of ``signals`` against time; angles in degrees by default. The
+        title names the scenario, the controller and the loop."""
         from eots.report.plotting import plot_signals
 
-        return plot_signals([self], signals, degrees=degrees, axes=ax)
+        title = (f"scenario '{self.scenario.get('name', '?')}' ({self.meta.get('mode', '?')}): "
+                 f"controller {self.meta.get('controller', '?')}")
+        return plot_signals([self], signals, degrees=degrees, axes=ax, title=title)
