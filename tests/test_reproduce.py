@@ -90,7 +90,7 @@ def test_reports_carry_verdicts_and_html_is_self_contained(quick_out) -> None:
     for claim in verdicts.CLAIMS:
         assert claim.claim_id in md and claim.claim_id in output
     assert "0.2789" in md and "Table 2" in md and "Quick mode" in md
-    assert "NFTSM beats the AIBSM baseline in" in md
+    assert "NFTSM against the AIBSM baseline, every error metric" in md
     sources = re.findall(r'<img[^>]+src="([^"]+)"', html)
     assert len(sources) == 2 * len(SCENARIOS)
     assert all(s.startswith("data:image/png;base64,") for s in sources)
@@ -140,13 +140,47 @@ def test_a_diverged_run_is_kept_with_its_message(monkeypatch) -> None:
     assert entry["status"] == "diverged" and entry["rms_error_deg"] is None
 
 
-def test_headline_says_where_nftsm_loses() -> None:
-    claim = next(c for c in verdicts.CLAIMS if c.claim_id == "superior-overall")
-    metrics = {"sine": _runs(2, 1), "multisine": _runs(1, 2)}
-    modes = {"sine": "rig", "multisine": "rig"}
-    text = headline([verdicts.evaluate(claim, metrics, modes)], modes)
-    assert text.startswith("NFTSM beats the AIBSM baseline in 1 of 2 scenarios: multisine (rig)")
-    assert "It does not in sine (rig)" in text
+def test_headline_weighs_every_metric_of_a_scenario() -> None:
+    step = {"settling_time_s": 0.3, "settling_time_001deg_s": None, "overshoot_pct": 1.0,
+            "steady_state_error_deg": 0.02, "steady_state_oscillation_deg": 0.03}
+    rival = {"settling_time_s": 0.4, "settling_time_001deg_s": 1.5, "overshoot_pct": 5.0,
+             "steady_state_error_deg": 0.01, "steady_state_oscillation_deg": 0.02}
+    metrics = {"step": {"nftsm": step, "aibsm": rival}, "sine": _runs(2, 1),
+               "multisine": _runs(1, 2)}
+    text = headline(metrics, {"step": "rig", "sine": "rig", "multisine": "rig"})
+    assert "wins outright in 1 of 3 scenarios" in text
+    assert "better on all in multisine (rig)" in text and "worse on all in sine (rig)" in text
+    assert ("step (rig: better on 2 % settling, overshoot; worse on 0.01° settling, "
+            "steady-state |e|, steady-state peak-to-peak)") in text
+
+
+def test_report_summary_comes_first_and_matches_the_computed_verdicts(quick_out) -> None:
+    out, _ = quick_out
+    md = (out / "report.md").read_text()
+    doc = json.loads((out / "metrics.json").read_text())
+    sections = re.findall(r"^## (.+)$", md, flags=re.M)
+    assert sections[0] == "Summary" and sections[-2:] == [
+        "Appendix A: assumptions", "Appendix B: gains and how they were chosen"]
+    summary = md.split("## Summary", 1)[1].split("\n## ", 1)[0]
+    rows = [line for line in summary.splitlines() if line.startswith("| ")][1:]
+    assert len(rows) == len(doc["claims"])
+    for row, claim in zip(rows, doc["claims"], strict=True):
+        assert f"| {claim['verdict']}" in row, (row, claim["verdict"])
+    assert len(summary.splitlines()) < 40
+
+
+def test_report_numbers_carry_units_and_each_warning_is_listed_once(quick_out) -> None:
+    out, _ = quick_out
+    md = (out / "report.md").read_text()
+    behind = md.split("## The numbers behind each verdict", 1)[1].split("\n## ", 1)[0]
+    # a bare number before "vs", or after "paper"/"vs" at the end of a comparison
+    assert not re.search(r"\d vs ", behind), re.search(r".{40}\d vs .{20}", behind)
+    assert not re.search(r"(paper|vs \w+) -?[\d.]+(e-?\d+)? \(ratio", behind)
+    warnings = md.split("## Warnings raised during the runs", 1)[1].split("\n## ", 1)[0]
+    items = [line for line in warnings.splitlines() if line.startswith("- ")]
+    assert len(items) == len(set(items))
+    assert sum("StribeckWarning" in line for line in items) == 1
+    assert "<details>" in (out / "report.html").read_text()
 
 
 def test_out_must_be_a_directory(tmp_path) -> None:

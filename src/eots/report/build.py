@@ -138,13 +138,9 @@ def headline(metrics, modes: dict[str, str]) -> str:
 
 def summary_rows(verdicts: Sequence[Verdict]) -> list[list[str]]:
     """The summary table: claim, verdict (with its reading) and the short numbers."""
-    rows = []
-    for v in verdicts:
-        verdict = v.verdict + (f" — {v.reading}" if v.reading else "")
-        numbers = "; ".join(f"{c.scenario} {'✓' if c.holds else '✗'} {c.short}"
-                            for c in v.checks)
-        rows.append([f"{v.claim_id}: {v.claim}", verdict, numbers])
-    return rows
+    return [[v.claim, v.verdict + (f" ({v.reading})" if v.reading else ""),
+             "; ".join(f"{c.scenario} {'✓' if c.holds else '✗'} {c.short}" for c in v.checks)]
+            for v in verdicts]
 
 
 def scorecard_table(scores: Sequence[Score]) -> dict:

@@ -175,10 +175,11 @@ h1 { font-size: 1.5em; margin: 0.2em 0; } h2 { margin-top: 1.4em; }
 table { border-collapse: collapse; margin: 0.6em 0; font-size: 0.82em; }
 th, td { border: 1px solid #bbb; padding: 0.2em 0.45em; text-align: left; vertical-align: top; }
 th { background: #eee; }
-table.summary td:nth-child(2) { font-weight: bold; }
+table.summary td:nth-child(2) span:first-child { font-weight: bold; }
+.reading { color: #555; font-size: 0.92em; }
 .confirmed { color: #1a7f37; } .not { color: #b42318; } .depends { color: #9a6700; }
 .note { background: #fff8e1; border-left: 4px solid #f0b400; padding: 0.4em 1em; }
-.headline { font-size: 1.02em; }
+.headline { font-size: 0.95em; }
 .small { font-size: 0.85em; color: #444; }
 details { margin: 0.6em 0; } summary { cursor: pointer; font-weight: bold; }
 img { max-width: 100%; border: 1px solid #ddd; }
@@ -189,9 +190,9 @@ code { background: #f4f4f4; padding: 0 0.2em; }
 {% if quick %}<p class="note"><b>{{ prose.quick }}</b></p>{% endif %}
 
 <h2 id="summary">Summary</h2>
-<p class="headline"><b>{{ headline }}</b></p>
+<p class="headline">{{ headline }}</p>
 <table class="summary"><thead><tr>{% for h in summary.header %}<th>{{ h }}</th>{% endfor %}</tr></thead><tbody>
-{% for v, row in zip(verdicts, summary.rows) %}<tr><td>{{ row[0] }}</td><td class="{{ v.verdict | verdict_class }}">{{ row[1] }}</td><td>{{ row[2] }}</td></tr>
+{% for v, row in zip(verdicts, summary.rows) %}<tr><td>{{ row[0] }}</td><td><span class="{{ v.verdict | verdict_class }}">{{ v.verdict }}</span>{% if v.reading %}<br><span class="reading">{{ v.reading }}</span>{% endif %}</td><td>{{ row[2] }}</td></tr>
 {% endfor %}</tbody></table>
 <p class="small">{{ prose.rules }}</p>
 {% if gains_caveat %}<p class="note"><b>Gains</b>: {{ gains_caveat }}</p>{% endif %}

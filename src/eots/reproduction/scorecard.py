@@ -62,30 +62,22 @@ def _names(keys: Sequence[str]) -> str:
 
 
 def headline(scores: Sequence[Score]) -> str:
-    """One paragraph: where NFTSM is better than AIBSM on every metric, worse on every
-    metric, or mixed (and on which metrics)."""
+    """One paragraph: where NFTSM is better than AIBSM on every error metric, worse on
+    every one, or mixed (and on which)."""
     if not scores:
         return ""
 
-    def where(outcome: str) -> list[Score]:
-        return [s for s in scores if s.outcome == outcome]
+    def names(outcome: str) -> str:
+        return ", ".join(f"{s.scenario} ({s.mode})" for s in scores if s.outcome == outcome)
 
-    def names(group: list[Score]) -> str:
-        return ", ".join(f"{s.scenario} ({s.mode})" for s in group)
-
-    parts = []
-    if better := where("better"):
-        parts.append(f"better on every error metric in {names(better)}")
-    if worse := where("worse"):
-        parts.append(f"worse on every error metric in {names(worse)}")
-    for s in where("mixed"):
-        parts.append(f"mixed in {s.scenario} ({s.mode}): better on {_names(s.better)}, "
-                     f"worse on {_names(s.worse)}"
-                     + (f", within 5 % on {_names(s.even)}" if s.even else ""))
-    if even := where("even"):
-        parts.append(f"within 5 % on every metric in {names(even)}")
-    wins = len(better)
-    return (f"Against the AIBSM baseline, NFTSM wins outright in {wins} of {len(scores)} "
-            "scenarios, weighing every error metric of each (steps: both settling times, "
-            "overshoot, steady-state |e| and peak-to-peak; sines: RMS, max |e|, "
-            "peak-to-peak; 5 % margin): " + "; ".join(parts) + ".")
+    parts = [f"{label} in {names(o)}" for o, label in
+             (("better", "better on all"), ("worse", "worse on all"),
+              ("even", "within 5 % on all")) if names(o)]
+    mixed = [f"{s.scenario} ({s.mode}: better on {_names(s.better)}; worse on "
+             f"{_names(s.worse)})" for s in scores if s.outcome == "mixed"]
+    if mixed:
+        parts.append("mixed in " + ", ".join(mixed))
+    wins = sum(s.outcome == "better" for s in scores)
+    return (f"NFTSM against the AIBSM baseline, every error metric of each scenario weighed "
+            f"(5 % margin): NFTSM wins outright in {wins} of {len(scores)} scenarios — "
+            + "; ".join(parts) + ".")

@@ -75,10 +75,9 @@ class Verdict:
         failure of the controller) or worse than the paper; "" otherwise."""
         sides = {c.side for c in self.checks if not c.holds}
         if sides == {"better"}:
-            return ("eots does better than the paper's figure (lower is better): the "
-                    "paper's number is not reproduced, the controller does not fail")
+            return "eots better than the paper's number: not a failure"
         if sides == {"worse"}:
-            return "eots does worse than the paper's figure"
+            return "eots does worse than the paper's number"
         return ""
 
     def as_dict(self) -> dict[str, Any]:
@@ -127,9 +126,12 @@ def show(v: float, unit: str = "") -> str:
     return f"{v:.4g}{unit}"
 
 
-def show_metric(key: str, v: float) -> str:
-    """``v`` with the unit of metric ``key``."""
-    return show(v, METRIC_UNITS.get(key, ""))
+def show_metric(key: str, v: float, digits: int = 4) -> str:
+    """``v`` with the unit of metric ``key`` ("not settled" for a settling time never
+    reached)."""
+    if math.isinf(v):
+        return "not settled" if key.startswith("settling") else show(v)
+    return f"{v:.{digits}g}{METRIC_UNITS.get(key, '')}"
 
 
 def _ratio(a: float, b: float) -> str:
@@ -187,7 +189,12 @@ def near_paper(keys: tuple[str, ...], reference: Mapping[str, float],
             unit = METRIC_UNITS.get(key, "")
             parts.append(f"{METRIC_NAMES[key]}: eots {show_metric(key, a)} vs paper "
                          f"{target:g}{unit} (ratio {_ratio(a, target)})")
-            short.append(f"{show_metric(key, a)} vs paper {target:g}{unit}")
+            lower, higher = ("faster", "slower") if key.startswith("settling") else \
+                ("lower", "higher")
+            factor = (f"{target / a:.2g}× {lower}" if 0 < a < target else
+                      f"{a / target:.2g}× {higher}" if math.isfinite(a) and a > target else "")
+            short.append(f"{show_metric(key, a, 3)} vs paper {target:g}{unit}"
+                         + (f" ({factor})" if factor and not ok else ""))
         side = "" if holds else (sides.pop() if len(sides) == 1 else "mixed")
         return holds, "; ".join(parts), ", ".join(short), side
 
@@ -205,7 +212,7 @@ def at_most(key: str, bound: Callable[[Mapping[str, Any]], float], what: str,
         a, b = value(runs, controller, key), bound(metrics)
         unit = METRIC_UNITS.get(key, "")
         return (a <= b, f"{METRIC_NAMES[key]}: {controller} {show_metric(key, a)} "
-                f"(bound {b:.4g}{unit}: {what})", f"{show_metric(key, a)} (bound {b:.2g}{unit})")
+                f"(bound {b:.4g}{unit}: {what})", f"{show_metric(key, a, 3)} (bound {b:.2g}{unit})")
 
     return test
 
