@@ -159,8 +159,9 @@ def test_report_summary_comes_first_and_matches_the_computed_verdicts(quick_out)
     md = (out / "report.md").read_text()
     doc = json.loads((out / "metrics.json").read_text())
     sections = re.findall(r"^## (.+)$", md, flags=re.M)
-    assert sections[0] == "Summary" and sections[-2:] == [
-        "Appendix A: assumptions", "Appendix B: gains and how they were chosen"]
+    assert sections[0] == "Summary" and sections[-3:] == [
+        "Appendix A: assumptions", "Appendix B: gains and how they were chosen",
+        "Appendix C: all metrics"]
     summary = md.split("## Summary", 1)[1].split("\n## ", 1)[0]
     rows = [line for line in summary.splitlines() if line.startswith("| ")][1:]
     assert len(rows) == len(doc["claims"])

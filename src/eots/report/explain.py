@@ -25,7 +25,7 @@ def _peak_text(o: Outcome) -> str:
     return (
         f"In `{o.scenario}` with {CONTROLLER_LABELS.get(o.controller, o.controller)}, "
         f"|F̂ − F_f| peaks at {abs(p['error_Nm']):.4g} N m (t = {p['t_s']:.3g} s) while "
-        f"|F_f| never exceeds {p['max_abs_friction_Nm']:.2g} N m. At that instant the "
+        f"|F_f| never exceeds {p['max_abs_friction_Nm']:.3g} N m. At that instant the "
         f"controller's rate is {p['rate_rad_s']:.3g} rad/s, so κ = σ0 − σ1|ω|/g(ω) = "
         f"{p['kappa_Nm_rad']:.3g} N m/rad. The true friction is "
         f"μ z κ + (μσ1 + νσ2)ω = {p['true_bristle_term_Nm']:.4g} + "
@@ -47,6 +47,18 @@ def _peak_text(o: Outcome) -> str:
     )
 
 
+def peaks_table(outcomes: Sequence[Outcome]) -> dict:
+    """The largest |F̂ − F_f| of every compared run, with μ̂ and ẑ at that instant."""
+    runs = [o for o in outcomes
+            if o.ok and o.controller in COMPARED and o.friction_peak is not None]
+    return {"header": ["scenario", "controller", "max |F̂ − F_f| [N m]", "at t [s]",
+                       "μ̂ (true μ)", "ẑ [rad] (bound)", "U [V]"],
+            "rows": [[o.scenario, o.controller, f"{abs(p['error_Nm']):.3g}", f"{p['t_s']:.3g}",
+                      f"{p['muhat']:.3g} ({p['mu']:g})",
+                      f"{p['zhat_rad']:.3g} (±{p['z_bound_rad']:.3g})", f"{p['voltage_V']:.3g}"]
+                     for o in runs for p in (o.friction_peak,)]}
+
+
 def friction_paragraphs(outcomes: Sequence[Outcome]) -> list[str]:
     """The compared run with the largest |F̂ − F_f| in the whole reproduction, explained;
     empty when no compared run has a friction estimate."""
@@ -55,4 +67,7 @@ def friction_paragraphs(outcomes: Sequence[Outcome]) -> list[str]:
     if not runs:
         return []
     worst = max(runs, key=lambda o: abs(o.friction_peak["error_Nm"]))
-    return [_peak_text(worst)]
+    return [_peak_text(worst),
+            "The table gives the same instant for every compared run. Where μ̂ stays near "
+            "its initial value 1 (adaptation is slow, docs/model.md §3a.4), F̂ misses the "
+            "bristle friction by the fraction (μ − μ̂)/μ."]
