@@ -39,7 +39,8 @@ def test_signals_are_named_and_si(result: Result) -> None:
     assert result["angle"] is result.angle
     assert result.yd.max() == pytest.approx(math.radians(1.0) * math.sin(0.6 * math.pi * 0.3),
                                             rel=1e-2)  # radians, not degrees
-    assert result.meta == {"step_s": 2.5e-4, "mode": "rig", "controller": "nftsm"}
+    assert result.meta == {"step_s": 2.5e-4, "mode": "rig", "controller": "nftsm",
+                           "status": "ok"}
 
 
 def test_to_frame_has_units_in_column_names(result: Result) -> None:
