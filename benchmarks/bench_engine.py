@@ -41,8 +41,9 @@ from plain_model import PlainLoop, rk4
 from eots import load_scenario, simulate
 from eots.config.controllers import NFTSMGains, PIDGains
 from eots.config.plant import StribeckWarning
-from eots.sim.engine import N_LOG, N_STATE, run_ideal
-from eots.sim.packing import pack
+from eots.sim.engine import N_LOG, N_PLANT
+from eots.sim.kernels import kernels_for
+from eots.sim.packing import pack, pack_steps
 
 DURATION = 60.0
 STEP = 1e-3
@@ -89,14 +90,14 @@ def kernel_only(sc):
     k = pack(sc)
     n = round(sc.duration / sc.solver.step)
     every = round(sc.solver.log_period / sc.solver.step)
-    logs = np.empty((N_LOG, n // every + 1))
+    logs = np.empty((N_LOG + k.state0.size, n // every + 1))
+    steps = pack_steps(sc.solver.step, n, every, sc.solver.max_rate)
+    run_ideal = kernels_for(k.kind).run_ideal
 
     def run():
-        X = np.zeros(N_STATE)
-        X[3:] = k.state0
-        return run_ideal(X, k.plant, k.kind, k.controller, k.ref_kind, k.ref_params,
-                         k.ref_table, k.dist_params, k.dist_table, sc.solver.step, n, every,
-                         sc.solver.max_rate, logs)
+        X = np.zeros(N_PLANT + k.state0.size)
+        X[N_PLANT:] = k.state0
+        return run_ideal(X, k.plant, k.controller, k.signals, steps, logs)
 
     return run
 
