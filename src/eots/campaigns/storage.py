@@ -9,6 +9,7 @@ storage after :data:`GRACE_S` (Optuna's ``fail_stale_trials``). SQLite waits up 
 
 from __future__ import annotations
 
+import time
 import warnings
 from pathlib import Path
 
@@ -20,6 +21,8 @@ SQLITE_MAGIC = b"SQLite format 3\x00"
 HEARTBEAT_S = 30
 GRACE_S = 90
 LOCK_TIMEOUT_S = 60
+#: tries to open a storage that a concurrent run is creating (its tables appear meanwhile)
+SCHEMA_RACE_ATTEMPTS = 5
 
 
 class StorageError(ValueError):
@@ -48,16 +51,24 @@ def open_storage(path: Path) -> optuna.storages.RDBStorage:
     import sqlalchemy.exc
 
     check_storage_file(path)
-    try:
-        path.parent.mkdir(parents=True, exist_ok=True)
-        with warnings.catch_warnings():  # heartbeats are "experimental" since Optuna 2.9
-            warnings.simplefilter("ignore", optuna.exceptions.ExperimentalWarning)
-            return optuna.storages.RDBStorage(
-                f"sqlite:///{path.resolve()}", heartbeat_interval=HEARTBEAT_S,
-                grace_period=GRACE_S, engine_kwargs={"connect_args": {"timeout": LOCK_TIMEOUT_S}})
-    except (OSError, sqlalchemy.exc.SQLAlchemyError) as exc:
-        raise StorageError(f"--storage {path}: cannot be used as an Optuna storage "
-                           f"({storage_reason(exc)})") from None
+    attempt = 0
+    while True:
+        try:
+            path.parent.mkdir(parents=True, exist_ok=True)
+            with warnings.catch_warnings():  # heartbeats are "experimental" since Optuna 2.9
+                warnings.simplefilter("ignore", optuna.exceptions.ExperimentalWarning)
+                return optuna.storages.RDBStorage(
+                    f"sqlite:///{path.resolve()}", heartbeat_interval=HEARTBEAT_S,
+                    grace_period=GRACE_S,
+                    engine_kwargs={"connect_args": {"timeout": LOCK_TIMEOUT_S}})
+        except (OSError, sqlalchemy.exc.SQLAlchemyError) as exc:
+            # two runs creating one new storage at once: the other one made the tables
+            attempt += 1
+            if "already exists" in storage_reason(exc) and attempt < SCHEMA_RACE_ATTEMPTS:
+                time.sleep(0.2 * attempt)
+                continue
+            raise StorageError(f"--storage {path}: cannot be used as an Optuna storage "
+                               f"({storage_reason(exc)})") from None
 
 
 def storage_reason(exc: BaseException) -> str:
