@@ -55,7 +55,7 @@ from eots.model.gimbal import (
     los_rates,
 )
 from eots.sim.rate_estimators import MEMORY, estimate_rate
-from eots.sim.waveforms import disturbance_at, reference_at, table_value
+from eots.sim.waveforms import disturbance_at, reference_at
 
 N_AZEL = 12
 AZEL_STATES = ("angle_az", "angle_el", "rate_az", "rate_el", "bristle_az", "bristle_el",
@@ -73,9 +73,23 @@ RATE_ENCODER, RATE_GYRO, RATE_BLEND = 0, 1, 2
 
 @njit(cache=True, inline="always")
 def _base_at(table, t):
-    """(ωx, ωy, ωz, ωx', ωy', ωz') of the base at t, interpolated in its table."""
-    return (table_value(table, 1, t), table_value(table, 2, t), table_value(table, 3, t),
-            table_value(table, 4, t), table_value(table, 5, t), table_value(table, 6, t))
+    """(ωx, ωy, ωz, ωx', ωy', ωz') of the base at t: the table's rows interpolated
+    linearly, held beyond its ends (as ``table_value``, with one search for six columns)."""
+    n = table.shape[0]
+    j = np.searchsorted(table[:, 0], t, side="right") - 1
+    if j < 0:
+        j, f = 0, 0.0
+    elif j >= n - 1:
+        j, f = n - 1, 0.0
+    else:
+        f = (t - table[j, 0]) / (table[j + 1, 0] - table[j, 0])
+    k = min(j + 1, n - 1)
+    return (table[j, 1] + f * (table[k, 1] - table[j, 1]),
+            table[j, 2] + f * (table[k, 2] - table[j, 2]),
+            table[j, 3] + f * (table[k, 3] - table[j, 3]),
+            table[j, 4] + f * (table[k, 4] - table[j, 4]),
+            table[j, 5] + f * (table[k, 5] - table[j, 5]),
+            table[j, 6] + f * (table[k, 6] - table[j, 6]))
 
 
 @njit(cache=True, inline="always")
