@@ -22,6 +22,7 @@ reproduce: $(STAMP)
 bench: $(STAMP)
 	$(BIN)/python benchmarks/bench_engine.py
 	$(BIN)/python benchmarks/bench_startup.py
+	$(BIN)/python benchmarks/bench_azel.py
 
 lint: $(STAMP)
 	$(BIN)/ruff check .

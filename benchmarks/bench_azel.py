@@ -1,0 +1,143 @@
+"""Two-axis engine benchmark (issue 8 item 7), run by ``make bench``.
+
+A 60 s two-axis rig run (``stab-ship``, NFTSM on both axes: 1 kHz sampling, 10 plant
+substeps per sample, gyros, ship motion) against a 60 s single-axis rig run (``sine``,
+NFTSM, the same rig), both through the public ``simulate``. Compilation is excluded: one
+short run of each first loads or compiles the kernels. Printed: the median wall time
+and CPU time of ``--runs`` warm runs each, the time of the compiled kernel alone
+(``simulate`` minus packing and building the Result), their ratios, and the load average
+(the machine is shared; the CPU-time ratio is the steadier figure). The issue's target is
+a ratio of at most 2.5.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import os
+import statistics
+import time
+import warnings
+
+import numpy as np
+
+from eots import load_scenario, simulate
+from eots.config.plant import StribeckWarning
+from eots.sim.engine import N_LOG, N_PLANT
+from eots.sim.engine_azel import AXIS_COLUMNS, AZEL_SHARED_COLUMNS, N_AZEL
+from eots.sim.kernels import kernels_for
+from eots.sim.packing import pack, pack_rig, pack_steps
+from eots.sim.packing_azel import pack_azel, pack_azel_rig
+from eots.sim.simulate import CoarseEncoderWarning
+
+TARGET_RATIO = 2.5
+
+
+def scenarios(duration: float):
+    """(single-axis sine, two-axis stab-ship), NFTSM, rig mode, ``duration`` seconds."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", StribeckWarning)
+        single = load_scenario("sine", "nftsm")
+        double = load_scenario("stab-ship", "nftsm")
+    return (single.with_(duration=duration),
+            double.model_copy(update={"duration": duration}))
+
+
+def timed(fn, runs: int) -> tuple[float, float]:
+    """Median wall and CPU seconds of ``runs`` calls."""
+    walls, cpus = [], []
+    for _ in range(runs):
+        w0, c0 = time.perf_counter(), time.process_time()
+        fn()
+        cpus.append(time.process_time() - c0)
+        walls.append(time.perf_counter() - w0)
+    return statistics.median(walls), statistics.median(cpus)
+
+
+def single_kernel(sc):
+    """The single-axis rig kernel alone, inputs packed once."""
+    k = pack(sc)
+    ts = sc.rig.sample_period
+    substeps = max(1, math.ceil(ts / sc.solver.step - 1e-9))
+    n = round(sc.duration / ts)
+    h = ts / substeps
+    every = round(sc.solver.log_period / h)
+    steps = pack_steps(h, n, every, sc.solver.max_rate)
+    rig = pack_rig(sc.rig, sc.controller_model, substeps, n)
+    logs = np.empty((N_LOG + len(k.kind.states), n * substeps // every + 1))
+    kernels = kernels_for(k.kind)
+
+    def run():
+        X = np.zeros(N_PLANT + len(k.kind.states))
+        X[N_PLANT:] = k.state0
+        kernels.run_rig(X, k.plant, k.controller, k.signals, steps, rig, logs)
+
+    return run
+
+
+def double_kernel(sc):
+    """The two-axis rig kernel alone, inputs packed once."""
+    k = pack_azel(sc)
+    n_c = len(k.kind.states)
+    ts = sc.rig.sample_period
+    substeps = max(1, math.ceil(ts / sc.solver.step - 1e-9))
+    n = round(sc.duration / ts)
+    h = ts / substeps
+    every = round(sc.solver.log_period / h)
+    steps = pack_steps(h, n, every, sc.solver.max_rate)
+    rig_a, rig_e, sensors = pack_azel_rig(sc, substeps, n)
+    rows = len(AZEL_SHARED_COLUMNS) + 2 * (len(AXIS_COLUMNS) + n_c)
+    logs = np.empty((rows, n * substeps // every + 1))
+    kernels = kernels_for(k.kind)
+
+    def run():
+        X = np.zeros(N_AZEL + 2 * n_c)
+        X[8] = 1.0
+        X[N_AZEL:] = k.state0
+        kernels.run_azel_rig(X, k.plant, k.controllers, k.signals, steps, rig_a, rig_e,
+                             sensors, logs)
+
+    return run
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--runs", type=int, default=5, help="warm runs per timing (≥ 3)")
+    parser.add_argument("--duration", type=float, default=60.0, help="simulated seconds")
+    args = parser.parse_args()
+    if args.runs < 3:
+        parser.error("--runs must be at least 3")
+    warnings.simplefilter("ignore", CoarseEncoderWarning)
+
+    print(f"two-axis engine benchmark — {os.cpu_count()} CPUs; load average at start "
+          f"{os.getloadavg()[0]:.2f} (other work on the machine inflates wall times)")
+    t0 = time.perf_counter()
+    for sc in scenarios(0.01):
+        simulate(sc)
+    print(f"first call (compile or load the numba cache): {time.perf_counter() - t0:.1f} s")
+
+    single, double = scenarios(args.duration)
+    rows = []
+    for what, one, two in (
+            ("simulate", lambda: simulate(single), lambda: simulate(double)),
+            ("kernel alone", single_kernel(single), double_kernel(double))):
+        w1, c1 = timed(one, args.runs)
+        w2, c2 = timed(two, args.runs)
+        rows.append((what, w1, c1, w2, c2))
+
+    print(f"\n{args.duration:g} s rig runs, NFTSM, medians of {args.runs} warm runs:")
+    print(f"{'':14s} {'sine (1 axis)':>22s} {'stab-ship (2 axes)':>22s} {'ratio':>14s}")
+    print(f"{'':14s} {'wall ms':>10s} {'cpu ms':>11s} {'wall ms':>10s} {'cpu ms':>11s} "
+          f"{'wall':>6s} {'cpu':>7s}")
+    for what, w1, c1, w2, c2 in rows:
+        print(f"{what:14s} {w1 * 1e3:10.1f} {c1 * 1e3:11.1f} {w2 * 1e3:10.1f} {c2 * 1e3:11.1f} "
+              f"{w2 / w1:6.2f} {c2 / c1:7.2f}")
+    _, w1, c1, w2, c2 = rows[0]
+    verdict = "met" if c2 / c1 <= TARGET_RATIO else "NOT met"
+    print(f"\ntwo-axis / single-axis (simulate, CPU time): {c2 / c1:.2f}x, wall {w2 / w1:.2f}x; "
+          f"target ≤ {TARGET_RATIO:g}x: {verdict}")
+    print(f"load average at end: {os.getloadavg()[0]:.2f}")
+
+
+if __name__ == "__main__":
+    main()
