@@ -6,11 +6,12 @@ import math
 from collections.abc import Sequence
 
 import matplotlib
+import numpy as np
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 
-from eots.sim.result import SIGNAL_UNITS, Result
+from eots.sim.result import Result, unit_of
 
 LABELS = {
     "angle": "angle", "yd": "reference", "error": "error e1 = y − yd", "rate": "rate",
@@ -22,7 +23,7 @@ ANGULAR = {"rad": "deg", "rad/s": "deg/s", "rad/s**2": "deg/s²"}
 
 
 def _scaled(name: str, degrees: bool) -> tuple[float, str]:
-    unit = SIGNAL_UNITS.get(name, "-")
+    unit = unit_of(name)
     if degrees and unit in ANGULAR:
         return 180.0 / math.pi, ANGULAR[unit]
     return 1.0, unit.replace("**2", "²")
@@ -58,3 +59,31 @@ def plot_signals(results: Sequence[Result], signals: Sequence[str], *, labels=No
         fig.suptitle(title, fontsize=10)
     fig.tight_layout()
     return fig
+
+
+WINDOWS = 600
+"""Windows per run for the envelopes of long, chattering signals."""
+
+
+def envelope(t: np.ndarray, x: np.ndarray, windows: int = WINDOWS, *,
+             reduce: str = "range") -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(window mid-times, min, max) of ``x`` over ``windows`` equal windows, or with
+    ``reduce="mean"`` (mid-times, mean, mean). Short signals come back unchanged."""
+    per = len(x) // windows
+    if per < 2:
+        return t, x, x
+    n = per * windows
+    times = t[:n].reshape(windows, per).mean(axis=1)
+    blocks = x[:n].reshape(windows, per)
+    if reduce == "mean":
+        mean = blocks.mean(axis=1)
+        return times, mean, mean
+    return times, blocks.min(axis=1), blocks.max(axis=1)
+
+
+def window_label(t: np.ndarray, windows: int = WINDOWS) -> str:
+    """The envelope's window length, for axis labels ("0.1 s window", "1 sample")."""
+    per = len(t) // windows
+    if per < 2:
+        return "sample"
+    return f"{per * float(t[1] - t[0]):.2g} s window"
