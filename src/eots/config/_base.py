@@ -4,9 +4,9 @@ from __future__ import annotations
 
 from typing import Annotated, Any
 
-from pydantic import BaseModel, BeforeValidator, ConfigDict, ValidationInfo
+from pydantic import AfterValidator, BaseModel, BeforeValidator, ConfigDict, ValidationInfo
 
-from eots.units import UnitError, to_si
+from eots.units import UnitError, no_unit_message, to_si, unit_scale
 
 
 class Model(BaseModel):
@@ -24,10 +24,7 @@ def _converter(si_unit: str):
             except UnitError as exc:
                 raise ValueError(str(exc).split(": ", 1)[-1]) from None
         if require and isinstance(value, int | float) and not isinstance(value, bool):
-            raise ValueError(
-                f"needs a unit, e.g. \"{value} {si_unit}\" (bare numbers are only accepted "
-                "from Python, in SI)"
-            )
+            raise ValueError(no_unit_message(value, si_unit))
         return value
 
     return BeforeValidator(convert)
@@ -38,19 +35,38 @@ def Dimensional(si_unit: str) -> Any:
     return Annotated[float, _converter(si_unit)]
 
 
+def _unit_checker(si_unit: str):
+    def check(value: Any) -> Any:
+        try:
+            unit_scale(value, si_unit, what="unit")
+        except UnitError as exc:
+            raise ValueError(str(exc).split(": ", 1)[-1]) from None
+        return value
+
+    return AfterValidator(check)
+
+
+def Unit(si_unit: str) -> Any:
+    """The name of a unit convertible to ``si_unit`` (a CSV column's unit), checked by pint."""
+    return Annotated[str, _unit_checker(si_unit)]
+
+
 def first_error_line(exc: Exception) -> str:
-    """One line per pydantic error: ``field.path: message (got value)``."""
+    """All pydantic errors on one line: ``field.path: message (got value); ...``."""
     from pydantic import ValidationError
 
     if not isinstance(exc, ValidationError):
         return str(exc)
     parts = []
     for err in exc.errors():
-        loc = ".".join(str(p) for p in err["loc"]) or "<root>"
+        loc = ".".join(str(p) for p in err["loc"])
         msg = err["msg"].removeprefix("Value error, ")
         if err["type"] == "extra_forbidden":
             msg = "unknown key"
         elif err["type"] == "missing":
             msg = "missing field"
-        parts.append(f"{loc}: {msg}")
-    return "; ".join(parts)
+        elif err["type"] != "value_error":
+            shown = repr(err.get("input"))
+            msg += f" (got {shown if len(shown) <= 60 else shown[:57] + '...'})"
+        parts.append(f"{loc}: {msg}" if loc else msg)
+    return " ".join("; ".join(parts).split())

@@ -17,6 +17,8 @@ from eots.config.signals import (
     StepReference,
     TableReference,
 )
+from eots.config.stability import start_limit_error
+from eots.io.tables import TableError, check_coverage, time_span
 
 GainsField = Annotated[NFTSMGains | AIBSMGains | PIDGains, Field(discriminator="kind")]
 ReferenceField = Annotated[SineReference | StepReference | RampReference | TableReference,
@@ -52,7 +54,31 @@ class Scenario(Model):
             )
         if self.solver.log_period > self.duration:
             raise ValueError("solver.log_period exceeds the duration")
+        self._tables_cover_the_run()
+        message = start_limit_error(self)
+        if message is not None:
+            raise ValueError(message)
         return self
+
+    def _tables_cover_the_run(self) -> None:
+        """Reference and disturbance tables span 0 … duration unless ``hold_last``."""
+        tables = []
+        if isinstance(self.reference, TableReference):
+            ref = self.reference
+            tables.append(("reference.file", ref, {"time": ref.time_unit, "angle": ref.angle_unit},
+                           {"time": "s", "angle": "rad"}))
+        if self.disturbance.table is not None:
+            tab = self.disturbance.table
+            tables.append(("disturbance.table.file", tab,
+                           {"time": tab.time_unit, "torque": tab.torque_unit},
+                           {"time": "s", "torque": "N*m"}))
+        for field, table, units, si_units in tables:
+            try:
+                span = time_span(table.file, units, si_units)
+            except TableError as exc:
+                raise ValueError(f"{field}: {exc}") from None
+            check_coverage(table.file, span, self.duration, hold_last=table.hold_last,
+                           field=field)
 
     @property
     def controller_model(self) -> Axis:

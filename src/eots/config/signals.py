@@ -12,7 +12,7 @@ from typing import Literal
 
 from pydantic import Field, model_validator
 
-from eots.config._base import Dimensional, Model
+from eots.config._base import Dimensional, Model, Unit
 
 
 class Sine(Model):
@@ -68,12 +68,17 @@ class RampReference(Model):
 
 
 class TableReference(Model):
-    """yd from a CSV with columns ``time`` and ``angle`` (yd', yd'' by splines)."""
+    """yd from a CSV with columns ``time`` and ``angle`` (yd', yd'' by splines).
+
+    The table must cover the run, 0 … duration, unless ``hold_last`` (then its first
+    and last values are held beyond its ends); checked by the Scenario.
+    """
 
     kind: Literal["table"] = "table"
     file: Path
-    time_unit: str = "s"
-    angle_unit: str = "rad"
+    time_unit: Unit("s") = "s"
+    angle_unit: Unit("rad") = "rad"
+    hold_last: bool = False
 
 
 Reference = SineReference | StepReference | RampReference | TableReference
@@ -88,11 +93,13 @@ class Noise(Model):
 
 
 class TorqueTable(Model):
-    """Δ(t) from a CSV with columns ``time`` and ``torque``, linearly interpolated."""
+    """Δ(t) from a CSV with columns ``time`` and ``torque``, linearly interpolated; must
+    cover the run unless ``hold_last`` (as :class:`TableReference`)."""
 
     file: Path
-    time_unit: str = "s"
-    torque_unit: str = "N*m"
+    time_unit: Unit("s") = "s"
+    torque_unit: Unit("N*m") = "N*m"
+    hold_last: bool = False
 
 
 class TorqueSine(Model):

@@ -2,12 +2,14 @@
 
 from __future__ import annotations
 
+from functools import lru_cache
 from pathlib import Path
 
 import numpy as np
-import pandas as pd
 
-from eots.units import UnitError, has_dimension, to_si
+from eots.units import UnitError, unit_scale
+
+COVERAGE_TOLERANCE = 1e-9  # relative to the run's duration
 
 
 class TableError(ValueError):
@@ -21,13 +23,25 @@ def read_columns(path: Path | str, units: dict[str, str], si_units: dict[str, st
     ``units`` maps column → unit in the file; ``si_units`` column → SI unit.
     ``increasing`` names a column that must be strictly increasing (time).
     """
+    import pandas as pd
+
     path = Path(path)
+    scales = {}
+    for col, unit in units.items():
+        try:
+            scales[col] = unit_scale(unit, si_units[col], what=f"{path}: column {col!r}")
+        except UnitError as exc:
+            raise TableError(str(exc)) from None
     try:
         frame = pd.read_csv(path)
     except FileNotFoundError:
         raise TableError(f"{path}: no such file") from None
-    except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as exc:
-        raise TableError(f"{path}: not a readable CSV ({exc})") from None
+    except IsADirectoryError:
+        raise TableError(f"{path}: is a folder, not a CSV file") from None
+    except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError,
+            OSError) as exc:
+        detail = " ".join(str(exc).split())
+        raise TableError(f"{path}: not a readable CSV ({detail})") from None
     frame.columns = [str(c).strip() for c in frame.columns]
     missing = [c for c in units if c not in frame.columns]
     if missing:
@@ -35,20 +49,17 @@ def read_columns(path: Path | str, units: dict[str, str], si_units: dict[str, st
     if len(frame) < min_rows:
         raise TableError(f"{path}: {len(frame)} data rows; at least {min_rows} needed")
     out: dict[str, np.ndarray] = {}
-    for col, unit in units.items():
-        si = si_units[col]
-        if not has_dimension(unit, si):
-            raise TableError(f"{path}: column {col!r}: unit {unit!r} is unknown or not a {si} unit")
+    for col in units:
         values = pd.to_numeric(frame[col], errors="coerce").to_numpy(dtype=float)
         bad = np.flatnonzero(~np.isfinite(values))
         if bad.size:
             row = int(bad[0]) + 2  # 1-based, after the header line
             raise TableError(f"{path}: row {row}, column {col!r}: {frame[col].iloc[bad[0]]!r} is "
                              "not a finite number")
-        try:
-            out[col] = values * to_si(f"1 {unit}", si)
-        except UnitError as exc:
-            raise TableError(f"{path}: column {col!r}: {exc}") from None
+        out[col] = values * scales[col]
+        if not np.all(np.isfinite(out[col])):
+            raise TableError(f"{path}: column {col!r}: values overflow when converted to "
+                             f"{si_units[col]}")
     if increasing is not None:
         steps = np.diff(out[increasing])
         bad = np.flatnonzero(steps <= 0)
@@ -56,3 +67,37 @@ def read_columns(path: Path | str, units: dict[str, str], si_units: dict[str, st
             raise TableError(f"{path}: row {int(bad[0]) + 3}, column {increasing!r}: values must "
                              "be strictly increasing")
     return out
+
+
+def check_coverage(path: Path | str, span: tuple[float, float], duration: float, *,
+                   hold_last: bool, field: str) -> None:
+    """A table must span the run [0, ``duration``] (s) unless ``hold_last`` accepts that
+    its first and last values are held beyond its ends; else one line naming ``field``,
+    the file and the span it covers."""
+    if hold_last:
+        return
+    first, last = span
+    slack = COVERAGE_TOLERANCE * duration
+    if first > slack or last < duration - slack:
+        raise TableError(
+            f"{field}: {path} covers t = {first:g} … {last:g} s but the run spans 0 … "
+            f"{duration:g} s; extend the table or set hold_last = true to hold its end values")
+
+
+def time_span(path: Path | str, units: dict[str, str], si_units: dict[str, str]
+              ) -> tuple[float, float]:
+    """(first, last) time (s) of a validated table; read once per file version."""
+    path = Path(path)
+    try:
+        stat = path.stat()
+        version = (stat.st_mtime_ns, stat.st_size)
+    except OSError:
+        version = None  # read_columns gives the error
+    return _time_span(str(path), version, tuple(units.items()), tuple(si_units.items()))
+
+
+@lru_cache(maxsize=64)
+def _time_span(path: str, version: tuple[int, int] | None, units: tuple, si_units: tuple
+               ) -> tuple[float, float]:
+    time = read_columns(path, dict(units), dict(si_units), increasing="time")["time"]
+    return float(time[0]), float(time[-1])
