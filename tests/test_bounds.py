@@ -165,8 +165,8 @@ def test_first_time_within_interpolates_and_raises() -> None:
 
 
 SURFACE_ARGS = ["bounds", "--k1", "2", "--k2", "0.05", "--phi1", "2.2", "--phi2", "1.6",
-                "--e1", "0.3"]
-REACHING_ARGS = ["--k3", "5", "--k4", "50", "--s0", "0.1", "--rho-min", "0.2"]
+                "--e1", "0.3 rad"]
+REACHING_ARGS = ["--k3", "5", "--k4", "50", "--s0", "0.1 rad", "--rho-min", "0.2"]
 
 
 def test_cli_prints_sliding_time() -> None:

@@ -71,7 +71,8 @@ BAD_AXES = {
                         r"friction\.sigma0: '473 N\*m/s' is in [^(]* \(\[mass\] [^)]*\), which "
                         r"does not convert to N\*m/rad \([^)]*\[angle\]\)"),
     "bare number": (setter("friction", "sigma0", 473.0),
-                    r"friction\.sigma0: 473\.0 has no unit; write it with one, e\.g\. \"473\.0 N\*m/rad\""),
+                    r"friction\.sigma0: 473\.0 has no unit; write it with one, "
+                    r"e\.g\. \"473\.0 N\*m/rad\""),
     "bare integer": (setter("motor", "resistance", 5),
                      r"motor\.resistance: 5 has no unit; write it with one, e\.g\. \"5 ohm\""),
     "missing field": (deleter("friction", "sigma1"), r"friction\.sigma1: missing field"),

@@ -26,6 +26,21 @@ def _positive(**values: float) -> None:
             raise ValueError(f"{name} must be a finite number > 0; got {value}")
 
 
+def _finite(what: str, compute, **inputs: float) -> float:
+    """``compute()`` as a float, or a one-line ValueError naming the inputs when it is not
+    finite (overflow of intermediate powers, hyp2f1 out of range)."""
+    try:
+        with np.errstate(all="ignore"):
+            value = float(compute())
+    except (OverflowError, ZeroDivisionError):
+        value = math.inf
+    if not math.isfinite(value):
+        given = ", ".join(f"{name} = {v:g}" for name, v in inputs.items())
+        raise ValueError(f"{what} is not a finite number for {given}: the inputs are beyond "
+                         "the range this bound can be computed in floating point")
+    return value
+
+
 def check_surface(k1: float, k2: float, phi1: float, phi2: float) -> None:
     """The surface's theory ranges (docs/model.md §2): k1, k2 > 0, 1 < φ2 < 2, φ1 > φ2."""
     _positive(k1=k1, k2=k2)
@@ -62,7 +77,10 @@ def sliding_time(k1: float, k2: float, phi1: float, phi2: float, e1_0: float,
     """
     check_surface(k1, k2, phi1, phi2)
     start, end = _error_range(e1_0, e1_end)
-    return _primitive(k1, k2, phi1, phi2, start) - _primitive(k1, k2, phi1, phi2, end)
+    return _finite("the sliding time",
+                   lambda: _primitive(k1, k2, phi1, phi2, start)
+                   - _primitive(k1, k2, phi1, phi2, end),
+                   k1=k1, k2=k2, phi1=phi1, phi2=phi2, e1_0=e1_0)
 
 
 def sliding_time_quadrature(k1: float, k2: float, phi1: float, phi2: float, e1_0: float,
@@ -96,7 +114,14 @@ def reaching_time_bound(k3: float, k4: float, s0: float, rho_min: float) -> floa
     if not math.isfinite(s0):
         raise ValueError(f"s0 must be finite; got {s0}")
     tau1, tau2 = 2.0 * k4 * rho_min, math.sqrt(2.0) * k3 * rho_min
-    return 2.0 / tau1 * math.log1p(tau1 * abs(s0) / math.sqrt(2.0) / tau2)
+
+    def bound() -> float:
+        # (2/τ1) ln(1 + τ1 x) written as 2x · ln(1 + y)/y, y = τ1 x: finite as τ1 → 0
+        x = abs(s0) / math.sqrt(2.0) / tau2
+        y = tau1 * x
+        return 2.0 * x * (math.log1p(y) / y if y > 0 else 1.0)
+
+    return _finite("the reaching-time bound", bound, k3=k3, k4=k4, s0=s0, rho_min=rho_min)
 
 
 def rho(e2: np.ndarray | float, k2: float, phi2: float) -> np.ndarray | float:

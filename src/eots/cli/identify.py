@@ -11,7 +11,7 @@ from typing import Annotated, Any
 import typer
 from pydantic import ValidationError
 
-from eots.cli.commands import fail, number_or_quantity
+from eots.cli.commands import fail
 from eots.config._base import first_error_line
 from eots.config.presets import ConfigError, load_axis
 
@@ -134,7 +134,7 @@ def presliding(
     from eots.identify.workflow import presliding_job
 
     axis = _axis(preset)
-    step = _quantity(resolution, "rad", "--resolution") if resolution else None
+    step = _quantity(resolution, "rad", "--resolution", positive=True) if resolution else None
     outcome = _run(presliding_job, file, axis, time_unit=time_unit, torque_unit=torque_unit,
                    angle_unit=angle_unit, c1=c1, c2=c2, resolution=step, name=name)
     fit = outcome.presliding
@@ -176,7 +176,7 @@ def experiment(
 
     truth = _axis(preset)
     try:
-        truth = truth.with_friction(**_assignments(friction or []))
+        truth = truth.with_friction(require_units=True, **_assignments(friction or []))
         rig = IDENTIFICATION_RIG.model_copy(update={
             "encoder_resolution": _quantity(encoder_resolution, "rad", "--encoder-resolution"),
             "angle_noise_std": _quantity(angle_noise, "rad", "--angle-noise"),
@@ -200,11 +200,11 @@ def experiment(
     _finish(outcome, out, table, as_json, lines)
 
 
-def _quantity(text: str, si_unit: str, option: str) -> float:
+def _quantity(text: str, si_unit: str, option: str, positive: bool = False) -> float:
     from eots.units import UnitError, to_si
 
     try:
-        return to_si(text, si_unit, what=option)
+        return to_si(text, si_unit, what=option, positive=positive)
     except UnitError as exc:
         raise fail(str(exc)) from None
 
@@ -215,7 +215,7 @@ def _assignments(items: list[str]) -> dict[str, Any]:
         key, sep, value = item.partition("=")
         if not sep:
             raise fail(f"--friction {item!r}: expected NAME=VALUE, e.g. 'coulomb=1.5 N*m'")
-        changes[key.strip()] = number_or_quantity(value.strip())
+        changes[key.strip()] = value.strip()
     return changes
 
 

@@ -17,7 +17,9 @@ class Model(BaseModel):
 
 def _converter(si_unit: str):
     def convert(value: Any, info: ValidationInfo) -> Any:
-        require = bool(info.context and info.context.get("require_units"))
+        wanted = (info.context or {}).get("require_units", False)
+        require = wanted is True or (isinstance(wanted, set | frozenset)
+                                     and info.field_name in wanted)
         if isinstance(value, str):
             try:
                 return to_si(value, si_unit, what=info.field_name or "value")

@@ -100,7 +100,10 @@ class Axis(Model):
     motor: Motor
     friction: Friction
 
-    def with_friction(self, **changes: float) -> Axis:
-        """A copy with friction fields changed (validated again)."""
+    def with_friction(self, *, require_units: bool = False, **changes: float | str) -> Axis:
+        """A copy with friction fields changed (validated again); ``require_units``: the
+        changed dimensional fields must be text with a unit, as from a CLI or TOML."""
         data = self.friction.model_dump() | changes
-        return self.model_copy(update={"friction": Friction.model_validate(data)})
+        context = {"require_units": set(changes) if require_units else False}
+        friction = Friction.model_validate(data, context=context)
+        return self.model_copy(update={"friction": friction})

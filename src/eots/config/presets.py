@@ -49,14 +49,22 @@ def gains_families() -> list[str]:
     return _names("controllers")
 
 
-def read_toml(path: Path) -> dict[str, Any]:
+def read_toml(path: Path | str) -> dict[str, Any]:
+    """The TOML document at ``path``; one-line errors for a missing, unreadable or bad file."""
+    path = Path(path)
     try:
         with path.open("rb") as fh:
             return tomllib.load(fh)
     except FileNotFoundError:
         raise ConfigError(f"{path}: no such file") from None
+    except IsADirectoryError:
+        raise ConfigError(f"{path}: is a folder, not a TOML file") from None
+    except OSError as exc:
+        raise ConfigError(f"{path}: cannot read ({exc.strerror or exc})") from None
+    except UnicodeDecodeError:
+        raise ConfigError(f"{path}: not valid TOML (not UTF-8 text)") from None
     except tomllib.TOMLDecodeError as exc:
-        raise ConfigError(f"{path}: not valid TOML ({exc})") from None
+        raise ConfigError(f"{path}: not valid TOML ({' '.join(str(exc).split())})") from None
 
 
 def validate(model: type[BaseModel], data: dict[str, Any], source: str):
@@ -67,16 +75,34 @@ def validate(model: type[BaseModel], data: dict[str, Any], source: str):
         raise ConfigError(f"{source}: {first_error_line(exc)}") from None
 
 
+PATH_SEPARATORS = ("/", "\\")
+KIND_NAMES = {"axes": "axis", "scenarios": "scenario", "controllers": "gains"}
+
+
+def is_path(name_or_path: str | Path) -> bool:
+    """A :class:`~pathlib.Path`, or text with a path separator or a ``.toml`` suffix, is a
+    file path; any other text is a preset name (docs/decisions.md "Preset names")."""
+    if isinstance(name_or_path, Path):
+        return True
+    text = str(name_or_path)
+    return text.endswith(".toml") or any(sep in text for sep in PATH_SEPARATORS)
+
+
 def _resolve(kind: str, name_or_path: str | Path) -> Path:
-    path = Path(name_or_path)
-    if path.suffix == ".toml":
+    """The file of a preset name (one of the listed presets) or of a path given as such."""
+    what = KIND_NAMES[kind]
+    if is_path(name_or_path):
+        path = Path(name_or_path)
+        if not path.is_file():
+            reason = "no such file" if not path.exists() else "not a file"
+            raise ConfigError(f"{path}: {reason} (read as a path, not the name of a {what} preset, "
+                              "because it contains a path separator or ends in .toml)")
         return path
-    candidate = preset_root() / kind / f"{name_or_path}.toml"
-    if not candidate.exists():
-        what = {"axes": "axis", "scenarios": "scenario", "controllers": "gains"}[kind]
-        raise ConfigError(f"unknown {what} preset {str(name_or_path)!r}; "
-                          f"valid: {', '.join(_names(kind))}")
-    return candidate
+    names = _names(kind)
+    if name_or_path not in names:
+        raise ConfigError(f"unknown {what} preset {str(name_or_path)!r}; valid: "
+                          f"{', '.join(names)} (or a path to a TOML file)")
+    return preset_root() / kind / f"{name_or_path}.toml"
 
 
 def axis_data(name_or_path: str | Path) -> dict[str, Any]:

@@ -1,0 +1,59 @@
+"""JSON output that never prints a non-finite number (docs/decisions.md "Numbers").
+
+``json.dumps`` writes ``Infinity``/``NaN``, which are not JSON and hide a failed result;
+with ``allow_nan=False`` it raises without saying which value. :func:`dumps_finite`
+names the key path of the first non-finite value instead; ``None`` stays ``null``.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from typing import Any
+
+
+class NonFiniteError(ValueError):
+    """A result to be printed as JSON holds an infinite or NaN number."""
+
+
+def _plain(value: Any) -> Any:
+    """numpy scalars and arrays as Python numbers and lists (others unchanged)."""
+    if hasattr(value, "tolist") and type(value).__module__ == "numpy":
+        return value.tolist()
+    return value
+
+
+def find_non_finite(value: Any, path: str = "$") -> tuple[str, float] | None:
+    """(key path, value) of the first infinite or NaN float inside ``value``, or None."""
+    value = _plain(value)
+    if isinstance(value, float) and not math.isfinite(value):
+        return path, value
+    if isinstance(value, dict):
+        for key, item in value.items():
+            found = find_non_finite(item, f"{path}.{key}")
+            if found:
+                return found
+    elif isinstance(value, list | tuple):
+        for i, item in enumerate(value):
+            found = find_non_finite(item, f"{path}[{i}]")
+            if found:
+                return found
+    return None
+
+
+def dumps_finite(value: Any, **kwargs: Any) -> str:
+    """``json.dumps(value)``, refusing (:class:`NonFiniteError`, one line naming the key)
+    any infinite or NaN number; numpy scalars and arrays are converted."""
+    found = find_non_finite(value)
+    if found is not None:
+        path, bad = found
+        raise NonFiniteError(f"{path.removeprefix('$.')} is {bad}, not a finite number; "
+                             "refusing to print it as JSON")
+    return json.dumps(value, allow_nan=False, default=_default, **kwargs)
+
+
+def _default(value: Any) -> Any:
+    plain = _plain(value)
+    if plain is value:
+        raise TypeError(f"{type(value).__name__} is not JSON serialisable")
+    return plain
