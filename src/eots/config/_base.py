@@ -20,6 +20,9 @@ def _converter(si_unit: str):
         wanted = (info.context or {}).get("require_units", False)
         require = wanted is True or (isinstance(wanted, set | frozenset)
                                      and info.field_name in wanted)
+        if isinstance(value, bool):
+            raise ValueError(f"expected a quantity such as \"1 {si_unit}\", got the boolean "
+                             f"{str(value).lower()}")
         if isinstance(value, str):
             try:
                 return to_si(value, si_unit, what=info.field_name or "value")

@@ -147,7 +147,10 @@ def scenario_data(name_or_path: str | Path, controller: str = "nftsm",
     data = read_toml(path)
     data = dict(data)
     axis = data.get("axis", "paper-2019")
-    axis_dict = axis_data(axis) if isinstance(axis, str) else dict(axis)
+    try:
+        axis_dict = axis_data(axis) if isinstance(axis, str) else dict(axis)
+    except ConfigError as exc:
+        raise ConfigError(f"{path}: axis: {exc}") from None
     truth = data.pop("truth", {})
     if truth:
         axis_dict["friction"] = dict(axis_dict.get("friction", {})) | truth

@@ -123,7 +123,7 @@ def _message(scenario, step: float, what: str, limit: StepLimit) -> str:
     g = scenario.controller
     return (f"{what} = {step:g} s exceeds the {g.kind} friction observer's stability limit "
             f"{limit.step:.3g} s {limit.where} with gamma = {g.estimation.gamma:g} "
-            f"(docs/model.md §3a.1); use {what} <= {limit.step:.2g} s or a smaller gamma")
+            f"(docs/model.md §3a.1); use {what} <= {limit.step:.3g} s or a smaller gamma")
 
 
 def start_limit_error(scenario) -> str | None:
