@@ -45,7 +45,7 @@ def _eso(name: str, **estimator_changes):
     est = sc.rig.rate_estimator.model_copy(update=estimator_changes)
     rig = sc.rig.model_copy(update={"rate_estimator": est})
     kind, ep = pack_rate_estimator(rig, sc)
-    return sc, est, kind, ep, rig.sample_period
+    return est, kind, ep, rig.sample_period
 
 
 def _linear_map(kind: int, ep: np.ndarray, ts: float) -> np.ndarray:
@@ -65,7 +65,7 @@ def _linear_map(kind: int, ep: np.ndarray, ts: float) -> np.ndarray:
 def test_rig_rate_estimator_has_the_configured_bandwidth(name: str, damping: float) -> None:
     """The error polynomial of the model-free ESO is (s + ω_b)(s² + 2ζω_b s + ω_b²) with
     ω_b = 2π × the configured bandwidth: forward Euler maps it to A = I + Ts A_c."""
-    sc, est, kind, ep, ts = _eso(name, damping=damping, use_model=False)
+    est, kind, ep, ts = _eso(name, damping=damping, use_model=False)
     assert kind == ESO, f"{name}: the rig presets use the tracking observer"
     wb = 2 * math.pi * est.bandwidth
     continuous = (_linear_map(kind, ep, ts) - np.eye(3)) / ts
@@ -79,7 +79,7 @@ def test_rig_rate_estimator_tracks_a_ramp_without_steady_error(name: str,
                                                                use_model: bool) -> None:
     """A constant rate (a constant friction torque balanced by the drive) is estimated with
     no bias once the observer has settled (10/ω_b after start-up, checked at 1 s)."""
-    sc, est, kind, ep, ts = _eso(name, use_model=use_model)
+    est, kind, ep, ts = _eso(name, use_model=use_model)
     rate = 0.3
     memory = np.zeros(MEMORY)
     n = round(1.0 / ts)
@@ -95,7 +95,7 @@ def test_rig_rate_estimator_tracks_constant_acceleration(name: str) -> None:
     error. Advanced by forward Euler, the value returned at sample k is the prediction
     for sample k + 1 of an angle integrated by the rectangle rule, so in steady state it
     leads the true rate by exactly 1.5 samples of acceleration, at every sample."""
-    sc, est, kind, ep, ts = _eso(name, use_model=False)
+    _, kind, ep, ts = _eso(name, use_model=False)
     accel = 2.0
     memory = np.zeros(MEMORY)
     n = round(1.0 / ts)
