@@ -158,8 +158,8 @@ CONFIG_CASES = {
         lambda data, folder: data.update(disturbance={"table": {"file": str(folder / "no.csv")}}),
         "pid", r"disturbance\.table\.file: .*no\.csv: no such file"),
     "axis preset name with ../": (_set("axis", "../scenarios/step"), "pid",
-                                  r"\.\./scenarios/step: no such file \(read as a path, not the "
-                                  r"name of a axis preset"),
+                                  r"\.\./scenarios/step: no such file \(read as a path, not as "
+                                  r"an axis preset name"),
     "unknown axis preset": (_set("axis", "paper-2020"), "pid",
                             r"unknown axis preset 'paper-2020'; valid: paper-2019, "
                             r"paper-2019-swapped"),
@@ -237,7 +237,7 @@ def test_a_folder_is_not_an_axis_file(tmp_path) -> None:
 
 @pytest.mark.parametrize("name", ["../scenarios/step", "..\\scenarios\\step", "step/../x"])
 def test_preset_names_with_separators_are_paths(name) -> None:
-    with pytest.raises(ConfigError, match=r"read as a path, not the name of a axis preset") as e:
+    with pytest.raises(ConfigError, match=r"read as a path, not as an axis preset name") as e:
         load_axis(name)
     one_line(str(e.value))
 
@@ -360,7 +360,7 @@ def test_run_scenario_name_with_a_separator_is_read_as_a_path(tmp_path, monkeypa
     monkeypatch.chdir(tmp_path)
     result = CliRunner().invoke(app, ["run", "../scenarios/step", "--controller", "pid"])
     assert result.exit_code == 2
-    assert "read as a path, not the name of a scenario preset" in one_line(result.output)
+    assert "read as a path, not as a scenario preset name" in one_line(result.output)
 
 
 def test_identify_resolution_must_be_positive(tmp_path) -> None:

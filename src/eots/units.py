@@ -1,4 +1,4 @@
-"""Unit conversion at the edges (docs/decisions.md "Units"): pint parses, SI radians inside.
+"""Unit conversion at the edges (docs/decisions.md "Units: angle is a dimension").
 
 Dimensional values given as text (TOML, CLI options, CSV unit arguments) are strings
 such as ``"473 N*m/deg"``; they are converted once, here, to the SI unit a field

@@ -76,7 +76,7 @@ def validate(model: type[BaseModel], data: dict[str, Any], source: str):
 
 
 PATH_SEPARATORS = ("/", "\\")
-KIND_NAMES = {"axes": "axis", "scenarios": "scenario", "controllers": "gains"}
+KIND_NAMES = {"axes": "an axis", "scenarios": "a scenario", "controllers": "a gains"}
 
 
 def is_path(name_or_path: str | Path) -> bool:
@@ -95,12 +95,12 @@ def _resolve(kind: str, name_or_path: str | Path) -> Path:
         path = Path(name_or_path)
         if not path.is_file():
             reason = "no such file" if not path.exists() else "not a file"
-            raise ConfigError(f"{path}: {reason} (read as a path, not the name of a {what} preset, "
+            raise ConfigError(f"{path}: {reason} (read as a path, not as {what} preset name, "
                               "because it contains a path separator or ends in .toml)")
         return path
     names = _names(kind)
     if name_or_path not in names:
-        raise ConfigError(f"unknown {what} preset {str(name_or_path)!r}; valid: "
+        raise ConfigError(f"unknown {what.split()[1]} preset {str(name_or_path)!r}; valid: "
                           f"{', '.join(names)} (or a path to a TOML file)")
     return preset_root() / kind / f"{name_or_path}.toml"
 
