@@ -12,8 +12,8 @@ so λ² + (c2 + |ω|/g) λ + c2|ω|/g + γ μ̂ κ²/J² = 0, an oscillation of 
 explicitly (RK4 stages; only the relaxation −|ω|/g is exact), and RK4 is stable on the
 imaginary axis up to |λ h| = 2√2; eots requires ω_n h ≤ 2.5 (a 12 % margin). Measured
 on sim-sine, AIBSM, paper gains (μ̂ = 1, at rest, ω_n = 2.05e4 √γ rad/s): the limit
-predicts γ ≤ 1.49 at h = 1e-4 s and γ ≤ 5.9 at 5e-5 s; runs diverge from γ = 1.8 and
-γ = 7 (docs/decisions.md "Observer step limit").
+allows γ ≤ 1.48 at h = 1e-4 s and γ ≤ 5.93 at 5e-5 s; runs diverge from γ = 1.8 and
+γ = 7 (``benchmarks/observer_step_limit.py``, docs/decisions.md "Observer step limit").
 
 At t = 0 (κ at the initial rate, ρ at e2(0) = ω(0) − yd'(0), μ̂ = mu0) the limit is a
 fact about the first steps: exceeding it in the ideal loop is a configuration error
