@@ -381,3 +381,59 @@ def test_identify_friction_change_needs_a_unit(tmp_path) -> None:
     assert result.exit_code == 2
     assert "coulomb: '1.5' has no unit" in error_line(result.output)
     assert not (tmp_path / "out").exists()
+
+
+# --- JSON, run size, observer warnings -----------------------------------------------------
+
+@pytest.mark.parametrize(("value", "path"), [
+    ({"a": {"b": [1.0, math.inf]}}, r"a\.b\[1\] is inf"),
+    ({"rms": math.nan}, r"rms is nan"),
+    ({"x": __import__("numpy").float64("-inf")}, r"x is -inf"),
+])
+def test_json_output_refuses_non_finite_numbers(value, path) -> None:
+    from eots.io.jsonout import NonFiniteError, dumps_finite
+
+    with pytest.raises(NonFiniteError, match=path + r", not a finite number; refusing") as e:
+        dumps_finite(value)
+    one_line(str(e.value))
+
+
+def test_json_output_converts_numpy_and_keeps_null() -> None:
+    import numpy as np
+
+    from eots.io.jsonout import dumps_finite
+
+    text = dumps_finite({"a": np.float64(1.5), "b": np.arange(2), "c": None})
+    assert json.loads(text) == {"a": 1.5, "b": [0, 1], "c": None}
+
+
+def test_a_million_second_run_is_refused_with_its_size(tmp_path) -> None:
+    from eots.config.budget import RunTooLarge, check_run_size
+
+    data = base_scenario()
+    data["duration"] = "1e6 s"
+    path = tmp_path / "scenario.toml"
+    path.write_text(tomli_w.dumps(data))
+    scenario = _load(path, "pid")
+    with pytest.raises(RunTooLarge, match=r"duration = 1e\+06 s with solver\.step = 0\.0001 s "
+                                          r"and solver\.log_period = 0\.001 s needs 1e\+10 "
+                                          r"steps and 14\.2 GiB of logs") as e:
+        check_run_size(scenario, log_columns=19)
+    one_line(str(e.value))
+    assert check_run_size(scenario, log_columns=19, allow_large=True).steps == pytest.approx(1e10)
+
+
+def test_observer_warnings_before_a_run() -> None:
+    from eots.config.stability import StepStabilityWarning, check_scenario
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        paper_rig = load_scenario("sine", "aibsm", gains="paper")
+        tuned = [load_scenario(n, c) for n in ("sine", "step-ideal", "sim-sine")
+                 for c in ("nftsm", "aibsm")]
+    with pytest.warns(StepStabilityWarning, match=r"rig\.sample_period = 0\.001 s exceeds the "
+                                                  r"aibsm friction observer's stability limit"):
+        assert len(check_scenario(paper_rig)) == 1
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", StepStabilityWarning)
+        assert all(check_scenario(sc) == [] for sc in tuned)
