@@ -417,7 +417,7 @@ def test_a_million_second_run_is_refused_with_its_size(tmp_path) -> None:
     scenario = _load(path, "pid")
     with pytest.raises(RunTooLarge, match=r"duration = 1e\+06 s with solver\.step = 0\.0001 s "
                                           r"and solver\.log_period = 0\.001 s needs 1e\+10 "
-                                          r"steps and 14\.2 GiB of logs") as e:
+                                          r"steps and 142 GiB of logs") as e:
         check_run_size(scenario, log_columns=19)
     one_line(str(e.value))
     assert check_run_size(scenario, log_columns=19, allow_large=True).steps == pytest.approx(1e10)
