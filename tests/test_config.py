@@ -68,13 +68,12 @@ BAD_AXES = {
     "unknown unit": (setter("friction", "sigma0", "473 N*m/degre"),
                      r"friction\.sigma0: unknown unit in '473 N\*m/degre'"),
     "wrong dimension": (setter("friction", "sigma0", "473 N*m/s"),
-                        r"friction\.sigma0: '473 N\*m/s' is in [^(]* \(\[mass\] [^)]*\), which "
-                        r"does not convert to N\*m/rad \([^)]*\[angle\]\)"),
+                        r"friction\.sigma0: '473 N\*m/s' has the wrong dimension: .* is \[mass\] "
+                        r".*, which does not convert to N\*m/rad \([^)]*\[angle\]\)"),
     "bare number": (setter("friction", "sigma0", 473.0),
-                    r"friction\.sigma0: 473\.0 has no unit; write it with one, "
-                    r"e\.g\. \"473\.0 N\*m/rad\""),
+                    r"friction\.sigma0: needs a unit, e\.g\. \"473\.0 N\*m/rad\""),
     "bare integer": (setter("motor", "resistance", 5),
-                     r"motor\.resistance: 5 has no unit; write it with one, e\.g\. \"5 ohm\""),
+                     r"motor\.resistance: needs a unit, e\.g\. \"5 ohm\""),
     "missing field": (deleter("friction", "sigma1"), r"friction\.sigma1: missing field"),
     "unknown key": (setter("friction", "sigma3", "1 N*m"), r"friction\.sigma3: unknown key"),
     "unknown table": (lambda data: data.update(motors={}), r": motors: unknown key"),
@@ -96,8 +95,8 @@ def test_bad_scenario_override_names_the_field() -> None:
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", StribeckWarning)
         with pytest.raises(ConfigError, match=r"^scenario sim-sine: rig\.drive_limit: '24 m' "
-                                              r"is in m \(\[length\]\), which does not "
-                                              r"convert to V "):
+                                              r"has the wrong dimension: m is \[length\], "
+                                              r"which does not convert to V "):
             load_scenario("sim-sine", overrides={"rig": {"drive_limit": "24 m"}})
         with pytest.raises(ConfigError, match=r"rig: encoder_resolution and angle_noise_std "
                                               "apply to mode = 'rig' only"):

@@ -101,10 +101,11 @@ CONFIG_CASES = {
                                  r"axis\.motor\.back_emf_constant: .* does not convert to "
                                  r"V\*s/rad"),
     "amplitude text without unit": (_set("reference.components.0.amplitude", "1"), "pid",
-                                    r"reference\.sine\.components\.0\.amplitude: '1' has no "
-                                    r"unit"),
+                                    r"reference\.sine\.components\.0\.amplitude: needs a unit, "
+                                    r"e\.g\. \"1 rad\" \(got '1'"),
     "amplitude bare number": (_set("reference.components.0.amplitude", 1), "pid",
-                              r"reference\.sine\.components\.0\.amplitude: 1 has no unit"),
+                              r"reference\.sine\.components\.0\.amplitude: needs a unit, "
+                              r"e\.g\. \"1 rad\""),
     "frequency in rad/s": (_set("reference.components.0.frequency", "1 rad/s"), "pid",
                            r"frequency: '1 rad/s' .* does not convert to Hz"),
     "duration infinite": (_set("duration", "inf s"), "pid",
@@ -252,7 +253,7 @@ def test_a_scenario_preset_name_is_not_an_axis() -> None:
 UNIT_CASES = {
     ("4.78 N*m/deg", "N*m"): r"does not convert to N\*m \(\[mass\]",
     ("1 Hz", "rad/s"): r"1 / \[time\].*\[angle\] / \[time\]",
-    ("0.5", "rad"): r"has no unit",
+    ("0.5", "rad"): r"needs a unit, e\.g\. \"0\.5 rad\"",
     ("1 parsec/fortnight**", "m/s"): r"cannot read|exponents",
     ("x" * 300, "s"): r"300 characters is too long",
     ("(1+2j) s", "s"): r"unknown unit in",
@@ -277,7 +278,7 @@ SURFACE = ["bounds", "--k1", "2", "--k2", "0.05", "--phi1", "2.2", "--phi2", "1.
 REACHING = ["--k3", "5", "--k4", "50", "--s0", "0.1 rad", "--rho-min", "0.2"]
 
 BOUNDS_CASES = {
-    "e1 without unit": (["--e1", "1e300"], r"--e1: '1e300' has no unit"),
+    "e1 without unit": (["--e1", "1e300"], r"--e1: needs a unit, e\.g\. \"1e300 rad\""),
     "e1 overflows": (["--e1", "1e300 rad"], r"the sliding time is not a finite number .*"
                                             r"e1_0 = 1e\+300"),
     "e1 in metres": (["--e1", "0.3 m"], r"--e1: '0.3 m' .* does not convert to rad"),
@@ -290,7 +291,7 @@ BOUNDS_CASES = {
     "k3 denormal": (["--e1", "0.3 rad", "--k3", "1e-320", *REACHING[2:], "--json"],
                     r"the reaching-time bound is not a finite number .*k3 = "),
     "s0 without unit": (["--e1", "0.3 rad", *REACHING[:4], "--s0", "0.1", *REACHING[6:]],
-                        r"--s0: '0.1' has no unit"),
+                        r"--s0: needs a unit, e\.g\. \"0\.1 rad\""),
 }
 
 
@@ -322,7 +323,7 @@ def test_bounds_json_with_a_vanishing_k4_is_finite() -> None:
 RUN_CONFIGS = {
     "torque per degree": ({"axis": {"friction": {"coulomb": "4.78 N*m/deg"}}},
                           r"axis\.friction\.coulomb: .* does not convert to N\*m"),
-    "bare duration": ({"duration": 2}, r"duration: 2 has no unit"),
+    "bare duration": ({"duration": 2}, r"duration: needs a unit, e\.g\. \"2 s\""),
     "huge exponent": ({"duration": "10**10**10 s"}, r"duration: cannot read"),
     "disturbance table too short": (None, r"disturbance\.table\.file: .*covers t = 0 … 0\.1 s"),
 }
@@ -379,7 +380,7 @@ def test_identify_friction_change_needs_a_unit(tmp_path) -> None:
                                       "--out", str(tmp_path / "out"), "--friction",
                                       "coulomb=1.5"])
     assert result.exit_code == 2
-    assert "coulomb: '1.5' has no unit" in error_line(result.output)
+    assert "coulomb: needs a unit, e.g. \"1.5 N*m\"" in error_line(result.output)
     assert not (tmp_path / "out").exists()
 
 

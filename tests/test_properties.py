@@ -54,7 +54,7 @@ def test_angle_is_a_dimension_torque_per_angle_is_not_a_torque(x: float, unit: s
 
 @given(finite, st.sampled_from(DIMENSIONAL_SI))
 def test_text_without_a_unit_is_refused_for_a_dimensional_field(x: float, si: str) -> None:
-    with pytest.raises(UnitError, match=r"^f: .* has no unit"):
+    with pytest.raises(UnitError, match=r"^f: needs a unit"):
         to_si(repr(x), si, what="f")
 
 
@@ -138,7 +138,8 @@ def test_sine_reference_derivatives_are_consistent(a, f, phase, t) -> None:
     yp, y1p, _ = waveforms.reference_at(waveforms.REF_SINE, rp, table, t + h)
     ym, y1m, _ = waveforms.reference_at(waveforms.REF_SINE, rp, table, t - h)
     scale = abs(a) * (2 * math.pi * f) ** 2 + 1e-12
-    assert (yp - ym) / (2 * h) == pytest.approx(y1, abs=1e-6 * scale)
+    rounding = 1e-15 / h  # of the difference quotient of values near the 0.1 offset
+    assert (yp - ym) / (2 * h) == pytest.approx(y1, abs=1e-6 * scale + rounding)
     assert (y1p - y1m) / (2 * h) == pytest.approx(y2, abs=1e-5 * scale * 2 * math.pi * f)
     assert abs(y - 0.1) <= abs(a) + 1e-15
 

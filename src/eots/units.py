@@ -58,8 +58,8 @@ def _dims(ureg: pint.UnitRegistry, unit: str) -> str:
 
 def no_unit_message(value: object, si_unit: str) -> str:
     """The one message for a bare number where a dimensional value is needed."""
-    return (f"{value!r} has no unit; write it with one, e.g. \"{value} {si_unit}\" "
-            "(bare numbers are SI only from Python)")
+    return (f"needs a unit, e.g. \"{value} {si_unit}\" (got {value!r}; bare numbers are SI "
+            "only from Python)")
 
 
 def _parse(text: str, what: str) -> pint.Quantity:
@@ -108,8 +108,9 @@ def to_si(value: str, si_unit: str, *, what: str = "value", positive: bool = Fal
         magnitude = quantity.to(si_unit).magnitude
     except Exception:
         raise UnitError(
-            f"{what}: {value!r} is in {quantity.units:~} ({_dims(ureg, str(quantity.units))}), "
-            f"which does not convert to {si_unit} ({_dims(ureg, si_unit)})") from None
+            f"{what}: {value!r} has the wrong dimension: {quantity.units:~} is "
+            f"{_dims(ureg, str(quantity.units))}, which does not convert to {si_unit} "
+            f"({_dims(ureg, si_unit)})") from None
     if isinstance(magnitude, complex) or not math.isfinite(magnitude):
         raise UnitError(f"{what}: {value!r} is not a finite quantity in {si_unit}")
     magnitude = float(magnitude)

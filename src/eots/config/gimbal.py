@@ -121,8 +121,8 @@ class SinesBaseMotion(Model):
 
 
 def _psd_level(value: object) -> object:
-    """Radians are dimensionless in pint, so "1 deg/s" would pass as a PSD: insist on a
-    squared rate per Hz."""
+    """rad²/s²/Hz has the dimension of rad²/s, so pint alone would take "1 deg**2/s" for a
+    PSD: insist on a squared rate per Hz."""
     if isinstance(value, str) and not ("Hz" in value and re.search(r"\*\*\s*2|\^\s*2|²", value)):
         raise ValueError(f"{value!r}: a PSD level is a squared rate per Hz, e.g. "
                          "\"0.01 (deg/s)**2/Hz\"")
@@ -334,15 +334,10 @@ def check_gyro(gyro: Gyro, sample_period: float, field: str = "gyro") -> None:
 
 
 def _preset(kind: str, name_or_path: str | Path) -> tuple[Path, dict]:
-    from eots.config.presets import ConfigError, preset_root, read_toml
+    """A preset name or a path, by the rule of docs/decisions.md "Preset names"."""
+    from eots.config.presets import read_toml, resolve_preset
 
-    path = Path(name_or_path)
-    if path.suffix != ".toml":
-        path = preset_root() / kind / f"{name_or_path}.toml"
-        if not path.exists():
-            valid = sorted(p.stem for p in (preset_root() / kind).glob("*.toml"))
-            raise ConfigError(f"unknown {kind} preset {str(name_or_path)!r}; "
-                              f"valid: {', '.join(valid)}")
+    path = resolve_preset(kind, name_or_path)
     return path, read_toml(path)
 
 

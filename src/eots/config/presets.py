@@ -70,7 +70,8 @@ def validate(model: type[BaseModel], data: dict[str, Any], source: str):
 
 
 PATH_SEPARATORS = ("/", "\\")
-KIND_NAMES = {"axes": "an axis", "scenarios": "a scenario", "controllers": "a gains"}
+KIND_NAMES = {"axes": "an axis", "scenarios": "a scenario", "controllers": "a gains",
+              "gimbal": "a gimbal", "base": "a base-motion"}
 
 
 def is_path(name_or_path: str | Path) -> bool:
@@ -82,7 +83,7 @@ def is_path(name_or_path: str | Path) -> bool:
     return text.endswith(".toml") or any(sep in text for sep in PATH_SEPARATORS)
 
 
-def _resolve(kind: str, name_or_path: str | Path) -> Path:
+def resolve_preset(kind: str, name_or_path: str | Path) -> Path:
     """The file of a preset name (one of the listed presets) or of a path given as such."""
     what = KIND_NAMES[kind]
     if is_path(name_or_path):
@@ -100,12 +101,12 @@ def _resolve(kind: str, name_or_path: str | Path) -> Path:
 
 
 def axis_data(name_or_path: str | Path) -> dict[str, Any]:
-    return read_toml(_resolve("axes", name_or_path))
+    return read_toml(resolve_preset("axes", name_or_path))
 
 
 def load_axis(name_or_path: str | Path, *, warn: bool = True) -> Axis:
     """An :class:`Axis` from a preset name or a TOML file; warns when Fs < Fc."""
-    path = _resolve("axes", name_or_path)
+    path = resolve_preset("axes", name_or_path)
     axis = validate(Axis, read_toml(path), str(path))
     if warn:
         axis.friction.warn_if_no_stribeck_dip(f"axis {axis.name!r}")
@@ -129,7 +130,7 @@ def gains_data(family: str, controller: str) -> dict[str, Any]:
         kind, change = resolve_id(controller)
     except ValueError as exc:
         raise ConfigError(str(exc)) from None
-    data = read_toml(_resolve("controllers", family))
+    data = read_toml(resolve_preset("controllers", family))
     if kind.name not in data:
         raise ConfigError(f"gains family {family!r} has no [{kind.name}] table")
     return _merge(dict(data[kind.name]), dict(change))
@@ -137,7 +138,7 @@ def gains_data(family: str, controller: str) -> dict[str, Any]:
 
 def tuning_info(family: str) -> dict[str, Any]:
     """The ``[tuning]`` table of a gains family: objective, budget, seed, how chosen."""
-    return dict(read_toml(_resolve("controllers", family)).get("tuning", {}))
+    return dict(read_toml(resolve_preset("controllers", family)).get("tuning", {}))
 
 
 def scenario_data(name_or_path: str | Path, controller: str = "nftsm",
@@ -146,7 +147,7 @@ def scenario_data(name_or_path: str | Path, controller: str = "nftsm",
 
     ``gains`` names a gains family that replaces the scenario's own (``eots list``).
     """
-    path = _resolve("scenarios", name_or_path)
+    path = resolve_preset("scenarios", name_or_path)
     data = read_toml(path)
     data = dict(data)
     axis = data.get("axis", "paper-2019")
