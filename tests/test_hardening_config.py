@@ -438,3 +438,36 @@ def test_observer_warnings_before_a_run() -> None:
     with warnings.catch_warnings():
         warnings.simplefilter("error", StepStabilityWarning)
         assert all(check_scenario(sc) == [] for sc in tuned)
+
+
+def test_a_failed_item_is_reported_once(tmp_path) -> None:
+    """pydantic also reports the tuple as too short when its only item fails: that second
+    error is dropped, so the line names the one field that is wrong."""
+    data = base_scenario()
+    data["reference"]["components"][0]["amplitude"] = "1"
+    path = tmp_path / "scenario.toml"
+    path.write_text(tomli_w.dumps(data))
+    with pytest.raises(ConfigError) as e:
+        _load(path, "pid")
+    assert one_line(str(e.value)).count(": ") == 2  # "scenario …: field: message"
+    data["reference"]["components"] = []
+    path.write_text(tomli_w.dumps(data))
+    with pytest.raises(ConfigError, match=r"reference\.sine\.components: Tuple should have at "
+                                          r"least 1 item"):
+        _load(path, "pid")
+
+
+@pytest.mark.parametrize(("option", "message"), [
+    (["--velocity-unit", "1"], r"column 'velocity': unit '1' is unknown or not a rad/s unit "
+                               r"\(it is dimensionless, not \[angle\] / \[time\]\)"),
+    (["--torque-unit", "N*m/deg"], r"column 'torque': unit 'N\*m/deg' is unknown or not a N\*m "
+                                   r"unit \(it is .*\[angle\], not "),
+])
+def test_identify_csv_unit_arguments(tmp_path, option, message) -> None:
+    csv = write_csv(tmp_path / "static.csv", [(0.1, 5), (0.2, 5.1), (-0.1, -5), (-0.2, -5.1)],
+                    "velocity,torque")
+    before = snapshot(tmp_path)
+    result = CliRunner().invoke(app, ["identify", "static", str(csv), *option])
+    assert result.exit_code == 2
+    assert re.search(message, error_line(result.output))
+    assert snapshot(tmp_path) == before

@@ -62,8 +62,13 @@ def first_error_line(exc: Exception) -> str:
 
     if not isinstance(exc, ValidationError):
         return str(exc)
+    errors = exc.errors()
     parts = []
-    for err in exc.errors():
+    for err in errors:
+        if err["type"] == "too_short" and any(  # a container whose item already failed
+                other["loc"][:len(err["loc"])] == err["loc"] and other is not err
+                for other in errors):
+            continue
         loc = ".".join(str(p) for p in err["loc"])
         msg = err["msg"].removeprefix("Value error, ")
         if err["type"] == "extra_forbidden":
