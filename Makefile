@@ -8,7 +8,7 @@ STAMP  := $(VENV)/.installed
 
 $(STAMP): pyproject.toml constraints.txt
 	$(PYTHON) -m venv $(VENV)
-	$(BIN)/pip install --quiet --disable-pip-version-check -c constraints.txt -e '.[dev]'
+	$(BIN)/pip install --progress-bar on --disable-pip-version-check -c constraints.txt -e '.[dev]'
 	touch $(STAMP)
 
 venv: $(STAMP)
@@ -17,10 +17,11 @@ test: $(STAMP)
 	$(BIN)/pytest -q -n 2
 
 reproduce: $(STAMP)
-	$(BIN)/eots reproduce --out out
+	$(BIN)/eots reproduce --out out --force  # out/ is the Makefile's own folder (make clean deletes it)
 
 bench: $(STAMP)
 	$(BIN)/python benchmarks/bench_engine.py
+	$(BIN)/python benchmarks/bench_startup.py
 
 lint: $(STAMP)
 	$(BIN)/ruff check .

@@ -1,32 +1,123 @@
-"""``eots`` command line: one typer app; each command group lives in its own module."""
+"""``eots`` command line: one typer app; each command group lives in its own module.
+
+Command modules are imported only when their command runs (or its own ``--help`` is
+asked for): ``eots --help`` lists the commands from :data:`COMMANDS` without importing
+pint, SciPy, numba or Optuna (docs/decisions.md "Start-up").
+"""
 
 from __future__ import annotations
 
-import warnings
+import os
+from importlib import import_module
+from typing import Annotated
 
 import typer
+from typer._click import exceptions as click  # typer vendors click: its exceptions
+from typer.core import TyperCommand, TyperGroup
 
-app = typer.Typer(no_args_is_help=True, add_completion=False,
+from eots.cli import messages
+
+#: command -> (module with ``register(app)``, one-line help shown by ``eots --help``)
+COMMANDS = {
+    "list": ("eots.cli.commands", "Axis presets, scenarios, controllers and gain families."),
+    "run": ("eots.cli.commands", "Simulate one scenario with one controller and print its "
+                                 "metrics."),
+    "bounds": ("eots.cli.bounds", "Sliding time on s = 0 (closed form); with --k3 --k4 --s0 "
+                                  "--rho-min, the reaching-time bound too."),
+    "identify": ("eots.cli.identify", "Identify LuGre friction from test data or the "
+                                      "simulated rig."),
+    "reproduce": ("eots.cli.reproduce", "Run every paper scenario for every controller; write "
+                                        "metrics, figures and report."),
+    "tune": ("eots.cli.tune", "Tune every controller of a family by the same plan "
+                              "(objective, budget, seed)."),
+    "campaign": ("eots.cli.campaign", "Many runs of one scenario: Monte Carlo, grid."),
+    "freqresp": ("eots.cli.freqresp", "Sine-stream frequency response of the nonlinear loop "
+                                      "(first harmonic, distortion)."),
+    "report": ("eots.cli.report_frequency", "Extra reports: frequency (bandwidth, rejection)."),
+    "codegen": ("eots.cli.codegen", "C99 code of one controller's sample step, checked "
+                                    "against the Python controller."),
+}
+
+
+def real_command(name: str) -> TyperCommand | TyperGroup:
+    """The click command ``name``, built by importing its module."""
+    holder = typer.Typer()
+    import_module(COMMANDS[name][0]).register(holder)
+    return typer.main.get_group(holder).commands[name]
+
+
+class LazyCommand(TyperCommand):
+    """Stands in for a command in the listing; builds the real one when it is invoked."""
+
+    def __init__(self, name: str, help_text: str) -> None:
+        super().__init__(name, help=help_text, short_help=help_text)
+
+    def make_context(self, info_name, args, parent=None, **extra):
+        return real_command(self.name).make_context(info_name, args, parent=parent, **extra)
+
+
+class LazyGroup(TyperGroup):
+    """The ``eots`` group: lazy commands, and every error as one line on stderr."""
+
+    def __init__(self, *args, **kwargs) -> None:
+        super().__init__(*args, **kwargs)
+        for name, (_, help_text) in COMMANDS.items():
+            self.commands.setdefault(name, LazyCommand(name, help_text))
+
+    def main(self, args=None, prog_name=None, complete_var=None, standalone_mode=True,
+             **extra):
+        if not standalone_mode:
+            return super().main(args, prog_name, complete_var, standalone_mode=False, **extra)
+        try:
+            code = super().main(args, prog_name, complete_var, standalone_mode=False, **extra)
+        except click.NoArgsIsHelpError as exc:  # the help is printed already
+            raise SystemExit(exc.exit_code) from None
+        except click.UsageError as exc:  # unknown option, bad value, missing argument
+            where = f" (see '{exc.ctx.command_path} --help')" if exc.ctx else ""
+            raise SystemExit(_error(exc.format_message() + where, exc.exit_code)) from None
+        except click.ClickException as exc:
+            raise SystemExit(_error(exc.format_message(), exc.exit_code)) from None
+        except typer.Abort:
+            raise SystemExit(_error("aborted", 130)) from None
+        except Exception as exc:  # a bug: one line, the traceback with EOTS_DEBUG=1
+            if os.environ.get("EOTS_DEBUG"):
+                raise
+            raise SystemExit(_error(f"internal error, please report it: "
+                                    f"{type(exc).__name__}: {exc} (EOTS_DEBUG=1 shows the "
+                                    "traceback)", 1)) from None
+        raise SystemExit(code if isinstance(code, int) else 0)
+
+
+def _error(message: str, code: int) -> int:
+    typer.echo(f"error: {' '.join(message.split())}", err=True)
+    return code
+
+
+def _version(value: bool) -> None:
+    if value:
+        from importlib.metadata import version
+
+        typer.echo(f"eots {version('eots')}")
+        raise typer.Exit()
+
+
+app = typer.Typer(cls=LazyGroup, no_args_is_help=True, add_completion=False,
                   help="eots: precision pointing control of electro-optical targeting systems.")
 
 
-def _one_line_warning(message, category, filename, lineno, file=None, line=None) -> None:
-    """Warnings as ``warning: <text>`` on stderr, without source lines."""
-    typer.echo(f"warning: {message}", err=True)
+@app.callback()
+def main(
+    version: Annotated[bool, typer.Option("--version", callback=_version, is_eager=True,
+                                          help="print the version and exit")] = False,
+    quiet: Annotated[bool, typer.Option(
+        "--quiet", "-q", help="silence eots's known warnings (Stribeck, coarse encoder, ...); "
+                              "also EOTS_QUIET=1")] = False,
+) -> None:
+    """eots: precision pointing control of electro-optical targeting systems."""
+    messages.set_quiet(quiet)
 
 
-warnings.showwarning = _one_line_warning
-
-
-def _register() -> None:
-    from eots.cli import bounds, campaign, commands, identify, reproduce, tune
-
-    del commands  # registers `run` and `list` on import
-    for module in (bounds, identify, reproduce, tune, campaign):
-        module.register(app)
-
-
-_register()
+messages.install()
 
 if __name__ == "__main__":
     app()
