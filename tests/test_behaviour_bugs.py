@@ -44,7 +44,7 @@ def _eso(name: str, **estimator_changes):
     sc = _scenario(name)
     est = sc.rig.rate_estimator.model_copy(update=estimator_changes)
     rig = sc.rig.model_copy(update={"rate_estimator": est})
-    kind, ep = pack_rate_estimator(rig, sc)
+    kind, ep = pack_rate_estimator(rig, sc.controller_model)
     return est, kind, ep, rig.sample_period
 
 

@@ -162,7 +162,7 @@ CONFIG_CASES = {
                                   r"\.\./scenarios/step: no such file \(read as a path, not as "
                                   r"an axis preset name"),
     "unknown axis preset": (_set("axis", "paper-2020"), "pid",
-                            r"unknown axis preset 'paper-2020'; valid: paper-2019, "
+                            r"unknown axis preset 'paper-2020'; valid: .*paper-2019, "
                             r"paper-2019-swapped"),
 }
 
@@ -371,7 +371,7 @@ def test_identify_resolution_must_be_positive(tmp_path) -> None:
     result = CliRunner().invoke(app, ["identify", "presliding", str(csv), "--preset",
                                       "paper-2019", "--resolution", "-1 deg"])
     assert result.exit_code == 2
-    assert "--resolution: must be > 0; got '-1 deg'" in error_line(result.output)
+    assert "resolution must be > 0 rad; got -0.01745" in error_line(result.output)
     assert snapshot(tmp_path) == before
 
 

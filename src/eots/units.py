@@ -83,12 +83,11 @@ def _parse(text: str, what: str) -> pint.Quantity:
         raise UnitError(f"{what}: {kind} {text!r} ({detail})") from None
 
 
-def to_si(value: str, si_unit: str, *, what: str = "value", positive: bool = False) -> float:
+def to_si(value: str, si_unit: str, *, what: str = "value") -> float:
     """The magnitude of the quantity ``value`` (text with a unit) in ``si_unit``.
 
     Raises :class:`UnitError`, one line naming ``what``, the unit given and the unit
-    expected, for a missing, unknown or wrongly dimensioned unit, a non-finite result,
-    and (``positive``) a value ≤ 0.
+    expected, for a missing, unknown or wrongly dimensioned unit or a non-finite result.
     """
     ureg = registry()
     dimensionless = not ureg.get_dimensionality(si_unit)
@@ -113,10 +112,7 @@ def to_si(value: str, si_unit: str, *, what: str = "value", positive: bool = Fal
             f"({_dims(ureg, si_unit)})") from None
     if isinstance(magnitude, complex) or not math.isfinite(magnitude):
         raise UnitError(f"{what}: {value!r} is not a finite quantity in {si_unit}")
-    magnitude = float(magnitude)
-    if positive and not magnitude > 0:
-        raise UnitError(f"{what}: must be > 0; got {value!r}")
-    return magnitude
+    return float(magnitude)
 
 
 def unit_scale(unit: str, si_unit: str, *, what: str = "unit") -> float:

@@ -174,7 +174,7 @@ def presliding(
     from eots.identify.workflow import presliding_job
 
     axis = _axis(preset)
-    step = _quantity(resolution, "rad", "--resolution", positive=True) if resolution else None
+    step = _quantity(resolution, "rad", "--resolution") if resolution else None
     noise = _quantity(angle_noise, "rad", "--angle-noise")
     outcome = _run(presliding_job, file, axis, time_unit=time_unit, torque_unit=torque_unit,
                    angle_unit=angle_unit, c1=c1, c2=c2, resolution=step, name=name,
@@ -251,11 +251,11 @@ def experiment(
             accept_unreliable)
 
 
-def _quantity(text: str, si_unit: str, option: str, positive: bool = False) -> float:
+def _quantity(text: str, si_unit: str, option: str) -> float:
     from eots.units import UnitError, to_si
 
     try:
-        return to_si(text, si_unit, what=option, positive=positive)
+        return to_si(text, si_unit, what=option)
     except UnitError as exc:
         raise fail(str(exc)) from None
 
