@@ -334,7 +334,8 @@ def check_gyro(gyro: Gyro, sample_period: float, field: str = "gyro") -> None:
 
 
 def _preset(kind: str, name_or_path: str | Path) -> tuple[Path, dict]:
-    """A preset name or a path, by the rule of docs/decisions.md "Preset names"."""
+    """(path, raw TOML data) of a preset name in ``presets/<kind>`` or a TOML file, by the
+    rule of docs/decisions.md "Preset names"."""
     from eots.config.presets import read_toml, resolve_preset
 
     path = resolve_preset(kind, name_or_path)

@@ -9,6 +9,7 @@ import numpy as np
 
 from eots.config.gimbal_scenario import GimbalScenario
 from eots.config.scenario import Scenario
+from eots.sim.budget import check_budget
 from eots.sim.engine import LOG_COLUMNS, N_LOG, N_PLANT, OK, PLANT_STATES, TOO_FAST
 from eots.sim.kernels import kernels_for
 from eots.sim.packing import pack, pack_rig, pack_steps
@@ -36,18 +37,21 @@ def _steps(span: float, step: float, what: str) -> int:
     return round(n)
 
 
-def simulate(scenario: Scenario | GimbalScenario, *, throw: bool = True) -> Result:
+def simulate(scenario: Scenario | GimbalScenario, *, throw: bool = True,
+             allow_large: bool = False) -> Result:
     """Run ``scenario`` on the compiled engine and return its :class:`Result`.
 
     A diverging run raises :class:`SimulationDiverged` with the time and state of
     failure; with ``throw=False`` it returns the partial :class:`Result` instead, with
     ``success = False`` and the same text in ``message`` (diffrax's ``throw=False``).
     A :class:`~eots.config.gimbal_scenario.GimbalScenario` runs on the two-axis engine.
+    Runs above 1e8 plant steps or 2 GiB of logs are refused (:mod:`eots.sim.budget`)
+    unless ``allow_large``.
     """
     if isinstance(scenario, GimbalScenario):
         from eots.sim.simulate_azel import simulate_azel
 
-        return simulate_azel(scenario, _steps, throw, SimulationDiverged)
+        return simulate_azel(scenario, _steps, throw, allow_large)
     k = pack(scenario)
     states = k.kind.states
     X = np.zeros(N_PLANT + len(states))
@@ -59,6 +63,8 @@ def simulate(scenario: Scenario | GimbalScenario, *, throw: bool = True) -> Resu
         h = solver.step
         n = _steps(scenario.duration, h, "duration / solver.step")
         every = max(1, _steps(solver.log_period, h, "solver.log_period / solver.step"))
+        check_budget(n, n // every + 1, N_LOG + len(states), step_field="solver.step",
+                     allow_large=allow_large)
         logs = np.empty((N_LOG + len(states), n // every + 1))
         rows, status, t_end = kernels.run_ideal(X, k.plant, k.controller, k.signals,
                                                 pack_steps(h, n, every, solver.max_rate), logs)
@@ -68,6 +74,8 @@ def simulate(scenario: Scenario | GimbalScenario, *, throw: bool = True) -> Resu
         n = _steps(scenario.duration, ts, "duration / rig.sample_period")
         h = ts / substeps
         every = max(1, _steps(solver.log_period, h, "solver.log_period / plant step"))
+        check_budget(n * substeps, n * substeps // every + 1, N_LOG + len(states),
+                     step_field="solver.step", allow_large=allow_large)
         _warn_coarse_encoder(scenario)
         logs = np.empty((N_LOG + len(states), n * substeps // every + 1))
         rows, status, t_end = kernels.run_rig(X, k.plant, k.controller, k.signals,
@@ -76,15 +84,8 @@ def simulate(scenario: Scenario | GimbalScenario, *, throw: bool = True) -> Resu
                                               logs)
     message = ""
     if status != OK:
-        names = (*PLANT_STATES, *states)
-        state = dict(zip(names, map(float, X), strict=True))
-        why = (f"|rate| exceeded solver.max_rate = {solver.max_rate:g} rad/s"
-               if status == TOO_FAST else "the state became non-finite")
-        message = (f"scenario {scenario.name!r} ({scenario.controller.kind}) diverged at t = "
-                   f"{t_end:.6g} s: {why}; state: "
-                   + ", ".join(f"{n}={v:.4g}" for n, v in state.items()))
-        if throw:
-            raise SimulationDiverged(message, t_end, state)
+        message = divergence(f"scenario {scenario.name!r} ({scenario.controller.kind})", status,
+                             t_end, (*PLANT_STATES, *states), X, solver.max_rate, throw)
     # contiguous rows, no copy
     signals = dict(zip((*LOG_COLUMNS, *states), logs[:, :rows], strict=True))
     if rig.mode == "ideal":
@@ -94,6 +95,19 @@ def simulate(scenario: Scenario | GimbalScenario, *, throw: bool = True) -> Resu
                   {"step_s": h, "mode": rig.mode, "controller": scenario.controller_id
                    or scenario.controller.kind, "status": "diverged" if status != OK else "ok"},
                   success=status == OK, message=message)
+
+
+def divergence(what: str, status: int, t_end: float, names, X, max_rate: float,
+               throw: bool) -> str:
+    """The message of a diverged run (time, cause, state); raised if ``throw``."""
+    state = dict(zip(names, map(float, X), strict=True))
+    why = (f"|rate| exceeded solver.max_rate = {max_rate:g} rad/s" if status == TOO_FAST
+           else "the state became non-finite")
+    message = (f"{what} diverged at t = {t_end:.6g} s: {why}; state: "
+               + ", ".join(f"{n}={v:.4g}" for n, v in state.items()))
+    if throw:
+        raise SimulationDiverged(message, t_end, state)
+    return message
 
 
 def _warn_coarse_encoder(scenario: Scenario) -> None:
