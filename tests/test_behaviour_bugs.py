@@ -13,14 +13,17 @@ import pytest
 from eots import load_scenario, simulate
 from eots.analysis.metrics import overshoot_pct
 from eots.config.presets import scenario_names
+from eots.config.scenario import Scenario
 from eots.sim.packing import pack_rate_estimator
 from eots.sim.rate_estimators import ESO, MEMORY, estimate_rate
 
 
 def _rig_presets() -> list[str]:
+    """The single-axis rig presets (two-axis scenarios carry a rig per axis)."""
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        return [n for n in scenario_names() if load_scenario(n).rig.mode == "rig"]
+        loaded = {n: load_scenario(n) for n in scenario_names()}
+    return [n for n, sc in loaded.items() if isinstance(sc, Scenario) and sc.rig.mode == "rig"]
 
 
 RIG_PRESETS = _rig_presets()
