@@ -15,7 +15,7 @@ from typing import Annotated, Any
 import typer
 from pydantic import ValidationError
 
-from eots.cli.commands import fail, number_or_quantity
+from eots.cli.commands import fail
 from eots.config._base import first_error_line
 from eots.config.presets import ConfigError, load_axis
 
@@ -228,7 +228,7 @@ def experiment(
 
     truth = _axis(preset)
     try:
-        truth = truth.with_friction(**_assignments(friction or []))
+        truth = truth.with_friction(require_units=True, **_assignments(friction or []))
         rig = IDENTIFICATION_RIG.model_copy(update={
             "encoder_resolution": _quantity(encoder_resolution, "rad", "--encoder-resolution"),
             "angle_noise_std": _quantity(angle_noise, "rad", "--angle-noise"),
@@ -266,7 +266,7 @@ def _assignments(items: list[str]) -> dict[str, Any]:
         key, sep, value = item.partition("=")
         if not sep:
             raise fail(f"--friction {item!r}: expected NAME=VALUE, e.g. 'coulomb=1.5 N*m'")
-        changes[key.strip()] = number_or_quantity(value.strip())
+        changes[key.strip()] = value.strip()
     return changes
 
 

@@ -44,14 +44,22 @@ def gains_families() -> list[str]:
     return _names("controllers")
 
 
-def read_toml(path: Path) -> dict[str, Any]:
+def read_toml(path: Path | str) -> dict[str, Any]:
+    """The TOML document at ``path``; one-line errors for a missing, unreadable or bad file."""
+    path = Path(path)
     try:
         with path.open("rb") as fh:
             return tomllib.load(fh)
     except FileNotFoundError:
         raise ConfigError(f"{path}: no such file") from None
+    except IsADirectoryError:
+        raise ConfigError(f"{path}: is a folder, not a TOML file") from None
+    except OSError as exc:
+        raise ConfigError(f"{path}: cannot read ({exc.strerror or exc})") from None
+    except UnicodeDecodeError:
+        raise ConfigError(f"{path}: not valid TOML (not UTF-8 text)") from None
     except tomllib.TOMLDecodeError as exc:
-        raise ConfigError(f"{path}: not valid TOML ({exc})") from None
+        raise ConfigError(f"{path}: not valid TOML ({' '.join(str(exc).split())})") from None
 
 
 def validate(model: type[BaseModel], data: dict[str, Any], source: str):
@@ -62,20 +70,39 @@ def validate(model: type[BaseModel], data: dict[str, Any], source: str):
         raise ConfigError(f"{source}: {first_error_line(exc)}") from None
 
 
-def _resolve(kind: str, name_or_path: str | Path) -> Path:
-    path = Path(name_or_path)
-    if path.suffix == ".toml":
+PATH_SEPARATORS = ("/", "\\")
+KIND_NAMES = {"axes": "an axis", "scenarios": "a scenario", "controllers": "a gains",
+              "gimbal": "a gimbal", "base": "a base-motion"}
+
+
+def is_path(name_or_path: str | Path) -> bool:
+    """A :class:`~pathlib.Path`, or text with a path separator or a ``.toml`` suffix, is a
+    file path; any other text is a preset name (docs/decisions.md "Preset names")."""
+    if isinstance(name_or_path, Path):
+        return True
+    text = str(name_or_path)
+    return text.endswith(".toml") or any(sep in text for sep in PATH_SEPARATORS)
+
+
+def resolve_preset(kind: str, name_or_path: str | Path) -> Path:
+    """The file of a preset name (one of the listed presets) or of a path given as such."""
+    what = KIND_NAMES[kind]
+    if is_path(name_or_path):
+        path = Path(name_or_path)
+        if not path.is_file():
+            reason = "no such file" if not path.exists() else "not a file"
+            raise ConfigError(f"{path}: {reason} (read as a path, not as {what} preset name, "
+                              "because it contains a path separator or ends in .toml)")
         return path
-    candidate = preset_root() / kind / f"{name_or_path}.toml"
-    if not candidate.exists():
-        what = {"axes": "axis", "scenarios": "scenario", "controllers": "gains"}[kind]
-        raise ConfigError(f"unknown {what} preset {str(name_or_path)!r}; "
-                          f"valid: {', '.join(_names(kind))}")
-    return candidate
+    names = _names(kind)
+    if name_or_path not in names:
+        raise ConfigError(f"unknown {what.split()[1]} preset {str(name_or_path)!r}; valid: "
+                          f"{', '.join(names)} (or a path to a TOML file)")
+    return preset_root() / kind / f"{name_or_path}.toml"
 
 
 def axis_data(name_or_path: str | Path) -> dict[str, Any]:
-    return read_toml(_resolve("axes", name_or_path))
+    return read_toml(resolve_preset("axes", name_or_path))
 
 
 def axis_table(axis: str | dict[str, Any], truth: dict[str, Any]) -> dict[str, Any]:
@@ -88,7 +115,7 @@ def axis_table(axis: str | dict[str, Any], truth: dict[str, Any]) -> dict[str, A
 
 def load_axis(name_or_path: str | Path, *, warn: bool = True) -> Axis:
     """An :class:`Axis` from a preset name or a TOML file; warns when Fs < Fc."""
-    path = _resolve("axes", name_or_path)
+    path = resolve_preset("axes", name_or_path)
     axis = validate(Axis, read_toml(path), str(path))
     if warn:
         axis.friction.warn_if_no_stribeck_dip(f"axis {axis.name!r}")
@@ -112,7 +139,7 @@ def gains_data(family: str, controller: str) -> dict[str, Any]:
         kind, change = resolve_id(controller)
     except ValueError as exc:
         raise ConfigError(str(exc)) from None
-    data = read_toml(_resolve("controllers", family))
+    data = read_toml(resolve_preset("controllers", family))
     if kind.name not in data:
         raise ConfigError(f"gains family {family!r} has no [{kind.name}] table")
     return _merge(dict(data[kind.name]), dict(change))
@@ -120,7 +147,7 @@ def gains_data(family: str, controller: str) -> dict[str, Any]:
 
 def tuning_info(family: str) -> dict[str, Any]:
     """The ``[tuning]`` table of a gains family: objective, budget, seed, how chosen."""
-    return dict(read_toml(_resolve("controllers", family)).get("tuning", {}))
+    return dict(read_toml(resolve_preset("controllers", family)).get("tuning", {}))
 
 
 def scenario_data(name_or_path: str | Path, controller: str = "nftsm",
@@ -129,11 +156,14 @@ def scenario_data(name_or_path: str | Path, controller: str = "nftsm",
 
     ``gains`` names a gains family that replaces the scenario's own (``eots list``).
     """
-    path = _resolve("scenarios", name_or_path)
+    path = resolve_preset("scenarios", name_or_path)
     data = dict(read_toml(path))
     if is_gimbal_data(data):
         return gimbal_scenario_data(data, path, controller, gains)
-    data["axis"] = axis_table(data.get("axis", "paper-2019"), data.pop("truth", {}))
+    try:
+        data["axis"] = axis_table(data.get("axis", "paper-2019"), data.pop("truth", {}))
+    except ConfigError as exc:
+        raise ConfigError(f"{path}: axis: {exc}") from None
     family = data.pop("gains", None)
     if gains is not None:
         family = gains
