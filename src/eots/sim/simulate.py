@@ -7,9 +7,10 @@ import warnings
 
 import numpy as np
 
+from eots.config.budget import check_run_size
 from eots.config.gimbal_scenario import GimbalScenario
 from eots.config.scenario import Scenario
-from eots.sim.budget import check_budget
+from eots.config.stability import check_scenario
 from eots.sim.engine import LOG_COLUMNS, N_LOG, N_PLANT, OK, PLANT_STATES, TOO_FAST
 from eots.sim.kernels import kernels_for
 from eots.sim.packing import pack, pack_rig, pack_steps
@@ -45,8 +46,9 @@ def simulate(scenario: Scenario | GimbalScenario, *, throw: bool = True,
     failure; with ``throw=False`` it returns the partial :class:`Result` instead, with
     ``success = False`` and the same text in ``message`` (diffrax's ``throw=False``).
     A :class:`~eots.config.gimbal_scenario.GimbalScenario` runs on the two-axis engine.
-    Runs above 1e8 plant steps or 2 GiB of logs are refused (:mod:`eots.sim.budget`)
-    unless ``allow_large``.
+    Runs above 1e8 plant steps or 2 GiB of logs are refused before they start
+    (:mod:`eots.config.budget`) unless ``allow_large``; a step beyond the observer's
+    stability limit is warned about first (:mod:`eots.config.stability`).
     """
     if isinstance(scenario, GimbalScenario):
         from eots.sim.simulate_azel import simulate_azel
@@ -54,6 +56,8 @@ def simulate(scenario: Scenario | GimbalScenario, *, throw: bool = True,
         return simulate_azel(scenario, _steps, throw, allow_large)
     k = pack(scenario)
     states = k.kind.states
+    check_run_size(scenario, log_columns=N_LOG + len(states), allow_large=allow_large)
+    check_scenario(scenario)
     X = np.zeros(N_PLANT + len(states))
     X[0], X[1] = scenario.initial_angle, scenario.initial_rate
     X[N_PLANT:] = k.state0
@@ -63,8 +67,6 @@ def simulate(scenario: Scenario | GimbalScenario, *, throw: bool = True,
         h = solver.step
         n = _steps(scenario.duration, h, "duration / solver.step")
         every = max(1, _steps(solver.log_period, h, "solver.log_period / solver.step"))
-        check_budget(n, n // every + 1, N_LOG + len(states), step_field="solver.step",
-                     allow_large=allow_large)
         logs = np.empty((N_LOG + len(states), n // every + 1))
         rows, status, t_end = kernels.run_ideal(X, k.plant, k.controller, k.signals,
                                                 pack_steps(h, n, every, solver.max_rate), logs)
@@ -74,8 +76,6 @@ def simulate(scenario: Scenario | GimbalScenario, *, throw: bool = True,
         n = _steps(scenario.duration, ts, "duration / rig.sample_period")
         h = ts / substeps
         every = max(1, _steps(solver.log_period, h, "solver.log_period / plant step"))
-        check_budget(n * substeps, n * substeps // every + 1, N_LOG + len(states),
-                     step_field="solver.step", allow_large=allow_large)
         _warn_coarse_encoder(scenario)
         logs = np.empty((N_LOG + len(states), n * substeps // every + 1))
         rows, status, t_end = kernels.run_rig(X, k.plant, k.controller, k.signals,

@@ -6,8 +6,8 @@ import math
 
 import numpy as np
 
+from eots.config.budget import check_run_size
 from eots.config.gimbal_scenario import GimbalScenario
-from eots.sim.budget import check_budget
 from eots.sim.engine import OK
 from eots.sim.engine_azel import AXIS_COLUMNS, AZEL_SHARED_COLUMNS, AZEL_STATES, N_AZEL
 from eots.sim.kernels import kernels_for
@@ -38,12 +38,11 @@ def simulate_azel(scenario: GimbalScenario, steps_of, throw: bool,
     solver, rig = scenario.solver, scenario.rig
     kernels = kernels_for(k.kind)
     rows_total = len(AZEL_SHARED_COLUMNS) + 2 * (len(AXIS_COLUMNS) + n_c)
+    check_run_size(scenario, log_columns=rows_total, allow_large=allow_large)
     if rig.mode == "ideal":
         h = solver.step
         n = steps_of(scenario.duration, h, "duration / solver.step")
         every = max(1, steps_of(solver.log_period, h, "solver.log_period / solver.step"))
-        check_budget(n, n // every + 1, rows_total, step_field="solver.step",
-                     allow_large=allow_large)
         logs = np.empty((rows_total, n // every + 1))
         rows, status, t_end = kernels.run_azel_ideal(
             X, k.plant, k.controllers, k.signals, pack_steps(h, n, every, solver.max_rate), logs)
@@ -53,8 +52,6 @@ def simulate_azel(scenario: GimbalScenario, steps_of, throw: bool,
         n = steps_of(scenario.duration, ts, "duration / rig.sample_period")
         h = ts / substeps
         every = max(1, steps_of(solver.log_period, h, "solver.log_period / plant step"))
-        check_budget(n * substeps, n * substeps // every + 1, rows_total,
-                     step_field="solver.step", allow_large=allow_large)
         logs = np.empty((rows_total, n * substeps // every + 1))
         rig_a, rig_e, sensors = pack_azel_rig(scenario, substeps, n)
         rows, status, t_end = kernels.run_azel_rig(
