@@ -33,7 +33,8 @@ COMMANDS = {
     "campaign": ("eots.cli.campaign", "Many runs of one scenario: Monte Carlo, grid."),
     "freqresp": ("eots.cli.freqresp", "Sine-stream frequency response of the nonlinear loop "
                                       "(first harmonic, distortion)."),
-    "report": ("eots.cli.report_frequency", "Extra reports: frequency (bandwidth, rejection)."),
+    "report": ("eots.cli.report", "Extra reports: frequency (bandwidth, rejection), "
+                                  "stabilization (two-axis LOS)."),
     "codegen": ("eots.cli.codegen", "C99 code of one controller's sample step, checked "
                                     "against the Python controller."),
 }

@@ -1,4 +1,7 @@
-"""``eots report frequency --out DIR``: the frequency-response page (docs/frequency.md §7)."""
+"""``eots report frequency --out DIR``: the frequency-response page (docs/frequency.md §7).
+
+The ``report`` group that holds it is :mod:`eots.cli.report`.
+"""
 
 from __future__ import annotations
 
@@ -7,10 +10,7 @@ from typing import Annotated
 
 import typer
 
-report_app = typer.Typer(no_args_is_help=True, help="report pages beyond `eots reproduce`")
 
-
-@report_app.command("frequency")
 def frequency(
     out: Annotated[Path, typer.Option(help="output directory")] = Path("out"),
     scenario: Annotated[str, typer.Option(help="rig scenario")] = "sine",
@@ -55,7 +55,3 @@ def frequency(
         raise fail(str(exc)) from None
     typer.echo(f"wrote {out / 'frequency.html'} and {len(files)} files")
 
-
-def register(app: typer.Typer) -> None:
-    """Add ``eots report frequency`` to ``app``."""
-    app.add_typer(report_app, name="report")

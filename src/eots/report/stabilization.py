@@ -1,0 +1,286 @@
+"""The two-axis stabilisation page (``eots report stabilization``; issue 8 item 5).
+
+Runs each two-axis scenario (``stab-ship``, ``stab-vehicle``, ``track-ship``) with NFTSM,
+AIBSM and PID on both axes, in a process pool of at most the CPU count, and measures each
+run with :func:`eots.analysis.metrics.summary` (LOS error, isolation, voltage;
+docs/gimbal.md §7). Writes into the output folder ``stabilization.md`` (figures linked),
+``stabilization.html`` (figures embedded), ``stabilization.json`` (every run's metrics and
+each scenario's assumptions) and, per scenario, ``figures/<scenario>-los.png`` (the
+LOS error) and ``figures/<scenario>-rate.png`` (LOS rate against the locked-gimbal
+rate about the elevation LOS axis).
+"""
+
+from __future__ import annotations
+
+import base64
+import datetime as dt
+import json
+import multiprocessing
+import os
+import time
+import warnings
+from collections.abc import Callable, Sequence
+from concurrent.futures import as_completed
+from dataclasses import dataclass, field
+from importlib.metadata import version
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from eots.analysis.gimbal_metrics import TRANSIENT_S
+from eots.analysis.metrics import summary
+from eots.config.gimbal_scenario import GimbalScenario
+from eots.config.presets import ConfigError, load_scenario
+from eots.parallel import process_pool
+from eots.report import stabilization_figures as figures
+from eots.report.stabilization_assumptions import assumption_rows
+from eots.report.stabilization_templates import (
+    HTML,
+    INTRO,
+    MARKDOWN,
+    findings,
+    label,
+    overall,
+    render,
+    sig,
+)
+from eots.sim.simulate import simulate
+
+SCENARIOS = ("stab-ship", "stab-vehicle", "track-ship")
+CONTROLLERS = ("nftsm", "aibsm", "pid")
+QUICK_DURATION_S = 10.0
+"""``--quick`` shortens every run to this (or less): same outputs, short signals."""
+RATE_AXIS = "el"
+"""The LOS axis of the rate figure: elevation, which carries the ships' pitch and the
+vehicle's largest base rate (docs/assumptions.md, base motion)."""
+FIGURE_SIGNALS = ("t", "los_el", "los_xel", f"los_rate_{RATE_AXIS}",
+                  f"locked_rate_{RATE_AXIS}")
+#: table columns: (header, path of the value in summary())
+COLUMNS = (
+    ("RMS el [µrad]", ("los_rms_urad", "el")), ("RMS xel [µrad]", ("los_rms_urad", "xel")),
+    ("RMS total [µrad]", ("los_rms_urad", "total")),
+    ("peak el [µrad]", ("los_peak_urad", "el")), ("peak xel [µrad]", ("los_peak_urad", "xel")),
+    ("peak total [µrad]", ("los_peak_urad", "total")),
+    ("isolation el [dB]", ("isolation_db", "el")), ("isolation xel [dB]", ("isolation_db", "xel")),
+    ("axis error az RMS [µrad]", ("rms_error_urad_az",)),
+    ("axis error el RMS [µrad]", ("rms_error_urad_el",)),
+    ("RMS U az [V]", ("rms_control_V_az",)), ("RMS U el [V]", ("rms_control_V_el",)),
+)
+HEADER = ["controller", *(h for h, _ in COLUMNS)]
+TITLE = "Two-axis LOS stabilisation: NFTSM, AIBSM and PID per axis"
+
+
+@dataclass(frozen=True)
+class Plan:
+    """What the page runs; ``jobs`` ``None``: one worker per core, at most one per run."""
+
+    scenarios: tuple[str, ...] = SCENARIOS
+    controllers: tuple[str, ...] = CONTROLLERS
+    quick: bool = False
+    jobs: int | None = None
+
+    def pairs(self) -> list[tuple[str, str]]:
+        return [(s, c) for s in self.scenarios for c in self.controllers]
+
+    def workers(self) -> int:
+        return self.jobs or min(os.cpu_count() or 1, len(self.pairs()))
+
+
+@dataclass
+class Case:
+    """One run: its summary() (or why it diverged) and the signals the figures draw."""
+
+    scenario: str
+    controller: str
+    status: str  # "ok" | "diverged"
+    metrics: dict[str, Any] = field(default_factory=dict)
+    message: str = ""
+    signals: dict[str, np.ndarray] = field(default_factory=dict)
+    warnings: list[str] = field(default_factory=list)
+    elapsed_s: float = 0.0
+
+    @property
+    def ok(self) -> bool:
+        return self.status == "ok"
+
+
+@dataclass
+class Page:
+    """What :func:`build` wrote and ran."""
+
+    files: list[Path]
+    cases: list[Case]
+    elapsed_s: float
+
+
+def load(scenario_id: str, controller: str, quick: bool = False) -> GimbalScenario:
+    """The preset two-axis scenario for ``controller``, shortened to
+    :data:`QUICK_DURATION_S` if ``quick``."""
+    scenario = load_scenario(scenario_id, controller)
+    if not isinstance(scenario, GimbalScenario):
+        raise ConfigError(f"scenario {scenario_id!r} is a single-axis scenario; the "
+                          "stabilization page runs two-axis ([[axes]]) scenarios")
+    if quick and scenario.duration > QUICK_DURATION_S:
+        scenario = GimbalScenario.model_validate(scenario.model_dump()
+                                                 | {"duration": QUICK_DURATION_S})
+    return scenario
+
+
+def run_case(scenario_id: str, controller: str, quick: bool = False) -> Case:
+    """Simulate one scenario with one controller and measure it (a diverged run is kept,
+    with the engine's message, and has no metrics)."""
+    start = time.perf_counter()
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        result = simulate(load(scenario_id, controller, quick), throw=False)
+        if result.success:
+            case = Case(scenario_id, controller, "ok", metrics=summary(result),
+                        signals={k: result.signals[k] for k in FIGURE_SIGNALS})
+        else:
+            case = Case(scenario_id, controller, "diverged", message=result.message)
+    case.warnings = sorted({f"{w.category.__name__}: {w.message}" for w in caught})
+    case.elapsed_s = time.perf_counter() - start
+    return case
+
+
+def run_all(plan: Plan, on_done: Callable[[Case], None] | None = None) -> list[Case]:
+    """Every (scenario, controller) run of ``plan``, in its order. With more than one
+    worker, one run per controller goes first, so that each controller's compiled
+    kernel is built once (into numba's cache) rather than by every worker."""
+    pairs, jobs = plan.pairs(), plan.workers()
+    done: dict[tuple[str, str], Case] = {}
+
+    def finish(case: Case) -> None:
+        done[(case.scenario, case.controller)] = case
+        if on_done is not None:
+            on_done(case)
+
+    if jobs == 1:
+        for s, c in pairs:
+            finish(run_case(s, c, plan.quick))
+    else:
+        first = list({c: (s, c) for s, c in reversed(pairs)}.values())
+        with process_pool(jobs, mp_context=multiprocessing.get_context("spawn")) as pool:
+            for case in pool.map(run_case, *zip(*first, strict=True), [plan.quick] * len(first)):
+                finish(case)
+            futures = [pool.submit(run_case, s, c, plan.quick) for s, c in pairs
+                       if (s, c) not in done]
+            for future in as_completed(futures):
+                finish(future.result())
+    return [done[p] for p in pairs]
+
+
+def cell(metrics: dict[str, Any], path: Sequence[str]) -> str:
+    """A table cell: the metric at ``path``, 4 significant digits, ``—`` if undefined."""
+    value: Any = metrics
+    for key in path:
+        value = value[key]
+    return "—" if value is None else sig(value, 4)
+
+
+def table_rows(cases: Sequence[Case]) -> list[list[str]]:
+    return [[label(c.controller), *(cell(c.metrics, p) for _, p in COLUMNS)] if c.ok
+            else [label(c.controller), "diverged", *("—" for _ in COLUMNS[1:])]
+            for c in cases]
+
+
+def purpose(scenario: GimbalScenario) -> str:
+    """"hold the LOS still" or "follow a moving target", from the references."""
+    still = all(a.reference.kind == "step" and a.reference.amplitude == 0
+                and a.reference.initial == 0 for a in scenario.axes)
+    return ("hold the line of sight still in inertial space" if still
+            else "follow a target moving in inertial space")
+
+
+def build(out: Path, plan: Plan = Plan(), *, command: str = "eots report stabilization",
+          progress: Callable[[str], None] | None = None) -> Page:
+    """Run, draw and write the page into ``out`` (created if needed)."""
+    start = time.perf_counter()
+    say = progress or (lambda _: None)
+    (out / "figures").mkdir(parents=True, exist_ok=True)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # each run records its own warnings
+        presets = {s: load(s, plan.controllers[0], plan.quick) for s in plan.scenarios}
+        full = {s: load(s, plan.controllers[0]).duration for s in plan.scenarios}
+    say(f"{len(plan.pairs())} runs on {plan.workers()} worker(s) (the first use of a "
+        "controller compiles its two-axis kernel)")
+    cases = run_all(plan, on_done=lambda c: say(
+        f"{c.scenario} / {c.controller}: {c.status} ({c.elapsed_s:.1f} s)"))
+    sections, data = [], {}
+    for sid in plan.scenarios:
+        mine = [c for c in cases if c.scenario == sid]
+        sc = presets[sid]
+        quick_from = full[sid] if sc.duration < full[sid] else None
+        rows = assumption_rows(sid, sc, quick_from)
+        section = {
+            "id": sid, "purpose": purpose(sc), "rows": table_rows(mine),
+            "findings": findings({c.controller: c.metrics for c in mine if c.ok},
+                                 {c.controller: c.message for c in mine if not c.ok},
+                                 sc.rig.drive_limit if sc.rig.mode == "rig" else None),
+            "figures": _figures(out, sid, mine), "assumptions": rows,
+            "warnings": sorted({w for c in mine for w in c.warnings}),
+        }
+        sections.append(section)
+        data[sid] = {
+            "duration_s": sc.duration, "assumptions": dict(rows),
+            "runs": {c.controller: {"status": c.status, "message": c.message,
+                                    "metrics": c.metrics, "warnings": c.warnings,
+                                    "elapsed_s": round(c.elapsed_s, 3)} for c in mine},
+        }
+    best = {s["id"]: _best(cases, s["id"]) for s in sections}
+    elapsed = time.perf_counter() - start
+    context = {"title": TITLE, "command": command, "version": version("eots"),
+               "date": dt.date.today().isoformat(), "elapsed": elapsed,
+               "intro": INTRO.format(transient=TRANSIENT_S), "overall": overall(best),
+               "header": HEADER, "scenarios": sections}
+    files = [out / "stabilization.md", out / "stabilization.html", out / "stabilization.json"]
+    files[0].write_text(render(MARKDOWN, context, html=False))
+    for s in sections:
+        for f in s["figures"]:
+            f["base64"] = base64.b64encode((out / f["path"]).read_bytes()).decode()
+    files[1].write_text(render(HTML, context, html=True))
+    meta = {"command": command, "eots_version": version("eots"), "quick": plan.quick,
+            "quick_duration_s": QUICK_DURATION_S if plan.quick else None,
+            "jobs": plan.workers(), "elapsed_s": round(elapsed, 2),
+            "date": dt.datetime.now(dt.UTC).isoformat(timespec="seconds"),
+            "table_columns": {h: list(p) for h, p in COLUMNS}}
+    files[2].write_text(json.dumps({"meta": meta, "scenarios": data}, indent=1) + "\n")
+    say("page written")
+    figure_files = [out / f["path"] for s in sections for f in s["figures"]]
+    return Page(files + figure_files, cases, time.perf_counter() - start)
+
+
+def _best(cases: Sequence[Case], scenario: str) -> str | None:
+    ok = [c for c in cases if c.scenario == scenario and c.ok]
+    return min(ok, key=lambda c: c.metrics["los_rms_urad"]["total"]).controller if ok else None
+
+
+def _figures(out: Path, scenario: str, cases: Sequence[Case]) -> list[dict[str, str]]:
+    traces = {c.controller: c.signals for c in cases if c.ok}
+    labels = {c.controller: label(c.controller) for c in cases}
+    missing = [label(c.controller) for c in cases if not c.ok]
+    note = f"; no curve for {', '.join(missing)} (diverged)" if missing else ""
+    los = f"figures/{scenario}-los.png"
+    figures.save(figures.los_error_figure(
+        f"{scenario}: |LOS error| per axis (log scale){note}", traces, labels, TRANSIENT_S),
+        out / los)
+    iso = {c.controller: c.metrics["isolation_db"][RATE_AXIS] for c in cases if c.ok}
+    rate_labels = {c: f"{labels[c]}, isolation {v:.3g} dB" if v is not None
+                   else f"{labels[c]}, isolation —" for c, v in iso.items()}
+    spread = figures.locked_rate_spread(traces, RATE_AXIS)
+    bin_s = figures.bin_length(next(iter(traces.values()))["t"]) if traces else 0.0
+    rate = f"figures/{scenario}-rate.png"
+    figures.save(figures.rate_figure(
+        f"{scenario}: LOS {RATE_AXIS} rate against the locked-gimbal rate{note}", traces,
+        labels, RATE_AXIS, TRANSIENT_S, rate_labels), out / rate)
+    return [
+        {"path": los, "caption": f"{scenario}: |LOS error| in elevation and cross-elevation "
+                                 "of each controller, µrad on a log scale: its peak over "
+                                 f"each {bin_s * 1e3:.3g} ms."},
+        {"path": rate, "caption": f"{scenario}: top, the rate about the LOS {RATE_AXIS} axis "
+                                  "the locked gimbal would see (base rate; the runs' locked "
+                                  f"rates differ by at most {spread * 1e3:.2g} mrad/s); "
+                                  "bottom, the LOS inertial rate of each controller, with "
+                                  "its isolation."},
+    ]

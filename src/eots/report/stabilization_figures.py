@@ -1,0 +1,129 @@
+"""Figures of the stabilisation page (docs/gimbal.md §4, §7).
+
+Per scenario: the LOS error |err_el| and |err_xel| (G14) of each controller on a log
+scale in µrad, drawn as its peak over short bins (:data:`BINS` per run: the raw |e| dips
+to zero at every sign change and hides the level), the start-up second (left out of
+the metrics) shaded; and the LOS
+inertial rate about one LOS axis against the rate the locked gimbal would see there
+(the base rate about that axis, ``locked_rate_*``), in mrad/s.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+import numpy as np
+
+from eots.analysis.los import URAD
+
+DPI = 110
+LEGEND_LOC = "upper right"  # "best" is slow on 60 000-sample signals
+#: the log axis spans this fraction of the largest peak up to it
+LOG_FLOOR = 1e-3
+BINS = 400
+AXIS_NAMES = {"el": "elevation", "xel": "cross-elevation"}
+Traces = Mapping[str, Mapping[str, np.ndarray]]
+"""controller -> signals (``t``, ``los_el``, ``los_xel``, ``los_rate_*``, ``locked_rate_*``)."""
+
+
+def _shade_startup(ax, transient_s: float, label: bool) -> None:
+    ax.axvspan(0.0, transient_s, color="0.88", zorder=0,
+               label=f"first {transient_s:g} s: start-up, not in the metrics" if label else None)
+
+
+def peak_envelope(t: np.ndarray, x: np.ndarray, bins: int = BINS
+                  ) -> tuple[np.ndarray, np.ndarray]:
+    """(bin edges, max |x| per bin) over ``bins`` bins of equal length (at least one
+    sample each) spanning ``t``."""
+    n = max(1, min(bins, len(t)))
+    index = np.linspace(0, len(t), n + 1).astype(int)
+    peaks = np.maximum.reduceat(np.abs(x), index[:-1])
+    edges = np.append(t[index[:-1]], t[-1])
+    return edges, peaks
+
+
+def bin_length(t: np.ndarray, bins: int = BINS) -> float:
+    return float(t[-1] - t[0]) / max(1, min(bins, len(t)))
+
+
+def los_error_figure(title: str, traces: Traces, labels: Mapping[str, str],
+                     transient_s: float):
+    """|LOS error| per LOS axis (two panels), one line per controller: the peak over
+    each of :data:`BINS` bins, log µrad."""
+    fig, axes = plt.subplots(2, 1, sharex=True, figsize=(9, 5.6))
+    peak = max((float(np.max(np.abs(s[f"los_{a}"]))) for s in traces.values()
+                for a in ("el", "xel")), default=0.0) * URAD
+    for ax, axis in zip(axes, ("el", "xel"), strict=True):
+        _shade_startup(ax, transient_s, axis == "el")
+        for i, (controller, s) in enumerate(traces.items()):
+            edges, peaks = peak_envelope(s["t"], s[f"los_{axis}"])
+            ax.stairs(peaks * URAD, edges, lw=1.0, color=f"C{i}", baseline=None,
+                      label=labels[controller])
+        ax.set_yscale("log")
+        if peak > 0:
+            ax.set_ylim(peak * LOG_FLOOR, peak * 2)
+        ax.set_ylabel(f"peak |LOS error {axis}| [µrad]", fontsize=8)
+        ax.set_title(f"{AXIS_NAMES[axis]} (err_{axis} > 0: LOS "
+                     f"{'above' if axis == 'el' else 'right of'} the target)", fontsize=8)
+        ax.grid(alpha=0.3, which="both")
+    if not traces:
+        axes[0].text(0.5, 0.5, "every run of this scenario diverged", ha="center",
+                     va="center", transform=axes[0].transAxes)
+    axes[0].legend(fontsize=7, ncols=4, loc=LEGEND_LOC)
+    axes[-1].set_xlabel("time [s]")
+    fig.suptitle(title, fontsize=9)
+    fig.tight_layout()
+    return fig
+
+
+def locked_rate_spread(traces: Traces, axis: str) -> float:
+    """Largest difference, rad/s, between the runs' locked-gimbal rates about ``axis``
+    (they differ only through the gimbal angles each run reached)."""
+    rates = [s[f"locked_rate_{axis}"] for s in traces.values()]
+    n = min((len(r) for r in rates), default=0)
+    if len(rates) < 2 or n == 0:
+        return 0.0
+    stack = np.vstack([r[:n] for r in rates])
+    return float(np.max(stack.max(axis=0) - stack.min(axis=0)))
+
+
+def rate_figure(title: str, traces: Traces, labels: Mapping[str, str], axis: str,
+                transient_s: float, legends: Mapping[str, str] | None = None):
+    """Top: the locked-gimbal (base) rate about LOS ``axis``; bottom: the LOS inertial
+    rate about it, per controller (mrad/s, each panel on its own scale; ``legends``:
+    the bottom panel's labels, default ``labels``)."""
+    legends = legends or labels
+    fig, (top, bottom) = plt.subplots(2, 1, sharex=True, figsize=(9, 5.6))
+    for ax in (top, bottom):
+        _shade_startup(ax, transient_s, ax is top)
+    if traces:
+        first = next(iter(traces))
+        s = traces[first]
+        top.plot(s["t"], s[f"locked_rate_{axis}"] * 1e3, lw=0.8, color="k",
+                 label=f"locked gimbal (base rate about the LOS {axis} axis), "
+                       f"{labels[first]} run")
+    # the largest LOS rate first, so the smallest is drawn on top
+    order = sorted(traces, key=lambda c: -float(np.std(traces[c][f"los_rate_{axis}"])))
+    for controller in order:
+        s = traces[controller]
+        i = list(traces).index(controller)
+        bottom.plot(s["t"], s[f"los_rate_{axis}"] * 1e3, lw=0.6, color=f"C{i}",
+                    label=legends[controller])
+    top.set_ylabel(f"locked rate {axis} [mrad/s]", fontsize=8)
+    bottom.set_ylabel(f"LOS rate {axis} [mrad/s]", fontsize=8)
+    for ax in (top, bottom):
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7, ncols=2, loc=LEGEND_LOC)
+    bottom.set_xlabel("time [s]")
+    fig.suptitle(title, fontsize=9)
+    fig.tight_layout()
+    return fig
+
+
+def save(fig, path) -> None:
+    fig.savefig(path, dpi=DPI)
+    plt.close(fig)

@@ -1,0 +1,196 @@
+"""Templates and findings text of the stabilisation page (``eots.report.stabilization``).
+
+The findings are sentences built from the measured numbers (rankings, ratios, ranges),
+so they follow the runs; nothing in them is written in advance.
+"""
+# ruff: noqa: E501  (template text: one template line per output line)
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from typing import Any
+
+import jinja2
+
+LABELS = {"nftsm": "NFTSM", "aibsm": "AIBSM", "pid": "PID"}
+
+INTRO = (
+    "Each scenario runs once per controller, the same law on both gimbal axes with its own "
+    "gains per axis, on the rig (sampled loop, encoder, drive limit, one-sample delay) with "
+    "rate gyros on the elevation gimbal (docs/gimbal.md). The LOS error is the line of sight "
+    "minus the target direction (docs/gimbal.md §4, G14): elevation (el) and "
+    "cross-elevation (xel), in µrad; total is √(el² + xel²). Isolation is the base rate the "
+    "locked gimbal would put on the LOS over the LOS inertial rate, 20 log10 of their ratio "
+    "(docs/gimbal.md §7): the worst of the base-motion frequencies for sines, the band value "
+    "for random motion; higher is better. The axis errors are each gimbal axis's inertial "
+    "angle minus its reference; RMS U is the RMS drive voltage per gimbal axis. "
+    "The metrics leave out the first {transient:g} s (start-up of the estimators and rate "
+    "filters), shaded in the figures.")
+
+
+#: LOS RMS over the axes' own RMS error above which the findings say the LOS error lies
+#: mostly outside the loops (the axis error is then under half the LOS error)
+OUTSIDE_LOOPS_RATIO = 2.0
+
+
+def label(controller: str) -> str:
+    return LABELS.get(controller, controller.upper())
+
+
+def sig(x: float, digits: int = 3) -> str:
+    """``x`` to ``digits`` significant digits, without an exponent for ordinary sizes."""
+    return f"{float(f'{x:.{digits}g}'):g}"
+
+
+def _urad(x: float) -> str:
+    return f"{sig(x)} µrad"
+
+
+def _range(values: Sequence[float], unit: str) -> str:
+    lo, hi = sig(min(values)), sig(max(values))
+    unit = unit if unit == "×" else f" {unit}"
+    return f"{lo}{unit}" if lo == hi else f"{lo} to {hi}{unit}"
+
+
+def _ratio(x: float) -> str:
+    return f"{x:.2f}×" if x < 10 else f"{sig(x)}×"
+
+
+def findings(metrics: Mapping[str, dict[str, Any]], failed: Mapping[str, str],
+             drive_limit: float | None) -> list[str]:
+    """Sentences on one scenario from its runs' :func:`summary` (controller -> metrics)
+    and the runs that diverged (controller -> message)."""
+    out = []
+    if metrics:
+        ranked = sorted(metrics, key=lambda c: metrics[c]["los_rms_urad"]["total"])
+        best = metrics[ranked[0]]["los_rms_urad"]["total"]
+        parts = [f"{label(ranked[0])} {_urad(best)}"]
+        for c in ranked[1:]:
+            v = metrics[c]["los_rms_urad"]["total"]
+            parts.append(f"{label(c)} {_urad(v)} ({_ratio(v / best)} {label(ranked[0])}'s)"
+                         if best > 0 else f"{label(c)} {_urad(v)}")
+        out.append("Total LOS RMS error, lowest first: " + ", ".join(parts) + ".")
+        peaks = sorted(metrics, key=lambda c: metrics[c]["los_peak_urad"]["total"])
+        if len(peaks) > 1:
+            out.append(f"Peak total error: lowest {label(peaks[0])} "
+                       f"({_urad(metrics[peaks[0]]['los_peak_urad']['total'])}), highest "
+                       f"{label(peaks[-1])} ({_urad(metrics[peaks[-1]]['los_peak_urad']['total'])}).")
+        by_axis = {"elevation": [], "cross-elevation": []}
+        for c in ranked:
+            rms = metrics[c]["los_rms_urad"]
+            by_axis["elevation" if rms["el"] >= rms["xel"] else "cross-elevation"].append(label(c))
+        out.append("The larger RMS share is " + " and ".join(
+            f"in {axis} for {', '.join(names)}" for axis, names in by_axis.items() if names) + ".")
+        out += _loops(metrics)
+        out += _isolation(metrics)
+        volts = ", ".join(
+            f"{axis} {_range([metrics[c][f'rms_control_V_{key}'] for c in metrics], 'V')}"
+            for axis, key in (("azimuth", "az"), ("elevation", "el")))
+        limit = f" against a ±{drive_limit:g} V drive limit" if drive_limit else ""
+        out.append(f"RMS drive voltage: {volts}{limit}.")
+    for c, message in failed.items():
+        out.append(f"{label(c)} diverged: {message}")
+    return out
+
+
+def _loops(metrics: Mapping[str, dict[str, Any]]) -> list[str]:
+    """The LOS error against the gimbal axes' own error (inertial angle − reference)."""
+    ratios = []
+    for m in metrics.values():
+        axes = math.hypot(m["rms_error_urad_az"], m["rms_error_urad_el"])
+        if axes > 0:
+            ratios.append(m["los_rms_urad"]["total"] / axes)
+    if not ratios:
+        return []
+    out = [f"Total LOS RMS over the axes' own RMS error (inertial angle − reference, "
+           f"√(az² + el²)): {_range(ratios, '×')}."]
+    if max(ratios) > OUTSIDE_LOOPS_RATIO:
+        out.append("The axes follow their references (inertial angles about the gimbal axes) "
+                   "more closely than the LOS follows the target: most of that LOS error lies "
+                   "between the references and the target direction, not in the loops.")
+    return out
+
+
+def _isolation(metrics: Mapping[str, dict[str, Any]]) -> list[str]:
+    out, notes = [], set()
+    for axis, name in (("el", "elevation"), ("xel", "cross-elevation")):
+        values = {c: m["isolation_db"][axis] for c, m in metrics.items()
+                  if m["isolation_db"][axis] is not None}
+        notes |= {m.get("isolation_note", {}).get(axis) for m in metrics.values()
+                  if m["isolation_db"][axis] is None} - {None}
+        if values:
+            top = max(values, key=values.get)
+            out.append(f"Isolation in {name}: {_range(list(values.values()), 'dB')}, highest "
+                       f"for {label(top)}.")
+    if notes:
+        out.append("Isolation not computed where marked —: " + "; ".join(sorted(notes)) + ".")
+    return out
+
+
+def overall(best: Mapping[str, str | None]) -> str:
+    """Which controller has the lowest total LOS RMS per scenario (scenario -> id)."""
+    wins: dict[str, list[str]] = {}
+    for scenario, c in best.items():
+        wins.setdefault(label(c) if c else "no controller (all diverged)", []).append(scenario)
+    return "Lowest total LOS RMS error: " + "; ".join(
+        f"{who} on {', '.join(s)} ({len(s)} of {len(best)})" for who, s in wins.items()) + "."
+
+
+MARKDOWN = """# {{ title }}
+
+Generated by `{{ command }}` on {{ date }} in {{ "%.0f" | format(elapsed) }} s (eots {{ version }}).
+
+{{ intro }}
+
+{{ overall }}
+{% for s in scenarios %}
+## {{ s.id }}: {{ s.purpose }}
+
+{{ s.findings | join(" ") }}
+
+| {{ header | join(" | ") }} |
+|{% for _ in header %}---|{% endfor %}
+{% for row in s.rows %}| {{ row | map("cell") | join(" | ") }} |
+{% endfor %}
+{% for f in s.figures %}
+![{{ f.caption }}]({{ f.path }})
+
+*{{ f.caption }}*
+{% endfor %}
+### Assumptions of {{ s.id }}
+
+| | |
+|---|---|
+{% for k, v in s.assumptions %}| {{ k | cell }} | {{ v | cell }} |
+{% endfor %}{% if s.warnings %}
+Warnings raised while loading or running: {{ s.warnings | join("; ") }}.
+{% endif %}{% endfor %}"""
+
+HTML = """<!DOCTYPE html>
+<html lang="en"><head><meta charset="utf-8"><title>{{ title }}</title>
+<style>body { font-family: system-ui, sans-serif; max-width: 1100px; margin: 2em auto; padding: 0 1em; }
+table { border-collapse: collapse; font-size: 0.85em; margin: 0.5em 0; } th, td { border: 1px solid #bbb; padding: 0.25em 0.5em; }
+th { background: #eee; } td.num { text-align: right; } img { max-width: 100%; } figcaption { font-size: 0.85em; color: #444; }</style></head><body>
+<h1>{{ title }}</h1>
+<p>Generated by <code>{{ command }}</code> on {{ date }} in {{ "%.0f" | format(elapsed) }} s (eots {{ version }}).</p>
+<p>{{ intro }}</p>
+<p>{{ overall }}</p>
+{% for s in scenarios %}<h2>{{ s.id }}: {{ s.purpose }}</h2>
+<p>{{ s.findings | join(" ") }}</p>
+<table><tr>{% for h in header %}<th>{{ h }}</th>{% endfor %}</tr>
+{% for row in s.rows %}<tr>{% for c in row %}<td{% if not loop.first %} class="num"{% endif %}>{{ c }}</td>{% endfor %}</tr>
+{% endfor %}</table>
+{% for f in s.figures %}<figure><img alt="{{ f.caption }}" src="data:image/png;base64,{{ f.base64 }}"><figcaption>{{ f.caption }}</figcaption></figure>
+{% endfor %}<h3>Assumptions of {{ s.id }}</h3>
+<table>{% for k, v in s.assumptions %}<tr><th>{{ k }}</th><td>{{ v }}</td></tr>{% endfor %}</table>
+{% if s.warnings %}<p>Warnings raised while loading or running: {{ s.warnings | join("; ") }}.</p>{% endif %}
+{% endfor %}</body></html>
+"""
+
+
+def render(template: str, context: dict, *, html: bool) -> str:
+    env = jinja2.Environment(autoescape=html, undefined=jinja2.StrictUndefined,
+                             keep_trailing_newline=True)
+    env.filters["cell"] = lambda value: str(value).replace("|", r"\|")  # Markdown cells
+    return env.from_string(template).render(**context)

@@ -1,0 +1,162 @@
+"""`eots report stabilization --quick` end to end (issue 8 item 5; docs/gimbal.md §7)."""
+
+from __future__ import annotations
+
+import json
+import math
+import re
+
+import matplotlib.image
+import pytest
+from typer.testing import CliRunner
+
+import eots
+from eots.analysis.metrics import summary
+from eots.cli.main import app
+from eots.config.gimbal_scenario import GimbalScenario
+
+SCENARIOS = ("stab-ship", "stab-vehicle", "track-ship")
+CONTROLLERS = {"NFTSM": "nftsm", "AIBSM": "aibsm", "PID": "pid"}
+QUICK_S = 10.0
+PNG = b"\x89PNG\r\n\x1a\n"
+#: the page's column headers and where summary() keeps each value
+COLUMN_KEYS = {
+    "RMS el [µrad]": ("los_rms_urad", "el"), "RMS xel [µrad]": ("los_rms_urad", "xel"),
+    "RMS total [µrad]": ("los_rms_urad", "total"), "peak el [µrad]": ("los_peak_urad", "el"),
+    "peak xel [µrad]": ("los_peak_urad", "xel"), "peak total [µrad]": ("los_peak_urad", "total"),
+    "isolation el [dB]": ("isolation_db", "el"), "isolation xel [dB]": ("isolation_db", "xel"),
+    "axis error az RMS [µrad]": ("rms_error_urad_az",),
+    "axis error el RMS [µrad]": ("rms_error_urad_el",),
+    "RMS U az [V]": ("rms_control_V_az",), "RMS U el [V]": ("rms_control_V_el",),
+}
+#: a cell printed to 4 significant digits is within half a unit of the 4th digit
+CELL_REL = 5e-4
+
+
+@pytest.fixture(scope="module")
+def page(tmp_path_factory):
+    out = tmp_path_factory.mktemp("stabilization")
+    done = CliRunner().invoke(app, ["report", "stabilization", "--quick", "--jobs", "2",
+                                    "--out", str(out)])
+    assert done.exit_code == 0, done.output
+    return out
+
+
+@pytest.fixture(scope="module")
+def reference_metrics():
+    """summary() of the same quick runs, simulated here in this process."""
+    metrics = {}
+    for sid in SCENARIOS:
+        for ctl in CONTROLLERS.values():
+            sc = eots.load_scenario(sid, ctl)
+            sc = GimbalScenario.model_validate(sc.model_dump()
+                                               | {"duration": min(sc.duration, QUICK_S)})
+            metrics[sid, ctl] = summary(eots.simulate(sc))
+    return metrics
+
+
+def _at(metrics: dict, path: tuple[str, ...]):
+    for key in path:
+        metrics = metrics[key]
+    return metrics
+
+
+def _tables(md: str) -> dict[str, list[dict[str, str]]]:
+    """Scenario -> rows of its results table (header -> cell), from the Markdown."""
+    tables = {}
+    for section in re.split(r"^## ", md, flags=re.M)[1:]:
+        sid = section.split(":", 1)[0]
+        lines = [ln for ln in section.splitlines() if ln.startswith("| controller |")
+                 or ln.startswith(tuple(f"| {label} |" for label in CONTROLLERS))]
+        header = [c.strip() for c in lines[0].strip("|").split("|")]
+        tables[sid] = [dict(zip(header, (c.strip() for c in ln.strip("|").split("|")),
+                                strict=True)) for ln in lines[1:]]
+    return tables
+
+
+def test_writes_the_page_and_a_complete_manifest(page) -> None:
+    for name in ("stabilization.md", "stabilization.html", "stabilization.json"):
+        assert (page / name).stat().st_size > 0
+    manifest = json.loads((page / "eots-manifest.json").read_text())
+    assert manifest["complete"] is True
+    assert manifest["command"] == "eots report stabilization --quick"
+    figures = sorted(p.relative_to(page).as_posix() for p in (page / "figures").iterdir())
+    assert figures == sorted(f"figures/{s}-{kind}.png" for s in SCENARIOS
+                             for kind in ("los", "rate"))
+    assert set(figures) <= set(manifest["files"])
+
+
+def test_every_figure_is_a_png_linked_and_embedded(page) -> None:
+    md = (page / "stabilization.md").read_text()
+    html = (page / "stabilization.html").read_text()
+    figures = sorted((page / "figures").iterdir())
+    for path in figures:
+        assert path.read_bytes()[:8] == PNG, path
+        height, width = matplotlib.image.imread(path).shape[:2]
+        assert width > 500 and height > 300, path
+        assert f"]({path.relative_to(page).as_posix()})" in md
+    assert html.count('src="data:image/png;base64,') == len(figures)
+
+
+def test_table_numbers_equal_summary_of_the_same_runs(page, reference_metrics) -> None:
+    tables = _tables((page / "stabilization.md").read_text())
+    assert set(tables) == set(SCENARIOS)
+    data = json.loads((page / "stabilization.json").read_text())["scenarios"]
+    for sid, rows in tables.items():
+        assert [r["controller"] for r in rows] == list(CONTROLLERS)
+        for row in rows:
+            ctl = CONTROLLERS[row["controller"]]
+            expected = reference_metrics[sid, ctl]
+            run = data[sid]["runs"][ctl]
+            assert run["status"] == "ok"
+            for header, path in COLUMN_KEYS.items():
+                want, got = _at(expected, path), _at(run["metrics"], path)
+                if want is None:
+                    assert got is None and row[header] == "—", (sid, ctl, header)
+                else:  # the same seeded run, here and in a worker process
+                    assert got == pytest.approx(want, rel=1e-12), (sid, ctl, header)
+                    assert float(row[header]) == pytest.approx(want, rel=CELL_REL), \
+                        (sid, ctl, header)
+
+
+def test_isolation_defined_on_the_vehicle_explained_on_the_short_ship_runs(
+        reference_metrics) -> None:
+    # 10 s is shorter than one period of the ship's 0.07 Hz yaw: no isolation, a reason
+    ship = reference_metrics["stab-ship", "aibsm"]
+    assert ship["isolation_db"] == {"el": None, "xel": None}
+    assert "shorter than one period" in ship["isolation_note"]["el"]
+    vehicle = reference_metrics["stab-vehicle", "aibsm"]
+    assert all(math.isfinite(vehicle["isolation_db"][a]) for a in ("el", "xel"))
+
+
+def test_findings_follow_the_numbers(page, reference_metrics) -> None:
+    md = (page / "stabilization.md").read_text()
+    for sid in SCENARIOS:
+        section = md.split(f"## {sid}:", 1)[1]
+        best = min(CONTROLLERS, key=lambda c: reference_metrics[sid, CONTROLLERS[c]]
+                   ["los_rms_urad"]["total"])
+        assert f"Total LOS RMS error, lowest first: {best} " in section
+
+
+def test_assumptions_are_printed_from_the_scenarios(page) -> None:
+    md = (page / "stabilization.md").read_text()
+    for text in ("eots-2axis", "preset 'ship'", "preset 'vehicle'", "bandwidth 100 Hz",
+                 "noise density 0.002 °/s/√Hz", "1 ms ZOH, encoder 0.01°, drive ±24 V",
+                 "10 s (--quick; the preset runs 60 s)", "ramp 1°/s from 1 s"):
+        assert text in md, text
+
+
+def test_refuses_a_foreign_folder_without_force(tmp_path) -> None:
+    (tmp_path / "notes.txt").write_text("mine")
+    done = CliRunner().invoke(app, ["report", "stabilization", "--quick", "--out",
+                                    str(tmp_path)])
+    assert done.exit_code == 2
+    errors = [ln for ln in done.stderr.splitlines() if ln.startswith("error:")]
+    assert len(errors) == 1 and "--force" in errors[0], done.stderr
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["notes.txt"]
+
+
+def test_report_group_lists_both_pages() -> None:
+    done = CliRunner().invoke(app, ["report", "--help"])
+    assert done.exit_code == 0
+    assert "frequency" in done.output and "stabilization" in done.output
