@@ -160,3 +160,22 @@ def test_report_group_lists_both_pages() -> None:
     done = CliRunner().invoke(app, ["report", "--help"])
     assert done.exit_code == 0
     assert "frequency" in done.output and "stabilization" in done.output
+
+
+def test_a_diverged_run_is_kept_in_the_table_findings_and_figures(page, tmp_path) -> None:
+    from eots.report import stabilization as stab
+
+    data = json.loads((page / "stabilization.json").read_text())["scenarios"]
+    ok = [stab.Case("stab-ship", c, "ok", metrics=data["stab-ship"]["runs"][c]["metrics"])
+          for c in ("nftsm", "aibsm")]
+    lost = stab.Case("stab-ship", "pid", "diverged", message="diverged at t = 3 s")
+    rows = stab.table_rows([*ok, lost])
+    assert rows[2][:2] == ["PID", "diverged"] and set(rows[2][2:]) == {"—"}
+    assert len(rows[2]) == len(stab.HEADER)
+    text = " ".join(stab.findings({c.controller: c.metrics for c in ok},
+                                  {"pid": lost.message}, 24.0))
+    assert "PID diverged: diverged at t = 3 s" in text
+    (tmp_path / "figures").mkdir()
+    entries = stab._figures(tmp_path, "stab-ship", [lost])  # no run to draw
+    for e in entries:
+        assert (tmp_path / e["path"]).read_bytes()[:8] == PNG

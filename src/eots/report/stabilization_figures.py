@@ -115,9 +115,13 @@ def rate_figure(title: str, traces: Traces, labels: Mapping[str, str], axis: str
                     label=legends[controller])
     top.set_ylabel(f"locked rate {axis} [mrad/s]", fontsize=8)
     bottom.set_ylabel(f"LOS rate {axis} [mrad/s]", fontsize=8)
+    if not traces:
+        bottom.text(0.5, 0.5, "every run of this scenario diverged", ha="center",
+                    va="center", transform=bottom.transAxes)
     for ax in (top, bottom):
         ax.grid(alpha=0.3)
-        ax.legend(fontsize=7, ncols=2, loc=LEGEND_LOC)
+        if ax.get_legend_handles_labels()[0]:
+            ax.legend(fontsize=7, ncols=2, loc=LEGEND_LOC)
     bottom.set_xlabel("time [s]")
     fig.suptitle(title, fontsize=9)
     fig.tight_layout()
