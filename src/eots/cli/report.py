@@ -15,7 +15,10 @@ import typer
 
 from eots.cli.report_frequency import frequency
 
-report_app = typer.Typer(no_args_is_help=True, help="report pages beyond `eots reproduce`")
+#: starts with the line ``eots --help`` shows (COMMANDS in eots.cli.main)
+report_app = typer.Typer(no_args_is_help=True,
+                         help="Extra reports: frequency (bandwidth, rejection), stabilization "
+                              "(two-axis LOS).")
 report_app.command("frequency")(frequency)
 
 
