@@ -17,8 +17,8 @@ from eots.cli.report_frequency import frequency
 
 #: starts with the line ``eots --help`` shows (COMMANDS in eots.cli.main)
 report_app = typer.Typer(no_args_is_help=True,
-                         help="Extra reports: frequency (bandwidth, rejection), stabilization "
-                              "(two-axis LOS).")
+                         help="report pages beyond `eots reproduce`: frequency response, "
+                              "two-axis LOS stabilization.")
 report_app.command("frequency")(frequency)
 
 

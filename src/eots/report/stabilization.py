@@ -34,6 +34,7 @@ from eots.config.gimbal_scenario import GimbalScenario
 from eots.config.presets import ConfigError, load_scenario
 from eots.parallel import process_pool
 from eots.report import stabilization_figures as figures
+from eots.report.plotting import window_label
 from eots.report.stabilization_assumptions import assumption_rows
 from eots.report.stabilization_templates import (
     HTML,
@@ -269,15 +270,15 @@ def _figures(out: Path, scenario: str, cases: Sequence[Case]) -> list[dict[str, 
     rate_labels = {c: f"{labels[c]}, isolation {v:.3g} dB" if v is not None
                    else f"{labels[c]}, isolation —" for c, v in iso.items()}
     spread = figures.locked_rate_spread(traces, RATE_AXIS)
-    bin_s = figures.bin_length(next(iter(traces.values()))["t"]) if traces else 0.0
+    window = window_label(next(iter(traces.values()))["t"]) if traces else "window"
     rate = f"figures/{scenario}-rate.png"
     figures.save(figures.rate_figure(
         f"{scenario}: LOS {RATE_AXIS} rate against the locked-gimbal rate{note}", traces,
         labels, RATE_AXIS, TRANSIENT_S, rate_labels), out / rate)
     return [
         {"path": los, "caption": f"{scenario}: |LOS error| in elevation and cross-elevation "
-                                 "of each controller, µrad on a log scale: its peak over "
-                                 f"each {bin_s * 1e3:.3g} ms."},
+                                 "of each controller, µrad on a log scale: its peak in "
+                                 f"each {window}."},
         {"path": rate, "caption": f"{scenario}: top, the rate about the LOS {RATE_AXIS} axis "
                                   "the locked gimbal would see (base rate; the runs' locked "
                                   f"rates differ by at most {spread * 1e3:.2g} mrad/s); "

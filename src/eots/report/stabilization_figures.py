@@ -1,9 +1,9 @@
 """Figures of the stabilisation page (docs/gimbal.md §4, §7).
 
 Per scenario: the LOS error |err_el| and |err_xel| (G14) of each controller on a log
-scale in µrad, drawn as its peak over short bins (:data:`BINS` per run: the raw |e| dips
-to zero at every sign change and hides the level), the start-up second (left out of
-the metrics) shaded; and the LOS
+scale in µrad, drawn as its peak over short windows (:func:`eots.report.plotting.envelope`,
+600 per run: the raw |e| dips to zero at every sign change and hides the level), the
+start-up second (left out of the metrics) shaded; and the LOS
 inertial rate about one LOS axis against the rate the locked gimbal would see there
 (the base rate about that axis, ``locked_rate_*``), in mrad/s.
 """
@@ -19,12 +19,12 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from eots.analysis.los import URAD
+from eots.report.plotting import envelope
 
 DPI = 110
 LEGEND_LOC = "upper right"  # "best" is slow on 60 000-sample signals
 #: the log axis spans this fraction of the largest peak up to it
 LOG_FLOOR = 1e-3
-BINS = 400
 AXIS_NAMES = {"el": "elevation", "xel": "cross-elevation"}
 Traces = Mapping[str, Mapping[str, np.ndarray]]
 """controller -> signals (``t``, ``los_el``, ``los_xel``, ``los_rate_*``, ``locked_rate_*``)."""
@@ -35,34 +35,18 @@ def _shade_startup(ax, transient_s: float, label: bool) -> None:
                label=f"first {transient_s:g} s: start-up, not in the metrics" if label else None)
 
 
-def peak_envelope(t: np.ndarray, x: np.ndarray, bins: int = BINS
-                  ) -> tuple[np.ndarray, np.ndarray]:
-    """(bin edges, max |x| per bin) over ``bins`` bins of equal length (at least one
-    sample each) spanning ``t``."""
-    n = max(1, min(bins, len(t)))
-    index = np.linspace(0, len(t), n + 1).astype(int)
-    peaks = np.maximum.reduceat(np.abs(x), index[:-1])
-    edges = np.append(t[index[:-1]], t[-1])
-    return edges, peaks
-
-
-def bin_length(t: np.ndarray, bins: int = BINS) -> float:
-    return float(t[-1] - t[0]) / max(1, min(bins, len(t)))
-
-
 def los_error_figure(title: str, traces: Traces, labels: Mapping[str, str],
                      transient_s: float):
     """|LOS error| per LOS axis (two panels), one line per controller: the peak over
-    each of :data:`BINS` bins, log µrad."""
+    each window of :func:`envelope`, log µrad."""
     fig, axes = plt.subplots(2, 1, sharex=True, figsize=(9, 5.6))
     peak = max((float(np.max(np.abs(s[f"los_{a}"]))) for s in traces.values()
                 for a in ("el", "xel")), default=0.0) * URAD
     for ax, axis in zip(axes, ("el", "xel"), strict=True):
         _shade_startup(ax, transient_s, axis == "el")
         for i, (controller, s) in enumerate(traces.items()):
-            edges, peaks = peak_envelope(s["t"], s[f"los_{axis}"])
-            ax.stairs(peaks * URAD, edges, lw=1.0, color=f"C{i}", baseline=None,
-                      label=labels[controller])
+            times, _, peaks = envelope(s["t"], np.abs(s[f"los_{axis}"]))
+            ax.plot(times, peaks * URAD, lw=1.0, color=f"C{i}", label=labels[controller])
         ax.set_yscale("log")
         if peak > 0:
             ax.set_ylim(peak * LOG_FLOOR, peak * 2)
