@@ -270,7 +270,8 @@ def _figures(out: Path, scenario: str, cases: Sequence[Case]) -> list[dict[str, 
     rate_labels = {c: f"{labels[c]}, isolation {v:.3g} dB" if v is not None
                    else f"{labels[c]}, isolation —" for c, v in iso.items()}
     spread = figures.locked_rate_spread(traces, RATE_AXIS)
-    window = window_label(next(iter(traces.values()))["t"]) if traces else "window"
+    t = next(iter(traces.values()))["t"] if traces else None
+    window = window_label(t, figures.window_count(t)) if t is not None else "window"
     rate = f"figures/{scenario}-rate.png"
     figures.save(figures.rate_figure(
         f"{scenario}: LOS {RATE_AXIS} rate against the locked-gimbal rate{note}", traces,

@@ -19,7 +19,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from eots.analysis.los import URAD
-from eots.report.plotting import envelope
+from eots.report.plotting import WINDOWS, envelope
 
 DPI = 110
 LEGEND_LOC = "upper right"  # "best" is slow on 60 000-sample signals
@@ -35,6 +35,13 @@ def _shade_startup(ax, transient_s: float, label: bool) -> None:
                label=f"first {transient_s:g} s: start-up, not in the metrics" if label else None)
 
 
+def window_count(t: np.ndarray) -> int:
+    """About :data:`~eots.report.plotting.WINDOWS` windows of whole samples that leave
+    out less than one window's samples at the end (``envelope`` drops the remainder)."""
+    per = max(2, len(t) // WINDOWS)
+    return max(1, len(t) // per)
+
+
 def los_error_figure(title: str, traces: Traces, labels: Mapping[str, str],
                      transient_s: float):
     """|LOS error| per LOS axis (two panels), one line per controller: the peak over
@@ -45,7 +52,8 @@ def los_error_figure(title: str, traces: Traces, labels: Mapping[str, str],
     for ax, axis in zip(axes, ("el", "xel"), strict=True):
         _shade_startup(ax, transient_s, axis == "el")
         for i, (controller, s) in enumerate(traces.items()):
-            times, _, peaks = envelope(s["t"], np.abs(s[f"los_{axis}"]))
+            times, _, peaks = envelope(s["t"], np.abs(s[f"los_{axis}"]),
+                                       window_count(s["t"]))
             ax.plot(times, peaks * URAD, lw=1.0, color=f"C{i}", label=labels[controller])
         ax.set_yscale("log")
         if peak > 0:
