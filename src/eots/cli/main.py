@@ -33,7 +33,8 @@ COMMANDS = {
     "campaign": ("eots.cli.campaign", "Many runs of one scenario: Monte Carlo, grid."),
     "freqresp": ("eots.cli.freqresp", "Sine-stream frequency response of the closed loop, "
                                       "measured on the simulation."),
-    "report": ("eots.cli.report_frequency", "report pages beyond `eots reproduce`"),
+    "report": ("eots.cli.report", "report pages beyond `eots reproduce`: frequency "
+                                  "response, two-axis LOS stabilization."),
     "codegen": ("eots.cli.codegen", "Write C99 code of one controller's sample step, its "
                                     "constants from the configuration."),
 }
