@@ -426,7 +426,7 @@ BAD_FILES = {
         edited('base_motion = "ship"', 'base_motion = { kind = "wobble" }'),
         r"base_motion: kind must be one of constant, sines, random, table"),
     "unknown base-motion preset": (edited('base_motion = "ship"', 'base_motion = "tsunami"'),
-                                   r"unknown base preset 'tsunami'; valid: ship"),
+                                   r"unknown base-motion preset 'tsunami'; valid: ship"),
     "gyro at Nyquist": (edited('bandwidth = "100 Hz"', 'bandwidth = "500 Hz"'),
                         r"axes\.azimuth\.gyro\.bandwidth: 500 Hz is at or above the Nyquist rate "
                         r"500 Hz of the 1 ms sample period"),

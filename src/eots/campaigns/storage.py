@@ -64,11 +64,13 @@ def open_storage(path: Path) -> optuna.storages.RDBStorage:
         except (OSError, sqlalchemy.exc.SQLAlchemyError) as exc:
             # two runs creating one new storage at once: the other one made the tables
             attempt += 1
-            if "already exists" in storage_reason(exc) and attempt < SCHEMA_RACE_ATTEMPTS:
+            reason = storage_reason(exc)
+            racing = "already exists" in reason or "UNIQUE constraint failed" in reason
+            if racing and attempt < SCHEMA_RACE_ATTEMPTS:
                 time.sleep(0.2 * attempt)
                 continue
             raise StorageError(f"--storage {path}: cannot be used as an Optuna storage "
-                               f"({storage_reason(exc)})") from None
+                               f"({reason})") from None
 
 
 def storage_reason(exc: BaseException) -> str:
