@@ -106,8 +106,9 @@ def run(
         _write(result, save, plot)
     except OutputError as exc:
         raise fail(str(exc)) from None
-    if not result.success:
-        raise fail(result.message, code=EXIT_DIVERGED)
+    if not result.success:  # Ctrl-C (130, as a shell reports SIGINT) or a divergence
+        interrupted = result.meta.get("status") == "interrupted"
+        raise fail(result.message, code=130 if interrupted else EXIT_DIVERGED)
     metrics = summary(result)
     if as_json:
         typer.echo(json.dumps({k: _json_value(v) for k, v in metrics.items()}, indent=2,
@@ -122,7 +123,8 @@ def _write(result, save: Path | None, plot: Path | None) -> None:
     from eots.io.outputs import atomic_write
     from eots.sim.result import sidecar
 
-    span = f"t = 0 to {result.t[-1]:.6g} s" + ("" if result.success else ", partial: diverged")
+    span = f"t = 0 to {result.t[-1]:.6g} s" + (
+        "" if result.success else f", partial: {result.meta.get('status', 'diverged')}")
     if save:
         result.save(save)
         extra = f", scenario in {sidecar(save)}" if save.suffix == ".csv" else ""

@@ -49,6 +49,10 @@ class Sensors(Model):
 
     rate_source: Literal["encoder", "gyro", "blend"] = "gyro"
     azimuth_gyro: Literal["cross-elevation", "azimuth-axis"] = "cross-elevation"
+    #: the controllers' angle: ``navigation`` (encoder + the base's share from the vehicle's
+    #: navigation, holding the integrated gyro angles) or ``tracker`` (a video tracker: the
+    #: reference plus the LOS pointing error, what a track loop closes on; docs/gimbal.md §10)
+    angle_source: Literal["navigation", "tracker"] = "navigation"
     blend: float = Field(default=0.5, ge=0, le=1)
 
 

@@ -65,7 +65,10 @@ LOG_COLUMNS = (
     "disturbance", "angle_meas", "rate_meas", "sliding", "friction_est",
 )
 N_LOG = len(LOG_COLUMNS)  # then one row per controller state
-OK, NONFINITE, TOO_FAST = 0, 1, 2
+OK, NONFINITE, TOO_FAST, INTERRUPTED = 0, 1, 2, 3
+# the loops look at ``steps.stop[0]`` (set by another thread on Ctrl-C) every so often
+STOP_EVERY_STEPS, STOP_EVERY_SAMPLES = 4096, 256
+STATUS_NAMES = ("ok", "diverged", "diverged", "interrupted")
 
 # rows of the work array W (all in Y = [θ, p, z, …]): rates, relaxation rates, frozen
 # relaxation L0, exp(−L0 h), exp(−L0 h/2), the ETD weights (h/2)φ1(z/2), f_u, f_ab, f_c,
@@ -303,7 +306,7 @@ def _clamp(cp, X, xc):
         X[N_PLANT + i] = xc[i]
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def run_ideal(X, P, cp, signals, steps, logs):
     """Continuous controller (ideal mode). Returns (rows logged, status, time reached)."""
     n_ctrl = X.size - N_PLANT
@@ -332,10 +335,12 @@ def _ideal_loop(X, P, cp, signals, steps, logs, W, xc, dxc, rlc, out, tmp):
         status = _check(X, steps.max_rate)
         if status != OK:
             return row, status, t + h
+        if k % STOP_EVERY_STEPS == STOP_EVERY_STEPS - 1 and steps.stop[0] != 0:
+            return row, INTERRUPTED, t + h
     return row, OK, n_steps * h
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def run_rig(X, P, cp, signals, steps, rig, logs):
     """Sampled controller with ZOH (rig mode). Returns (rows logged, status, failure time)."""
     n_ctrl = X.size - N_PLANT
@@ -395,6 +400,9 @@ def _rig_loop(X, P, cp, signals, steps, rig, logs, W, Xp, xc, xlog, dxc, rlc,
             if status != OK:
                 t_end = tj + h
                 break
+        if status == OK and k % STOP_EVERY_SAMPLES == STOP_EVERY_SAMPLES - 1 \
+                and steps.stop[0] != 0:
+            status, t_end = INTERRUPTED, t + ts
         if status != OK:
             break
     for i in range(N_PLANT):

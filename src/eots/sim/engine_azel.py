@@ -35,8 +35,11 @@ from eots.sim.engine import (
     _W_ROWS,
     _XS,
     _Y,
+    INTERRUPTED,
     NONFINITE,
     OK,
+    STOP_EVERY_SAMPLES,
+    STOP_EVERY_STEPS,
     TOO_FAST,
     _evaluate,
     etd_first_stage,
@@ -103,6 +106,17 @@ def _gyros(plant, th_a, th_e, rate_a, rate_e, wx, wy, wz):
 
 
 @njit(cache=True, inline="always")
+def _tracked_angles(q0, q1, q2, q3, th_a, th_e, yd_a, yd_e):
+    """The angles a video tracker gives (``plant.tracker``): each reference plus the LOS
+    pointing error about that axis, err_xel / cos θe for azimuth and err_el for elevation
+    (eq. G14: the error is LOS − target, positive to starboard and up)."""
+    ce = math.cos(yd_e)
+    el, xel = los_error(q0, q1, q2, q3, th_a, th_e, ce * math.cos(yd_a), ce * math.sin(yd_a),
+                        -math.sin(yd_e))
+    return yd_a + xel / math.cos(th_e), yd_e + el
+
+
+@njit(cache=True, inline="always")
 def _axis_signals(ideal, sig, t):
     if ideal:
         yd, yd1, yd2 = reference_at(sig.ref_kind, sig.ref_params, sig.ref_table, t)
@@ -139,8 +153,12 @@ def _azel_rates(W, ideal, ua_hold, ue_hold, plant, cps, sig_a, sig_e, base, xca,
     g_a, g_e = _gyros(plant, th_a, th_e, rate_a, rate_e, wx, wy, wz)
     if ideal:
         n = xca.size
-        ua = _law(W, N_AZEL, cps.az, W[_XS, 6], g_a, sig_a, xca, dxc, rlc, out_a)
-        ue = _law(W, N_AZEL + n, cps.el, W[_XS, 7], g_e, sig_e, xce, dxc, rlc, out_e)
+        ang_a, ang_e = W[_XS, 6], W[_XS, 7]
+        if plant.tracker != 0.0:
+            ang_a, ang_e = _tracked_angles(W[_XS, 8], W[_XS, 9], W[_XS, 10], W[_XS, 11], th_a,
+                                           th_e, sig_a[0], sig_e[0])
+        ua = _law(W, N_AZEL, cps.az, ang_a, g_a, sig_a, xca, dxc, rlc, out_a)
+        ue = _law(W, N_AZEL + n, cps.el, ang_e, g_e, sig_e, xce, dxc, rlc, out_e)
     else:
         ua, ue = ua_hold, ue_hold
     dpa, dza, ffa, aa = momentum_rates(z_a, rate_a, ua, sig_a[3], Pa)
@@ -248,7 +266,7 @@ def _azel_clamp(cps, X, xa, xe):
         X[N_AZEL + n + i] = xe[i]
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def run_azel_ideal(X, plant, cps, signals, steps, logs):
     """Both continuous controllers (ideal mode). Returns (rows, status, time reached)."""
     n = (X.size - N_AZEL) // 2
@@ -282,17 +300,24 @@ def _azel_ideal_loop(X, plant, cps, signals, steps, logs, W, xa, xe, dxc, rlc, o
         status = _azel_check(X, steps.max_rate)
         if status != OK:
             return row, status, t + h
+        if k % STOP_EVERY_STEPS == STOP_EVERY_STEPS - 1 and steps.stop[0] != 0:
+            return row, INTERRUPTED, t + h
     return row, OK, n_steps * h
 
 
 @njit(cache=True, inline="always")
-def _measure(k, axis, sensors, rig, est, angle_true, inertial_angle, inertial_rate, gyro_state,
-             u_prev, ts):
-    """(angle, rate) the controller of ``axis`` (0 az, 1 el) reads at sample k (rig mode)."""
-    angle = angle_true + rig.noise[k]
-    if rig.resolution > 0.0:
-        angle = rig.resolution * math.floor(angle / rig.resolution + 0.5)
-    angle += inertial_angle - angle_true  # the base's share, from the navigation solution
+def _measure(k, axis, sensors, rig, est, angle_true, inertial_angle, tracked, inertial_rate,
+             gyro_state, u_prev, ts, tracker):
+    """(angle, rate) the controller of ``axis`` (0 az, 1 el) reads at sample k (rig mode):
+    the tracker's angle with the rig's angle noise, or the quantised encoder angle plus
+    the base's share from the navigation solution."""
+    if tracker:
+        angle = tracked + rig.noise[k]
+    else:
+        angle = angle_true + rig.noise[k]
+        if rig.resolution > 0.0:
+            angle = rig.resolution * math.floor(angle / rig.resolution + 0.5)
+        angle += inertial_angle - angle_true  # the base's share, from the navigation solution
     encoder_rate = estimate_rate(rig.est_kind, rig.est_params, est, k, angle, ts, u_prev)
     if sensors.rate_source == RATE_ENCODER:
         return angle, encoder_rate
@@ -310,7 +335,7 @@ def _measure(k, axis, sensors, rig, est, angle_true, inertial_angle, inertial_ra
     return angle, sensors.blend * rate + (1.0 - sensors.blend) * encoder_rate
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def run_azel_rig(X, plant, cps, signals, steps, rig_a, rig_e, sensors, logs):
     """Both controllers sampled with ZOH (rig mode). Returns (rows, status, failure time)."""
     n = (X.size - N_AZEL) // 2
@@ -345,10 +370,16 @@ def _azel_rig_loop(X, plant, cps, signals, steps, rig_a, rig_e, sensors, logs, W
         t = k * ts
         wx, wy, wz, _, _, _ = _base_at(plant.base, t)
         g_a, g_e = _gyros(plant, Xp[0], Xp[1], Xp[2], Xp[3], wx, wy, wz)
-        meas[0], meas[1] = _measure(k, 0, sensors, rig_a, est_a, Xp[0], Xp[6], g_a, gyro_state,
-                                    ua, ts)
-        meas[2], meas[3] = _measure(k, 1, sensors, rig_e, est_e, Xp[1], Xp[7], g_e, gyro_state,
-                                    ue, ts)
+        tracker = plant.tracker != 0.0
+        tr_a = tr_e = 0.0
+        if tracker:
+            yda, _, _ = reference_at(sa.ref_kind, sa.ref_params, sa.ref_table, t)
+            yde, _, _ = reference_at(se.ref_kind, se.ref_params, se.ref_table, t)
+            tr_a, tr_e = _tracked_angles(Xp[8], Xp[9], Xp[10], Xp[11], Xp[0], Xp[1], yda, yde)
+        meas[0], meas[1] = _measure(k, 0, sensors, rig_a, est_a, Xp[0], Xp[6], tr_a, g_a,
+                                    gyro_state, ua, ts, tracker)
+        meas[2], meas[3] = _measure(k, 1, sensors, rig_e, est_e, Xp[1], Xp[7], tr_e, g_e,
+                                    gyro_state, ue, ts, tracker)
         for i in range(n):
             la[i] = xa[i]
             le[i] = xe[i]
@@ -382,6 +413,9 @@ def _azel_rig_loop(X, plant, cps, signals, steps, rig_a, rig_e, sensors, logs, W
             if status != OK:
                 t_end = tj + h
                 break
+        if status == OK and k % STOP_EVERY_SAMPLES == STOP_EVERY_SAMPLES - 1 \
+                and steps.stop[0] != 0:
+            status, t_end = INTERRUPTED, t + ts
         if status != OK:
             break
     for i in range(N_AZEL):

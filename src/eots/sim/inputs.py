@@ -27,12 +27,14 @@ class Signals(NamedTuple):
 
 
 class Steps(NamedTuple):
-    """Time grid: plant step h (s), steps (ideal) or samples (rig), log decimation, |ω| limit."""
+    """Time grid: plant step h (s), steps (ideal) or samples (rig), log decimation, |ω|
+    limit, and ``stop``: one int the loops poll; non-zero asks them to return (Ctrl-C)."""
 
     h: float
     count: int
     log_every: int
     max_rate: float
+    stop: np.ndarray
 
 
 class RigInputs(NamedTuple):

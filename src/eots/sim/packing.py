@@ -128,7 +128,7 @@ def pack_rig(rig: Rig, nominal: Axis, substeps: int, n_samples: int,
 
 def pack_steps(h: float, count: int, log_every: int, max_rate: float) -> Steps:
     return Steps(h=float(h), count=int(count), log_every=int(log_every),
-                 max_rate=float(max_rate))
+                 max_rate=float(max_rate), stop=np.zeros(1, dtype=np.int64))
 
 
 def pack(scenario: Scenario) -> Packed:

@@ -21,14 +21,17 @@ RATE_SOURCES = {"encoder": 0, "gyro": 1, "blend": 2}  # engine_azel.RATE_*
 
 class AzElPlant(NamedTuple):
     """Both axes' plant records, the gimbal record, the base motion table
-    [t, ωx, ωy, ωz, ωx', ωy', ωz'] and where the azimuth gyro sits (1: on the elevation
-    gimbal, measuring the LOS cross-elevation rate; 0: on the azimuth gimbal)."""
+    [t, ωx, ωy, ωz, ωx', ωy', ωz'], where the azimuth gyro sits (1: on the elevation
+    gimbal, measuring the LOS cross-elevation rate; 0: on the azimuth gimbal) and what the
+    controllers' angle is (1: a video tracker's, reference plus LOS error; 0: encoder plus
+    navigation)."""
 
     az: np.void
     el: np.void
     gimbal: np.void
     base: np.ndarray
     xel_gyro: float
+    tracker: float
 
 
 class AzElControllers(NamedTuple):
@@ -77,7 +80,8 @@ def pack_azel(scenario: GimbalScenario) -> PackedAzEl:
                       gimbal=gimbal_record(scenario.gimbal),
                       base=np.ascontiguousarray(base_motion_table(scenario.base_motion,
                                                                   scenario.duration)),
-                      xel_gyro=float(scenario.sensors.azimuth_gyro == "cross-elevation"))
+                      xel_gyro=float(scenario.sensors.azimuth_gyro == "cross-elevation"),
+                      tracker=float(scenario.sensors.angle_source == "tracker"))
     state0 = np.concatenate([kind.initial(a.controller) for a in scenario.axes])
     return PackedAzEl(kind, plant, controllers,
                       AzElSignals(*(_signals(a, scenario.duration) for a in scenario.axes)),

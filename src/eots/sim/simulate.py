@@ -11,7 +11,17 @@ from eots.config.budget import check_run_size
 from eots.config.gimbal_scenario import GimbalScenario
 from eots.config.scenario import Scenario
 from eots.config.stability import check_scenario
-from eots.sim.engine import LOG_COLUMNS, N_LOG, N_PLANT, OK, PLANT_STATES, TOO_FAST
+from eots.sim.engine import (
+    INTERRUPTED,
+    LOG_COLUMNS,
+    N_LOG,
+    N_PLANT,
+    OK,
+    PLANT_STATES,
+    STATUS_NAMES,
+    TOO_FAST,
+)
+from eots.sim.interrupt import SimulationInterrupted, run_interruptibly
 from eots.sim.kernels import kernels_for
 from eots.sim.packing import pack, pack_rig, pack_steps
 from eots.sim.result import Result
@@ -68,8 +78,9 @@ def simulate(scenario: Scenario | GimbalScenario, *, throw: bool = True,
         n = _steps(scenario.duration, h, "duration / solver.step")
         every = max(1, _steps(solver.log_period, h, "solver.log_period / solver.step"))
         logs = np.empty((N_LOG + len(states), n // every + 1))
-        rows, status, t_end = kernels.run_ideal(X, k.plant, k.controller, k.signals,
-                                                pack_steps(h, n, every, solver.max_rate), logs)
+        steps = pack_steps(h, n, every, solver.max_rate)
+        (rows, status, t_end), _ = run_interruptibly(
+            kernels.run_ideal, (X, k.plant, k.controller, k.signals, steps, logs), steps.stop)
     else:
         ts = rig.sample_period
         substeps = max(1, math.ceil(ts / solver.step - 1e-9))
@@ -78,10 +89,11 @@ def simulate(scenario: Scenario | GimbalScenario, *, throw: bool = True,
         every = max(1, _steps(solver.log_period, h, "solver.log_period / plant step"))
         _warn_coarse_encoder(scenario)
         logs = np.empty((N_LOG + len(states), n * substeps // every + 1))
-        rows, status, t_end = kernels.run_rig(X, k.plant, k.controller, k.signals,
-                                              pack_steps(h, n, every, solver.max_rate),
-                                              pack_rig(rig, scenario.controller_model, substeps, n),
-                                              logs)
+        steps = pack_steps(h, n, every, solver.max_rate)
+        rig_inputs = pack_rig(rig, scenario.controller_model, substeps, n)
+        (rows, status, t_end), _ = run_interruptibly(
+            kernels.run_rig, (X, k.plant, k.controller, k.signals, steps, rig_inputs, logs),
+            steps.stop)
     message = ""
     if status != OK:
         message = divergence(f"scenario {scenario.name!r} ({scenario.controller.kind})", status,
@@ -91,16 +103,27 @@ def simulate(scenario: Scenario | GimbalScenario, *, throw: bool = True,
     if rig.mode == "ideal":
         signals.pop("angle_meas")
         signals.pop("rate_meas")
-    return Result(signals, scenario.model_dump(mode="json"),
+    result = Result(signals, scenario.model_dump(mode="json"),
                   {"step_s": h, "mode": rig.mode, "controller": scenario.controller_id
-                   or scenario.controller.kind, "status": "diverged" if status != OK else "ok"},
+                   or scenario.controller.kind, "status": STATUS_NAMES[status]},
                   success=status == OK, message=message)
+    return finish(result, status, throw)
+
+
+def finish(result: Result, status: int, throw: bool) -> Result:
+    """``result``, or :class:`SimulationInterrupted` carrying it after a Ctrl-C if ``throw``."""
+    if status == INTERRUPTED and throw:
+        raise SimulationInterrupted(result.message, result)
+    return result
 
 
 def divergence(what: str, status: int, t_end: float, names, X, max_rate: float,
                throw: bool) -> str:
-    """The message of a diverged run (time, cause, state); raised if ``throw``."""
+    """The message of a run that stopped early (time, cause, state); a divergence is
+    raised if ``throw`` (an interruption is raised by :func:`finish`, with the result)."""
     state = dict(zip(names, map(float, X), strict=True))
+    if status == INTERRUPTED:
+        return f"{what} interrupted (Ctrl-C) at t = {t_end:.6g} s"
     why = (f"|rate| exceeded solver.max_rate = {max_rate:g} rad/s" if status == TOO_FAST
            else "the state became non-finite")
     message = (f"{what} diverged at t = {t_end:.6g} s: {why}; state: "

@@ -8,8 +8,9 @@ import numpy as np
 
 from eots.config.budget import check_run_size
 from eots.config.gimbal_scenario import GimbalScenario
-from eots.sim.engine import OK
+from eots.sim.engine import OK, STATUS_NAMES
 from eots.sim.engine_azel import AXIS_COLUMNS, AZEL_SHARED_COLUMNS, AZEL_STATES, N_AZEL
+from eots.sim.interrupt import run_interruptibly
 from eots.sim.kernels import kernels_for
 from eots.sim.packing import pack_steps
 from eots.sim.packing_azel import pack_azel, pack_azel_rig
@@ -27,7 +28,7 @@ def column_names(states: tuple[str, ...]) -> tuple[str, ...]:
 def simulate_azel(scenario: GimbalScenario, steps_of, throw: bool,
                   allow_large: bool = False) -> Result:
     """Run the two-axis engine (``steps_of(span, step, what)`` checks whole multiples)."""
-    from eots.sim.simulate import divergence
+    from eots.sim.simulate import divergence, finish
 
     k = pack_azel(scenario)
     states = k.kind.states
@@ -44,8 +45,10 @@ def simulate_azel(scenario: GimbalScenario, steps_of, throw: bool,
         n = steps_of(scenario.duration, h, "duration / solver.step")
         every = max(1, steps_of(solver.log_period, h, "solver.log_period / solver.step"))
         logs = np.empty((rows_total, n // every + 1))
-        rows, status, t_end = kernels.run_azel_ideal(
-            X, k.plant, k.controllers, k.signals, pack_steps(h, n, every, solver.max_rate), logs)
+        steps = pack_steps(h, n, every, solver.max_rate)
+        (rows, status, t_end), _ = run_interruptibly(
+            kernels.run_azel_ideal, (X, k.plant, k.controllers, k.signals, steps, logs),
+            steps.stop)
     else:
         ts = rig.sample_period
         substeps = max(1, math.ceil(ts / solver.step - 1e-9))
@@ -54,9 +57,11 @@ def simulate_azel(scenario: GimbalScenario, steps_of, throw: bool,
         every = max(1, steps_of(solver.log_period, h, "solver.log_period / plant step"))
         logs = np.empty((rows_total, n * substeps // every + 1))
         rig_a, rig_e, sensors = pack_azel_rig(scenario, substeps, n)
-        rows, status, t_end = kernels.run_azel_rig(
-            X, k.plant, k.controllers, k.signals, pack_steps(h, n, every, solver.max_rate),
-            rig_a, rig_e, sensors, logs)
+        steps = pack_steps(h, n, every, solver.max_rate)
+        (rows, status, t_end), _ = run_interruptibly(
+            kernels.run_azel_rig,
+            (X, k.plant, k.controllers, k.signals, steps, rig_a, rig_e, sensors, logs),
+            steps.stop)
     message = ""
     if status != OK:
         names = (*AZEL_STATES, *(f"{s}_{a}" for a in ("az", "el") for s in states))
@@ -65,8 +70,9 @@ def simulate_azel(scenario: GimbalScenario, steps_of, throw: bool,
     signals = dict(zip(column_names(states), logs[:, :rows], strict=True))
     for a in ("az", "el"):
         signals[f"error_{a}"] = signals[f"inertial_angle_{a}"] - signals[f"yd_{a}"]
-    return Result(signals, scenario.model_dump(mode="json"),
+    result = Result(signals, scenario.model_dump(mode="json"),
                   {"step_s": h, "mode": rig.mode, "axes": 2,
                    "controller": scenario.controller_id or k.kind.name,
-                   "status": "diverged" if status != OK else "ok"},
+                   "status": STATUS_NAMES[status]},
                   success=status == OK, message=message)
+    return finish(result, status, throw)
