@@ -68,8 +68,12 @@ def simulate_azel(scenario: GimbalScenario, steps_of, throw: bool,
         message = divergence(f"scenario {scenario.name!r} ({k.kind.name}, two axes)", status,
                              t_end, names, X, solver.max_rate, throw)
     signals = dict(zip(column_names(states), logs[:, :rows], strict=True))
-    for a in ("az", "el"):
-        signals[f"error_{a}"] = signals[f"inertial_angle_{a}"] - signals[f"yd_{a}"]
+    if scenario.sensors.angle_source == "tracker":  # what the track loop holds: the LOS error
+        signals["error_az"] = signals["los_xel"] / np.cos(signals["angle_el"])
+        signals["error_el"] = signals["los_el"].copy()
+    else:  # what the controllers hold: their inertial angles
+        for a in ("az", "el"):
+            signals[f"error_{a}"] = signals[f"inertial_angle_{a}"] - signals[f"yd_{a}"]
     result = Result(signals, scenario.model_dump(mode="json"),
                   {"step_s": h, "mode": rig.mode, "axes": 2,
                    "controller": scenario.controller_id or k.kind.name,
