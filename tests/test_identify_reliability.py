@@ -278,3 +278,18 @@ def test_bad_noise_and_resolution_options_are_one_line_errors(tmp_path, args, ex
     result = identify(*args)
     assert result.exit_code == 2, result.output
     assert expected in result.stderr and len(result.stderr.strip().splitlines()) == 1
+
+
+def test_a_file_identify_did_not_write_is_not_replaced(tmp_path) -> None:
+    """issue 10 item 2: a user's own file named like an output survives unless --force."""
+    from eots.identify.io import write_outputs
+
+    mine = tmp_path / "identified.toml"
+    mine.write_text("# the user's own\n")
+    with pytest.raises(FileExistsError, match="identified.toml already there"):
+        write_outputs(tmp_path, {"identified.toml": b"x", "fit.json": b"{}"}, "static")
+    assert mine.read_text() == "# the user's own\n" and not (tmp_path / "fit.json").exists()
+    write_outputs(tmp_path, {"identified.toml": b"x"}, "static", force=True)
+    assert mine.read_text() == "x"
+    write_outputs(tmp_path, {"identified.toml": b"y"}, "static")  # its own now: replaced
+    assert mine.read_text() == "y"

@@ -34,6 +34,8 @@ Name = Annotated[str, typer.Option(help="name of the identified axis in its TOML
 Accept = Annotated[bool, typer.Option(
     "--accept-unreliable", help="write identified.toml and exit 0 even when a parameter is "
     "unreliable (its description names them)")]
+Force = Annotated[bool, typer.Option(
+    "--force", help="replace files in --out that an earlier eots identify did not write")]
 DIRECTION_HELP = ("both: one odd curve for both directions; positive/negative: that side "
                   "only; each: both together and each side alone")
 
@@ -59,7 +61,7 @@ def _run(job, *args, **kwargs):
 
 
 def _finish(outcome, out: Path | None, printed: dict[str, Any], as_json: bool,
-            lines: list[str], command: str, accept: bool) -> None:
+            lines: list[str], command: str, accept: bool, force: bool) -> None:
     """Print ``printed`` as JSON, or ``lines`` for a human; write the files; exit 3 when a
     parameter is unreliable and not accepted."""
     from eots.identify.io import write_outputs
@@ -67,7 +69,7 @@ def _finish(outcome, out: Path | None, printed: dict[str, Any], as_json: bool,
     typer.echo(json.dumps(printed, indent=2, allow_nan=False) if as_json else "\n".join(lines))
     if out is not None:
         try:
-            written, removed = write_outputs(out, outcome.files, command)
+            written, removed = write_outputs(out, outcome.files, command, force=force)
         except (OSError, ValueError) as exc:
             raise fail(f"cannot write to {out}: {exc}") from None
         if not as_json:
@@ -116,6 +118,7 @@ def static(
              "misfit check (default: 1 % of the median |torque|)")] = None,
     name: Name = "identified",
     accept_unreliable: Accept = False,
+    force: Force = False,
 ) -> None:
     """Fit Fc, Fs, ωs, σ2 of the Stribeck curve (eq. 7–10) to a constant-speed test.
 
@@ -139,7 +142,7 @@ def static(
     for side, entry in entries.get("directions", {}).items():
         lines += ["", f"{side} side only:",
                   *parameter_table(entry, fit.directions_[side].reliability_)]
-    _finish(outcome, out, entries, as_json, lines, "static", accept_unreliable)
+    _finish(outcome, out, entries, as_json, lines, "static", accept_unreliable, force)
 
 
 def presliding(
@@ -163,6 +166,7 @@ def presliding(
         ] = 100_000,
     name: Name = "identified",
     accept_unreliable: Accept = False,
+    force: Force = False,
 ) -> None:
     """Fit σ0, σ1 (eq. 11–15) to a presliding test: torque held between samples, angle.
 
@@ -187,7 +191,8 @@ def presliding(
              f"first guess eq. 11–12: sigma0 {fit.initial_guess_['sigma0']:.6g} N m/rad, sigma1 "
              f"{fit.initial_guess_['sigma1']:.6g} N m s/rad; rms residual "
              f"{math.degrees(fit.rms_):.3g} deg, noise floor {floor}"]
-    _finish(outcome, out, entries, as_json, lines, "presliding", accept_unreliable)
+    _finish(outcome, out, entries, as_json, lines, "presliding", accept_unreliable,
+            force)
 
 
 def experiment(
@@ -214,6 +219,7 @@ def experiment(
     as_json: Annotated[bool, typer.Option("--json", help="print the comparison as JSON")
                        ] = False,
     accept_unreliable: Accept = False,
+    force: Force = False,
 ) -> None:
     """Simulate static and presliding tests on a preset, fit, compare with the truth, plot.
 
@@ -247,8 +253,7 @@ def experiment(
                           "angle": angle_unit}, accept_unreliable=accept_unreliable)
     table = outcome.summary["comparison"]
     _finish(outcome, out, table, as_json, parameter_table(table, outcome.unreliable),
-            "experiment",
-            accept_unreliable)
+            "experiment", accept_unreliable, force)
 
 
 def _quantity(text: str, si_unit: str, option: str) -> float:

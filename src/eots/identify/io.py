@@ -141,13 +141,20 @@ def _manifest(directory: Path) -> dict[str, str]:
     return {str(k): str(v) for k, v in files.items()}
 
 
-def write_outputs(directory: Path | str, files: dict[str, bytes], command: str
-                  ) -> tuple[list[Path], list[Path]]:
+def write_outputs(directory: Path | str, files: dict[str, bytes], command: str, *,
+                  force: bool = False) -> tuple[list[Path], list[Path]]:
     """Write ``files`` (all or none) with the folder's manifest, then remove the files an
     earlier run of ``command`` wrote there that this run did not; returns (written, removed).
+    A file of the same name that no eots identify wrote is not replaced unless ``force``.
     """
     directory = Path(directory)
     earlier = _manifest(directory) if directory.is_dir() else {}
+    foreign = sorted(name for name in (*files, MANIFEST)
+                     if (directory / name).exists() and name not in earlier
+                     and not (name == MANIFEST and earlier))
+    if foreign and not force:
+        raise FileExistsError(f"{', '.join(foreign)} already there and not written by eots "
+                              "identify; nothing was written (--force replaces them)")
     stale = [name for name, by in earlier.items() if by == command and name not in files]
     record = {name: by for name, by in earlier.items() if name not in stale}
     record |= dict.fromkeys(files, command)
