@@ -483,10 +483,13 @@ def _alive(pid: int) -> bool:
 def test_sigkill_of_a_campaign_leaves_no_worker_and_resume_finishes(tmp_path) -> None:
     import psutil
 
+    RUNS = 60
     out = tmp_path / "mc.csv"
     journal = tmp_path / "mc.csv.incomplete.jsonl"
-    command = [EOTS, "-q", "campaign", "montecarlo", "sine", "--runs", "8", "--seed", "3",
-               "--duration", "4 s", "--processes", "2", "--out", str(out)]
+    # long enough that an idle machine is still running it when the test kills it
+    # (8 runs of 4 s finished in under a second there)
+    command = [EOTS, "-q", "campaign", "montecarlo", "sine", "--runs", str(RUNS), "--seed", "3",
+               "--duration", "30 s", "--processes", "2", "--out", str(out)]
     parent = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
                               start_new_session=True)
     deadline = time.monotonic() + 300
@@ -515,9 +518,9 @@ def test_sigkill_of_a_campaign_leaves_no_worker_and_resume_finishes(tmp_path) ->
     resumed = subprocess.run([*command, "--resume"], capture_output=True, text=True,
                              timeout=600)
     assert resumed.returncode == 0, resumed.stderr
-    assert re.search(rf"resuming: {kept} of 8 runs already done", resumed.stderr)
+    assert re.search(rf"resuming: {kept} of {RUNS} runs already done", resumed.stderr)
     frame = pd.read_csv(out)
-    assert list(frame["case"]) == list(range(8))
+    assert list(frame["case"]) == list(range(RUNS))
     assert not frame["rms_error_deg"].isna().any()
     assert not journal.exists()
 

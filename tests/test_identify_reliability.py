@@ -286,7 +286,7 @@ def test_a_file_identify_did_not_write_is_not_replaced(tmp_path) -> None:
 
     mine = tmp_path / "identified.toml"
     mine.write_text("# the user's own\n")
-    with pytest.raises(FileExistsError, match="identified.toml already there"):
+    with pytest.raises(FileExistsError, match=r"identified\.toml already there"):
         write_outputs(tmp_path, {"identified.toml": b"x", "fit.json": b"{}"}, "static")
     assert mine.read_text() == "# the user's own\n" and not (tmp_path / "fit.json").exists()
     write_outputs(tmp_path, {"identified.toml": b"x"}, "static", force=True)
