@@ -34,6 +34,7 @@ from eots.sim.engine import (
     _RL,
     _W_ROWS,
     _XS,
+    clamp,
     _Y,
     INTERRUPTED,
     NONFINITE,
@@ -203,14 +204,20 @@ def _azel_start(X, t, ideal, ua, ue, plant, cps, signals, W, xca, xce, dxc, rlc,
 def _azel_advance(X, t, h, ideal, ua, ue, plant, cps, signals, W, xca, xce, dxc, rlc, ta, te,
                   ts_):
     """Stages 2–4 of the ETDRK4 step begun by :func:`_azel_start` (as the one-axis
-    engine's ``_advance``), then the rates back from the momenta at the new θe."""
+    engine's ``_advance``: stages 2 and 3 share the signals at t + h/2), then the rates
+    back from the momenta at the new θe."""
     n = X.size
     etd_first_stage(W, n, h)
+    tt = t + 0.5 * h
+    sig_a, sig_e = _axis_signals(ideal, signals.az, tt), _axis_signals(ideal, signals.el, tt)
+    base = _base_at(plant.base, tt)
     for stage in range(2, 5):
-        tt = t + (h if stage == 4 else 0.5 * h)
-        _azel_rates(W, ideal, ua, ue, plant, cps, _axis_signals(ideal, signals.az, tt),
-                    _axis_signals(ideal, signals.el, tt), _base_at(plant.base, tt), xca, xce,
-                    dxc, rlc, ta, te, ts_)
+        if stage == 4:
+            sig_a = _axis_signals(ideal, signals.az, t + h)
+            sig_e = _axis_signals(ideal, signals.el, t + h)
+            base = _base_at(plant.base, t + h)
+        _azel_rates(W, ideal, ua, ue, plant, cps, sig_a, sig_e, base, xca, xce, dxc, rlc, ta,
+                    te, ts_)
         etd_stage(W, n, stage, X)
     ja, je, _ = azel_inertia(X[1], plant.gimbal)
     X[2] = (X[2] - plant.az.mu * plant.az.sigma1 * X[4]) / ja
@@ -258,9 +265,8 @@ def _azel_clamp(cps, X, xa, xe):
     for i in range(n):
         xa[i] = X[N_AZEL + i]
         xe[i] = X[N_AZEL + n + i]
-    for i in range(n):
-        xa[i] = min(cps.az.upper[i], max(cps.az.lower[i], xa[i]))
-        xe[i] = min(cps.el.upper[i], max(cps.el.lower[i], xe[i]))
+    clamp(xa, cps.az.lower, cps.az.upper)
+    clamp(xe, cps.el.lower, cps.el.upper)
     for i in range(n):
         X[N_AZEL + i] = xa[i]
         X[N_AZEL + n + i] = xe[i]
@@ -366,15 +372,15 @@ def _azel_rig_loop(X, plant, cps, signals, steps, rig_a, rig_e, sensors, logs, W
     step = 0
     status = OK
     t_end = steps.count * ts
+    tracker = plant.tracker != 0.0
     for k in range(steps.count):
         t = k * ts
         wx, wy, wz, _, _, _ = _base_at(plant.base, t)
         g_a, g_e = _gyros(plant, Xp[0], Xp[1], Xp[2], Xp[3], wx, wy, wz)
-        tracker = plant.tracker != 0.0
+        yda, yda1, yda2 = reference_at(sa.ref_kind, sa.ref_params, sa.ref_table, t)
+        yde, yde1, yde2 = reference_at(se.ref_kind, se.ref_params, se.ref_table, t)
         tr_a = tr_e = 0.0
         if tracker:
-            yda, _, _ = reference_at(sa.ref_kind, sa.ref_params, sa.ref_table, t)
-            yde, _, _ = reference_at(se.ref_kind, se.ref_params, se.ref_table, t)
             tr_a, tr_e = _tracked_angles(Xp[8], Xp[9], Xp[10], Xp[11], Xp[0], Xp[1], yda, yde)
         meas[0], meas[1] = _measure(k, 0, sensors, rig_a, est_a, Xp[0], Xp[6], tr_a, g_a,
                                     gyro_state, ua, ts, tracker)
@@ -383,12 +389,10 @@ def _azel_rig_loop(X, plant, cps, signals, steps, rig_a, rig_e, sensors, logs, W
         for i in range(n):
             la[i] = xa[i]
             le[i] = xe[i]
-        yd, yd1, yd2 = reference_at(sa.ref_kind, sa.ref_params, sa.ref_table, t)
-        new_a, _, s_a, f_a = sample_update(cps.az, xa, meas[0], meas[1], yd, yd1, yd2, ts, dxc,
-                                           rlc)
-        yd, yd1, yd2 = reference_at(se.ref_kind, se.ref_params, se.ref_table, t)
-        new_e, _, s_e, f_e = sample_update(cps.el, xe, meas[2], meas[3], yd, yd1, yd2, ts, dxc,
-                                           rlc)
+        new_a, _, s_a, f_a = sample_update(cps.az, xa, meas[0], meas[1], yda, yda1, yda2, ts,
+                                           dxc, rlc)
+        new_e, _, s_e, f_e = sample_update(cps.el, xe, meas[2], meas[3], yde, yde1, yde2, ts,
+                                           dxc, rlc)
         if rig_a.delay:
             ua, u_pending[0] = u_pending[0], new_a
             ue, u_pending[1] = u_pending[1], new_e
