@@ -8,12 +8,13 @@ pint converts them to SI radians once, here. Presets live in ``eots/presets``:
 from __future__ import annotations
 
 import tomllib
-from importlib.resources import files
 from pathlib import Path
 from typing import Any
 
 from pydantic import BaseModel, ValidationError
 
+from eots.catalog import names as _names
+from eots.catalog import preset_root
 from eots.config._base import first_error_line
 from eots.config.gimbal_presets import gimbal_scenario_data, is_gimbal_data
 from eots.config.plant import Axis
@@ -24,12 +25,6 @@ class ConfigError(ValueError):
     """A configuration file or preset that cannot be used, in one line."""
 
 
-def preset_root() -> Path:
-    return Path(str(files("eots") / "presets"))
-
-
-def _names(kind: str) -> list[str]:
-    return sorted(p.stem for p in (preset_root() / kind).glob("*.toml"))
 
 
 def axis_names() -> list[str]:
@@ -187,19 +182,11 @@ def load_scenario(name_or_path: str | Path, controller: str = "nftsm", *,
     configuration); ``overrides`` is merged table by table (e.g.
     ``{"rig": {"drive_limit": "24 V"}}``).
     """
-    data = scenario_data(name_or_path, controller, gains)
+    data = _merge(scenario_data(name_or_path, controller, gains), overrides or {})
     if is_gimbal_data(data):  # two axes (docs/gimbal.md): a GimbalScenario
         from eots.config.gimbal_scenario import GimbalScenario
 
-        for key, value in (overrides or {}).items():
-            data[key] = _merge(data[key], value) if isinstance(value, dict) and isinstance(
-                data.get(key), dict) else value
         return validate(GimbalScenario, data, f"scenario {name_or_path!s}")
-    for key, value in (overrides or {}).items():
-        if isinstance(value, dict) and isinstance(data.get(key), dict):
-            data[key] = _merge(data[key], value)
-        else:
-            data[key] = value
     scenario = validate(Scenario, data, f"scenario {name_or_path!s}")
     scenario.axis.friction.warn_if_no_stribeck_dip(f"scenario {scenario.name!r}")
     return scenario
