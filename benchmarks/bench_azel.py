@@ -28,6 +28,7 @@ from eots.sim.engine_azel import AXIS_COLUMNS, AZEL_SHARED_COLUMNS, N_AZEL
 from eots.sim.kernels import kernels_for
 from eots.sim.packing import pack, pack_rig, pack_steps
 from eots.sim.packing_azel import pack_azel, pack_azel_rig
+from eots.sim.running_metrics import NO_MEASURES
 from eots.sim.simulate import CoarseEncoderWarning
 
 TARGET_RATIO = 2.5
@@ -70,7 +71,7 @@ def single_kernel(sc):
     def run():
         X = np.zeros(N_PLANT + len(k.kind.states))
         X[N_PLANT:] = k.state0
-        kernels.run_rig(X, k.plant, k.controller, k.signals, steps, rig, logs)
+        kernels.run_rig(X, k.plant, k.controller, k.signals, steps, rig, logs, NO_MEASURES)
 
     return run
 

@@ -44,6 +44,7 @@ from eots.config.plant import StribeckWarning
 from eots.sim.engine import N_LOG, N_PLANT
 from eots.sim.kernels import kernels_for
 from eots.sim.packing import pack, pack_steps
+from eots.sim.running_metrics import NO_MEASURES
 
 DURATION = 60.0
 STEP = 1e-3
@@ -97,7 +98,7 @@ def kernel_only(sc):
     def run():
         X = np.zeros(N_PLANT + k.state0.size)
         X[N_PLANT:] = k.state0
-        return run_ideal(X, k.plant, k.controller, k.signals, steps, logs)
+        return run_ideal(X, k.plant, k.controller, k.signals, steps, logs, NO_MEASURES)
 
     return run
 

@@ -480,39 +480,29 @@ def _alive(pid: int) -> bool:
 
 
 @pytest.mark.slow
-def test_sigkill_of_a_campaign_leaves_no_worker_and_resume_finishes(tmp_path) -> None:
-    import psutil
-
-    RUNS = 60
+def test_sigkill_of_a_campaign_keeps_its_finished_chunks_and_resume_finishes(tmp_path) -> None:
+    RUNS = 200  # 4 chunks of 64 (2 threads × 32 runs): the journal grows chunk by chunk
     out = tmp_path / "mc.csv"
     journal = tmp_path / "mc.csv.incomplete.jsonl"
-    # long enough that an idle machine is still running it when the test kills it
-    # (8 runs of 4 s finished in under a second there)
     command = [EOTS, "-q", "campaign", "montecarlo", "sine", "--runs", str(RUNS), "--seed", "3",
-               "--duration", "30 s", "--processes", "2", "--out", str(out)]
+               "--duration", "20 s", "--processes", "2", "--out", str(out)]
     parent = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
                               start_new_session=True)
     deadline = time.monotonic() + 300
-    workers: list[int] = []
+    done = 0
     try:
         while time.monotonic() < deadline and parent.poll() is None:
-            workers = [p.pid for p in psutil.Process(parent.pid).children(recursive=True)]
             done = len(journal.read_text().splitlines()) - 1 if journal.exists() else 0
-            if len(workers) >= 2 and done >= 1:
+            if done >= 1:
                 break
-            time.sleep(0.1)
+            time.sleep(0.05)
         assert parent.poll() is None, "the campaign ended before it could be killed"
-        assert len(workers) >= 2 and done >= 1
+        assert 1 <= done < RUNS
         os.kill(parent.pid, signal.SIGKILL)
         parent.wait(timeout=10)
-        gone_by = time.monotonic() + 10
-        while any(_alive(w) for w in workers) and time.monotonic() < gone_by:
-            time.sleep(0.1)
-        assert not [w for w in workers if _alive(w)], "workers survived their parent"
     finally:
-        for pid in [parent.pid, *workers]:
-            if _alive(pid):
-                os.kill(pid, signal.SIGKILL)
+        if _alive(parent.pid):
+            os.kill(parent.pid, signal.SIGKILL)
     assert not out.exists()  # nothing half-written looks complete
     kept = len(journal.read_text().splitlines()) - 1
     resumed = subprocess.run([*command, "--resume"], capture_output=True, text=True,

@@ -12,19 +12,15 @@ import optuna
 import pytest
 from typer.testing import CliRunner
 
+from eots.analysis.metrics import rms, total_variation
 from eots.campaigns.gainsfile import family_path, write_outcomes
-from eots.campaigns.objective import (
-    Objective,
-    control_variation_rate,
-    itae_deg,
-    rms_error_deg,
-    saturation_fraction,
-)
+from eots.campaigns.objective import Objective
 from eots.campaigns.spaces import SPACES
 from eots.campaigns.tuning import Plan, PlanMismatch, _violations, tune
 from eots.cli.main import app
 from eots.config.controllers import AIBSMGains, NFTSMGains, PIDGains
 from eots.config.presets import ConfigError, gains_data, load_scenario, tuning_info
+from eots.sim.running_metrics import series_measures
 
 DEG = math.pi / 180
 MODELS = {"nftsm": NFTSMGains, "aibsm": AIBSMGains, "pid": PIDGains}
@@ -49,23 +45,47 @@ def tiny_plan(trials: int = 4, seed: int = 5) -> Plan:
 def test_error_measures_on_known_signals() -> None:
     t = np.linspace(0.0, 2.0, 2001)
     e0 = 0.01 * DEG
-    assert rms_error_deg(t, np.full_like(t, e0)) == pytest.approx(0.01, rel=1e-12)
+    u = np.zeros_like(t)
+    constant = series_measures(t, np.full_like(t, -e0), u, None)
+    assert constant["rms_error_deg"] == pytest.approx(0.01, rel=1e-12)
     # a constant error scores itself under the normalised ITAE
-    assert itae_deg(t, np.full_like(t, -e0)) == pytest.approx(0.01, rel=1e-9)
+    assert constant["itae_deg"] == pytest.approx(0.01, rel=1e-9)
     # e = e0·t/T: ∫ t·(e0 t/T) dt / ∫ t dt = (2/3) e0
-    assert itae_deg(t, e0 * t / 2.0) == pytest.approx(0.01 * 2 / 3, rel=1e-5)
+    assert series_measures(t, e0 * t / 2.0, u, None)["itae_deg"] == pytest.approx(
+        0.01 * 2 / 3, rel=1e-5)
     # RMS of a sine of amplitude A over whole periods is A/√2
-    assert rms_error_deg(t, DEG * np.sin(2 * np.pi * t)) == pytest.approx(1 / math.sqrt(2),
-                                                                          rel=1e-6)
+    sine = series_measures(t, DEG * np.sin(2 * np.pi * t), u, None)
+    assert sine["rms_error_deg"] == pytest.approx(1 / math.sqrt(2), rel=1e-6)
+    assert sine["max_error_deg"] == pytest.approx(1.0, rel=1e-6)
 
 
 def test_chattering_and_saturation_on_known_signals() -> None:
     t = np.arange(11) * 0.1  # 1 s
     square = np.where(np.arange(11) % 2 == 0, 5.0, -5.0)  # ten jumps of 10 V
-    assert control_variation_rate(t, square) == pytest.approx(100.0)
-    assert saturation_fraction(square, drive_limit=5.0) == 1.0
-    assert saturation_fraction(square, drive_limit=24.0) == 0.0
-    assert saturation_fraction(square, drive_limit=None) == 0.0
+    e = np.zeros_like(t)
+    assert series_measures(t, e, square, 5.0)["control_variation_V_per_s"] == pytest.approx(100.0)
+    # the late half: the rows at t ≥ 0.5 s, 0.5 s with five jumps
+    assert series_measures(t, e, square, 5.0)["late_control_variation_V_per_s"] == \
+        pytest.approx(100.0)
+    assert series_measures(t, e, square, 5.0)["late_saturation_fraction"] == 1.0
+    assert series_measures(t, e, square, 24.0)["late_saturation_fraction"] == 0.0
+    assert series_measures(t, e, square, None)["late_saturation_fraction"] == 0.0
+
+
+def test_running_measures_agree_with_the_report_metrics() -> None:
+    """The row-by-row sums equal eots.analysis.metrics' (pairwise numpy) to rounding."""
+    rng = np.random.default_rng(3)
+    t = np.cumsum(rng.uniform(0.5e-3, 1.5e-3, 4001))
+    e, u = rng.normal(0.0, 1e-3, t.size), rng.normal(0.0, 5.0, t.size)
+    m = series_measures(t, e, u, None)
+    late = t >= 0.5 * (t[0] + t[-1])
+    assert m["rms_error_deg"] == pytest.approx(math.degrees(rms(t, e)), rel=1e-12)
+    assert m["late_rms_error_deg"] == pytest.approx(math.degrees(rms(t[late], e[late])),
+                                                    rel=1e-12)
+    assert m["rms_control_V"] == pytest.approx(rms(t, u), rel=1e-12)
+    assert m["control_variation_V_per_s"] == pytest.approx(
+        total_variation(u) / (t[-1] - t[0]), rel=1e-12)
+    assert m["max_error_deg"] == math.degrees(np.max(np.abs(e)))
 
 
 def test_objective_adds_weighted_chattering_and_fails_divergence() -> None:

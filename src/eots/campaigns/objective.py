@@ -1,42 +1,27 @@
 """What one campaign run measures, and the tuning score built from it (docs/baselines.md §4).
 
-Every measure is computed from the logged signals of a :class:`~eots.sim.result.Result`
-(1 ms log), in the units an engineer reads: degrees, volts, seconds; RMS and total
-variation are those of :mod:`eots.analysis.metrics`, so campaign numbers match the
-report's. A run that diverges is a failure, not an exception: :func:`evaluate` records it.
+Every measure is a sum over the logged rows of a run (1 ms log), in the units an engineer
+reads: degrees, volts, seconds (:mod:`eots.sim.running_metrics`: RMS and ITAE of e by the
+trapezoid rule, max |e|, RMS and total variation of U, and the same over the second half;
+they agree with :mod:`eots.analysis.metrics`, the report's, to rounding). The batch kernel
+accumulates them as it runs, :func:`measures` sums the same way over a logged result.
+A run that diverges is a failure, not an exception: :func:`evaluate` records it.
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Literal
 
-import numpy as np
-
-from eots.analysis.metrics import rms, total_variation
 from eots.config.scenario import Scenario
+from eots.sim.batch import simulate_batch
 from eots.sim.result import Result
+from eots.sim.running_metrics import series_measures
 from eots.sim.simulate import SimulationDiverged, simulate
 
 ErrorMeasure = Literal["rms", "itae"]
-SATURATION_MARGIN = 0.98  # |U| ≥ 98 % of the drive limit counts as saturated
-
-
-def rms_error_deg(t: np.ndarray, error: np.ndarray) -> float:
-    """Time-weighted RMS of e = y − yd in degrees (paper Tables 2–3)."""
-    return math.degrees(rms(t, error))
-
-
-def itae_deg(t: np.ndarray, error: np.ndarray) -> float:
-    """Time-weighted mean |e| in degrees: ∫ t|e| dt / ∫ t dt over the run.
-
-    The ITAE criterion normalised so that a constant error e0 scores |e0|; it rewards
-    fast settling, no overshoot and a small steady error, where plain RMS over a step
-    is dominated by the drive-limited slew.
-    """
-    tau = t - t[0]
-    return math.degrees(float(np.trapezoid(tau * np.abs(error), t) / np.trapezoid(tau, t)))
 
 
 ERROR_MEASURES = {"rms": "rms_error_deg", "itae": "itae_deg"}  # name -> key of measures()
@@ -45,37 +30,11 @@ MEASURE_NAMES = ("rms_error_deg", "itae_deg", "max_error_deg", "late_rms_error_d
                  "late_control_variation_V_per_s", "late_saturation_fraction")
 
 
-def control_variation_rate(t: np.ndarray, voltage: np.ndarray) -> float:
-    """Total variation of U per second, V/s: Σ|U_k+1 − U_k| / duration (chattering)."""
-    return total_variation(voltage) / float(t[-1] - t[0])
-
-
-def saturation_fraction(voltage: np.ndarray, drive_limit: float | None) -> float:
-    """Share of samples with |U| ≥ 98 % of the drive limit (0 without a limit)."""
-    if drive_limit is None:
-        return 0.0
-    return float(np.mean(np.abs(voltage) >= SATURATION_MARGIN * drive_limit))
-
-
-def second_half(t: np.ndarray) -> np.ndarray:
-    """Mask of the samples after the run's midpoint (past any start-up transient)."""
-    return t >= 0.5 * (t[0] + t[-1])
-
-
 def measures(result: Result, drive_limit: float | None) -> dict[str, float]:
-    """The measures of one finished run (degrees, volts, seconds)."""
-    t, e, u = result.t, result.error, result.voltage
-    late = second_half(t)
-    return {
-        "rms_error_deg": rms_error_deg(t, e),
-        "itae_deg": itae_deg(t, e),
-        "max_error_deg": math.degrees(float(np.max(np.abs(e)))),
-        "late_rms_error_deg": rms_error_deg(t[late], e[late]),
-        "rms_control_V": rms(t, u),
-        "control_variation_V_per_s": control_variation_rate(t, u),
-        "late_control_variation_V_per_s": control_variation_rate(t[late], u[late]),
-        "late_saturation_fraction": saturation_fraction(u[late], drive_limit),
-    }
+    """The measures of one finished run (degrees, volts, seconds), summed over its logged
+    rows by :mod:`eots.sim.running_metrics`, the sums a batch run accumulates (so a
+    campaign's numbers do not depend on whether its runs kept their traces)."""
+    return series_measures(result.t, result.error, result.voltage, drive_limit)
 
 
 STEP_METRICS = ("settling_time_s", "settling_time_001deg_s", "overshoot_pct",
@@ -95,15 +54,45 @@ def evaluate(scenario: Scenario, *, step_metrics: bool = False
     try:
         result = simulate(scenario)
     except SimulationDiverged as exc:
-        failed = dict.fromkeys(MEASURE_NAMES + (STEP_METRICS if is_step else ()), math.nan)
-        return failed | {"diverged": True, "diverged_at_s": exc.time}
-    out = measures(result, scenario.rig.drive_limit)
-    if is_step:
+        return _failed(is_step, exc.time)
+    return _row(measures(result, scenario.rig.drive_limit), result if is_step else None)
+
+
+def _failed(is_step: bool, time: float) -> dict[str, float | bool | None]:
+    failed = dict.fromkeys(MEASURE_NAMES + (STEP_METRICS if is_step else ()), math.nan)
+    return failed | {"diverged": True, "diverged_at_s": time}
+
+
+def _row(values: dict[str, float], step: Result | None) -> dict[str, float | bool | None]:
+    """A finished run's row: its measures, and the step measures of ``step`` if given."""
+    row: dict[str, float | bool | None] = dict(values)
+    if step is not None:
         from eots.analysis.metrics import summary
 
-        step = summary(result)
-        out |= {k: math.nan if step[k] is None else float(step[k]) for k in STEP_METRICS}
-    return out | {"diverged": False, "diverged_at_s": None}
+        found = summary(step)
+        row |= {k: math.nan if found[k] is None else float(found[k]) for k in STEP_METRICS}
+    return row | {"diverged": False, "diverged_at_s": None}
+
+
+def evaluate_batch(scenarios: Sequence[Scenario], *, step_metrics: bool = False,
+                   threads: int | None = None) -> list[dict[str, float | bool | None]]:
+    """:func:`evaluate` of many scenarios of one controller kind and mode in one batch
+    kernel call (:func:`eots.sim.batch.simulate_batch`), ``threads`` runs at a time;
+    each row has the bits :func:`evaluate` gives for its scenario alone.
+
+    Traces are kept only where the step measures need them (step references with
+    ``step_metrics``); the other measures are accumulated in the kernel.
+    """
+    steps = step_metrics and any(s.reference.kind == "step" for s in scenarios)
+    out = []
+    for scenario, run in zip(scenarios, simulate_batch(scenarios, traces=steps,
+                                                       threads=threads), strict=True):
+        is_step = steps and scenario.reference.kind == "step"
+        if run.measures is None:
+            out.append(_failed(is_step, run.time))
+        else:
+            out.append(_row(run.measures, run.result if is_step else None))
+    return out
 
 
 @dataclass(frozen=True)

@@ -1,10 +1,11 @@
-"""Run many cases: in this process, on a local process pool, or on a Dask cluster.
+"""Run many cases: in this process on the batch kernel, or on a Dask cluster.
 
-The same :func:`eots.campaigns.objective.evaluate` runs each case wherever it runs, and
-the rows come back in case order, so a campaign gives identical numbers on one core,
-on a pool and on ``dask.distributed`` (every random input is seeded in the scenario).
+Cases go in chunks through :func:`eots.campaigns.objective.evaluate_batch`: one compiled
+call per chunk, parallel over its runs on ``processes`` threads here, or one chunk per
+Dask task, each worker running its chunk. Every run gives the bits it gives alone and the
+rows come back in case order, so a campaign gives identical numbers on one core, on
+several and on ``dask.distributed`` (every random input is seeded in the scenario).
 Warnings raised in a worker are re-raised here, so a command shows each once.
-Pool workers die with this process (:func:`eots.parallel.process_pool`).
 """
 
 from __future__ import annotations
@@ -17,22 +18,30 @@ from typing import TYPE_CHECKING, Any
 import pandas as pd
 
 from eots.campaigns.cases import Case
-from eots.campaigns.objective import evaluate
+from eots.campaigns.objective import evaluate_batch
 from eots.config.scenario import Scenario
-from eots.parallel import process_pool
 
 if TYPE_CHECKING:
     from distributed import Client
 
+RUNS_PER_THREAD = 32  # a chunk's runs per thread: journal, progress and Ctrl-C granularity
+DASK_CHUNK = 16  # runs per Dask task
+
 Run = dict[str, Any]
 
 
-def evaluate_recording(scenario: Scenario) -> tuple[Run, list[tuple[type[Warning], str]]]:
-    """:func:`evaluate` with the step metrics, and the warnings it raised (in a worker)."""
+def evaluate_recording(scenarios: Sequence[Scenario], threads: int = 1
+                       ) -> tuple[list[Run], list[tuple[type[Warning], str]]]:
+    """:func:`evaluate_batch` with the step metrics, and the warnings it raised."""
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
-        run = evaluate(scenario, step_metrics=True)
-    return run, [(w.category, str(w.message)) for w in caught]
+        runs = evaluate_batch(scenarios, step_metrics=True, threads=threads)
+    return runs, list(dict.fromkeys((w.category, str(w.message)) for w in caught))
+
+
+def chunks(todo: Sequence[int], size: int) -> list[list[int]]:
+    """``todo`` cut into consecutive pieces of ``size`` (the last may be shorter)."""
+    return [list(todo[i:i + size]) for i in range(0, len(todo), size)]
 
 
 def run_cases(cases: Sequence[Case], *, client: Client | None = None, processes: int = 1,
@@ -42,40 +51,40 @@ def run_cases(cases: Sequence[Case], *, client: Client | None = None, processes:
     """Evaluate every case; one row per case: ``case``, its params, then its measures.
 
     ``client``: a ``dask.distributed.Client`` (its cluster is the caller's to start and
-    close). Otherwise ``processes`` > 1 uses a local process pool, 1 runs here.
+    close). Otherwise the batch kernel runs here on ``processes`` threads.
     ``finished``: runs already done (case index -> run, from a journal), not rerun.
     ``on_run(index, run)`` is called as each case finishes (journal), then ``on_done()``
-    (progress bars).
+    (progress bars); both after the chunk holding the case.
     """
     if processes < 1:
         raise ValueError(f"processes must be ≥ 1; got {processes}")
     runs: dict[int, Run] = dict(finished or {})
     todo = [i for i in range(len(cases)) if i not in runs]
 
-    def done(index: int, run: Run, caught: list[tuple[type[Warning], str]]) -> None:
+    def done(chunk: list[int], chunk_runs: list[Run],
+             caught: list[tuple[type[Warning], str]]) -> None:
         for category, message in caught:
             warnings.warn(message, category, stacklevel=1)
-        runs[index] = run
-        if on_run:
-            on_run(index, run)
-        if on_done:
-            on_done()
+        for index, run in zip(chunk, chunk_runs, strict=True):
+            runs[index] = run
+            if on_run:
+                on_run(index, run)
+            if on_done:
+                on_done()
 
     if client is not None:
-        _run_on(client.get_executor(pure=False), cases, todo, done)
-    elif processes > 1 and len(todo) > 1:
-        with process_pool(min(processes, len(todo))) as pool:
-            _run_on(pool, cases, todo, done)
+        _run_on(client.get_executor(pure=False), cases, chunks(todo, DASK_CHUNK), done)
     else:
-        for i in todo:
-            done(i, *evaluate_recording(cases[i].scenario))
+        for chunk in chunks(todo, RUNS_PER_THREAD * processes):
+            done(chunk, *evaluate_recording([cases[i].scenario for i in chunk], processes))
     rows = [{"case": i, **case.params, **runs[i]} for i, case in enumerate(cases)]
     return pd.DataFrame(rows)
 
 
-def _run_on(executor: Executor, cases: Sequence[Case], todo: list[int],
-            done: Callable[[int, Run, list], None]) -> None:
-    futures = {executor.submit(evaluate_recording, cases[i].scenario): i for i in todo}
+def _run_on(executor: Executor, cases: Sequence[Case], pieces: list[list[int]],
+            done: Callable[[list[int], list[Run], list], None]) -> None:
+    futures = {executor.submit(evaluate_recording, [cases[i].scenario for i in chunk]): chunk
+               for chunk in pieces}
     for future in as_completed(futures):
         done(futures[future], *future.result())
 

@@ -28,7 +28,8 @@ Host = Annotated[str, typer.Option(
 Dashboard = Annotated[bool, typer.Option(
     "--dashboard", help="serve the local cluster's dashboard on HOST:8787 (off by default)")]
 Processes = Annotated[int, typer.Option(
-    min=1, help="local process pool size (without Dask); capped at the CPU count")]
+    min=1, help="runs at a time on this machine (threads of the batch kernel, without "
+                "Dask); capped at the CPU count")]
 Out = Annotated[Path | None, typer.Option(
     help="write one row per run to this CSV; runs are kept in OUT.incomplete.jsonl as "
          "they finish")]
@@ -209,7 +210,7 @@ def _run(cases, where: Where, command: str, *, per_point: bool) -> None:
         except OutputError as exc:
             raise fail(str(exc)) from None
     processes = capped_workers(where.processes, "--processes")
-    announce_compiles()  # in this process; pool workers compile silently under the bar
+    announce_compiles()  # the batch kernel compiles in this process, once per kind
     columns = STEP_SUMMARY if cases[0].scenario.reference.kind == "step" else TRACKING_SUMMARY
     err = Console(stderr=True)
     with _client(where) as client:

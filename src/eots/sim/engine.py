@@ -35,7 +35,8 @@ the module global ``LAW``: this module is a template, and :mod:`eots.sim.kernels
 one copy of it per controller kind with ``LAW`` bound to that kind's law, so numba
 compiles and caches the engine once per kind with the law inlined. (numba cannot cache
 kernels that pass a law along as a function argument.) Entry points: ``run_ideal``,
-``run_rig``, ``sample_update`` and ``evaluate``.
+``run_rig``, ``sample_update``, ``evaluate``, and ``run_batch_ideal``/``run_batch_rig``,
+which run many scenarios of one kind in one call per thread (:mod:`eots.sim.batch`).
 
 Performance: the stepping kernels run without the Numba runtime (see the note above
 :func:`_start`), work arrays are allocated once per run, the reference and disturbance
@@ -54,7 +55,9 @@ from numba import njit
 from eots.control.common import saturate
 from eots.control.discrete import clamp, exponential_euler
 from eots.model.axis import momentum, momentum_rates, rate_from_momentum
+from eots.sim.inputs import ControllerInputs, RigInputs, Signals, Steps
 from eots.sim.rate_estimators import MEMORY, estimate_rate
+from eots.sim.running_metrics import accumulate
 from eots.sim.waveforms import disturbance_at, reference_at
 
 LAW: Any = None  # <bound per controller kind by eots.sim.kernels>
@@ -307,27 +310,35 @@ def _clamp(cp, X, xc):
 
 
 @njit(cache=True, nogil=True)
-def run_ideal(X, P, cp, signals, steps, logs):
-    """Continuous controller (ideal mode). Returns (rows logged, status, time reached)."""
+def run_ideal(X, P, cp, signals, steps, logs, acc):
+    """Continuous controller (ideal mode). Returns (rows logged, status, time reached).
+
+    ``acc``: an empty array, or one record of ``ACC_DTYPE`` that every logged time is
+    added to (:func:`eots.sim.running_metrics.accumulate`), whether or not ``logs`` has
+    room for the row."""
     n_ctrl = X.size - N_PLANT
-    return _ideal_loop(X, P, cp, signals, steps, logs,
+    return _ideal_loop(X, P, cp, signals, steps, logs, acc,
                        np.zeros((_W_ROWS, X.size)), np.zeros(n_ctrl), np.zeros(n_ctrl),
                        np.zeros(n_ctrl), np.zeros(_OUT_SIZE), np.zeros(_OUT_SIZE))
 
 
 @njit(cache=True, _nrt=False)
-def _ideal_loop(X, P, cp, signals, steps, logs, W, xc, dxc, rlc, out, tmp):
+def _ideal_loop(X, P, cp, signals, steps, logs, acc, W, xc, dxc, rlc, out, tmp):
     """The time loop of :func:`run_ideal` over its preallocated work arrays."""
     h, n_steps, log_every = steps.h, steps.count, steps.log_every
     row = 0
     for k in range(n_steps + 1):
         t = k * h
-        logging = k % log_every == 0 and row < logs.shape[1]
-        if logging or k < n_steps:
+        on_grid = k % log_every == 0
+        logging = on_grid and row < logs.shape[1]
+        measuring = on_grid and acc.size > 0
+        if logging or measuring or k < n_steps:
             _start(X, t, True, 0.0, P, cp, signals, W, xc, dxc, rlc, out)
         if logging:
             _log(logs, row, t, X, xc, out, X[0], X[1])
             row += 1
+        if measuring:
+            accumulate(acc[0], t, X[0] - out[5], out[0])
         if k == n_steps:
             break
         _advance(X, t, h, True, 0.0, P, cp, signals, W, xc, dxc, rlc, tmp)
@@ -341,17 +352,18 @@ def _ideal_loop(X, P, cp, signals, steps, logs, W, xc, dxc, rlc, out, tmp):
 
 
 @njit(cache=True, nogil=True)
-def run_rig(X, P, cp, signals, steps, rig, logs):
-    """Sampled controller with ZOH (rig mode). Returns (rows logged, status, failure time)."""
+def run_rig(X, P, cp, signals, steps, rig, logs, acc):
+    """Sampled controller with ZOH (rig mode). Returns (rows logged, status, failure time);
+    ``acc`` as for :func:`run_ideal`."""
     n_ctrl = X.size - N_PLANT
-    return _rig_loop(X, P, cp, signals, steps, rig, logs,
+    return _rig_loop(X, P, cp, signals, steps, rig, logs, acc,
                      np.zeros((_W_ROWS, N_PLANT)), np.zeros(N_PLANT), np.zeros(n_ctrl),
                      np.zeros(n_ctrl), np.zeros(n_ctrl), np.zeros(n_ctrl),
                      np.zeros(MEMORY), np.zeros(_OUT_SIZE), np.zeros(_OUT_SIZE))
 
 
 @njit(cache=True, _nrt=False)
-def _rig_loop(X, P, cp, signals, steps, rig, logs, W, Xp, xc, xlog, dxc, rlc,
+def _rig_loop(X, P, cp, signals, steps, rig, logs, acc, W, Xp, xc, xlog, dxc, rlc,
               est, out, tmp):
     """The sample loop of :func:`run_rig` over its preallocated work arrays: ``xc`` the
     controller states (advanced once per sample), ``xlog`` the states the held U was
@@ -390,8 +402,13 @@ def _rig_loop(X, P, cp, signals, steps, rig, logs, W, Xp, xc, xlog, dxc, rlc,
         for j in range(substeps):
             tj = t + j * h
             _start(Xp, tj, False, u_apply, P, cp, signals, W, xc, dxc, rlc, out)
-            if step % steps.log_every == 0 and row < logs.shape[1]:
+            on_grid = step % steps.log_every == 0
+            logging = on_grid and row < logs.shape[1]
+            if logging or (on_grid and acc.size > 0):
                 out[5], out[6], out[7] = reference_at(rkind, rp, rtab, tj)
+                if acc.size > 0:
+                    accumulate(acc[0], tj, Xp[0] - out[5], out[0])
+            if logging:
                 _log(logs, row, tj, Xp, xlog, out, angle, rate)
                 row += 1
             _advance(Xp, tj, h, False, u_apply, P, cp, signals, W, xc, dxc, rlc, tmp)
@@ -410,3 +427,63 @@ def _rig_loop(X, P, cp, signals, steps, rig, logs, W, Xp, xc, xlog, dxc, rlc,
     for i in range(xc.size):
         X[N_PLANT + i] = xc[i]
     return row, status, t_end
+
+
+@njit(cache=True, inline="always")
+def _part(ragged, i):
+    """Run i's rows of a :class:`~eots.sim.inputs.Ragged` concatenation."""
+    return ragged.values[ragged.at[i]:ragged.at[i + 1]]
+
+
+@njit(cache=True, inline="always")
+def _run_inputs(batch, i):
+    """Run i's (ControllerInputs, Signals, Steps) of a :class:`~eots.sim.inputs.Batch`."""
+    c, s, g = batch.controller, batch.signals, batch.steps
+    cp = ControllerInputs(c.params[i], c.lower[i], c.upper[i])
+    signals = Signals(s.ref_kind[i], _part(s.ref_params, i), _part(s.ref_table, i),
+                      _part(s.dist_params, i), _part(s.dist_table, i))
+    steps = Steps(g.h[i], g.count[i], g.log_every[i], g.max_rate[i], g.stop)
+    return cp, signals, steps
+
+
+@njit(cache=True)
+def _batch_ideal_run(i, X, batch, logs, acc, rows, status, t_end):
+    """Run i of :func:`run_batch_ideal`: :func:`_ideal_loop` on its own work arrays."""
+    n_ctrl = X.shape[1] - N_PLANT
+    cp, signals, steps = _run_inputs(batch, i)
+    rows[i], status[i], t_end[i] = _ideal_loop(
+        X[i], batch.plants[i], cp, signals, steps, logs[i], acc[i:i + 1],
+        np.zeros((_W_ROWS, X.shape[1])), np.zeros(n_ctrl), np.zeros(n_ctrl),
+        np.zeros(n_ctrl), np.zeros(_OUT_SIZE), np.zeros(_OUT_SIZE))
+
+
+@njit(cache=True)
+def _batch_rig_run(i, X, batch, rig, logs, acc, rows, status, t_end):
+    """Run i of :func:`run_batch_rig`: :func:`_rig_loop` on its own work arrays."""
+    n_ctrl = X.shape[1] - N_PLANT
+    cp, signals, steps = _run_inputs(batch, i)
+    rig_i = RigInputs(rig.ts[i], rig.substeps[i], rig.resolution[i], _part(rig.noise, i),
+                      rig.est_kind[i], _part(rig.est_params, i), rig.delay[i])
+    rows[i], status[i], t_end[i] = _rig_loop(
+        X[i], batch.plants[i], cp, signals, steps, rig_i, logs[i], acc[i:i + 1],
+        np.zeros((_W_ROWS, N_PLANT)), np.zeros(N_PLANT), np.zeros(n_ctrl),
+        np.zeros(n_ctrl), np.zeros(n_ctrl), np.zeros(n_ctrl),
+        np.zeros(MEMORY), np.zeros(_OUT_SIZE), np.zeros(_OUT_SIZE))
+
+
+@njit(cache=True, nogil=True)
+def run_batch_ideal(X, batch, logs, acc, rows, status, t_end, first, stride):
+    """:func:`run_ideal` of runs first, first + stride, … of ``batch`` (row i of X, logs,
+    acc); each run's (rows, status, time reached) into ``rows``, ``status``, ``t_end``.
+    Without the GIL: :mod:`eots.sim.batch` runs one call per thread, each on its share.
+    Each run goes through the same loop as a single run, so gives the same bits."""
+    for i in range(first, X.shape[0], stride):
+        _batch_ideal_run(i, X, batch, logs, acc, rows, status, t_end)
+
+
+@njit(cache=True, nogil=True)
+def run_batch_rig(X, batch, rig, logs, acc, rows, status, t_end, first, stride):
+    """:func:`run_rig` of runs first, first + stride, … of ``batch`` with the sampled loops
+    of ``rig`` (a :class:`~eots.sim.inputs.RigBatch`), as :func:`run_batch_ideal`."""
+    for i in range(first, X.shape[0], stride):
+        _batch_rig_run(i, X, batch, rig, logs, acc, rows, status, t_end)

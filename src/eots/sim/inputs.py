@@ -13,7 +13,8 @@ import numpy as np
 
 from eots.control.params import ControllerInputs
 
-__all__ = ["ControllerInputs", "RigInputs", "Signals", "Steps"]
+__all__ = ["Batch", "ControllerBatch", "ControllerInputs", "Ragged", "RigBatch", "RigInputs",
+           "Signals", "SignalsBatch", "Steps", "StepsBatch"]
 
 
 class Signals(NamedTuple):
@@ -48,3 +49,60 @@ class RigInputs(NamedTuple):
     est_kind: int
     est_params: np.ndarray
     delay: bool
+
+
+class Ragged(NamedTuple):
+    """Per-run arrays of one field concatenated along axis 0: run i's rows are
+    ``values[at[i]:at[i + 1]]`` (a batch's runs may have tables of different lengths)."""
+
+    values: np.ndarray
+    at: np.ndarray
+
+
+class SignalsBatch(NamedTuple):
+    """:class:`Signals` of many runs: ``ref_kind`` per run, the arrays as :class:`Ragged`."""
+
+    ref_kind: np.ndarray
+    ref_params: Ragged
+    ref_table: Ragged
+    dist_params: Ragged
+    dist_table: Ragged
+
+
+class StepsBatch(NamedTuple):
+    """:class:`Steps` of many runs, one entry per run; one ``stop`` flag for all."""
+
+    h: np.ndarray
+    count: np.ndarray
+    log_every: np.ndarray
+    max_rate: np.ndarray
+    stop: np.ndarray
+
+
+class ControllerBatch(NamedTuple):
+    """:class:`ControllerInputs` of many runs: a record array and the bounds' rows."""
+
+    params: np.ndarray
+    lower: np.ndarray
+    upper: np.ndarray
+
+
+class Batch(NamedTuple):
+    """What every run of a batch needs: plant records, controllers, signals, time grids."""
+
+    plants: np.ndarray
+    controller: ControllerBatch
+    signals: SignalsBatch
+    steps: StepsBatch
+
+
+class RigBatch(NamedTuple):
+    """:class:`RigInputs` of many runs (noise and estimator parameters as :class:`Ragged`)."""
+
+    ts: np.ndarray
+    substeps: np.ndarray
+    resolution: np.ndarray
+    noise: Ragged
+    est_kind: np.ndarray
+    est_params: Ragged
+    delay: np.ndarray

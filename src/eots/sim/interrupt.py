@@ -29,26 +29,39 @@ class SimulationInterrupted(KeyboardInterrupt):
 
 def run_interruptibly(kernel: Callable, args: tuple, stop: np.ndarray) -> tuple[Any, bool]:
     """(kernel(*args), interrupted): the kernel's return value, and whether Ctrl-C came."""
-    outcome: dict[str, Any] = {}
-    done = threading.Event()
+    values, interrupted = run_all_interruptibly([(kernel, args)], stop)
+    return values[0], interrupted
 
-    def work() -> None:
+
+def run_all_interruptibly(calls: list[tuple[Callable, tuple]], stop: np.ndarray
+                          ) -> tuple[list[Any], bool]:
+    """Each ``kernel(*args)`` of ``calls`` in its own thread, at once (nogil kernels run in
+    parallel); their return values, and whether Ctrl-C came (all share ``stop``)."""
+    outcomes: list[dict[str, Any]] = [{} for _ in calls]
+    events = [threading.Event() for _ in calls]
+
+    def work(index: int) -> None:
+        kernel, args = calls[index]
         try:
-            outcome["value"] = kernel(*args)
+            outcomes[index]["value"] = kernel(*args)
         except BaseException as exc:  # re-raised in the caller's thread
-            outcome["error"] = exc
+            outcomes[index]["error"] = exc
         finally:
-            done.set()
+            events[index].set()
 
-    # an Event, not Thread.join: a join interrupted by Ctrl-C can report the thread dead
-    threading.Thread(target=work, name="eots-kernel", daemon=True).start()
+    # Events, not Thread.join: a join interrupted by Ctrl-C can report the thread dead
+    for index in range(len(calls)):
+        threading.Thread(target=work, args=(index,), name=f"eots-kernel-{index}",
+                         daemon=True).start()
     interrupted = False
-    while not done.is_set():
-        try:
-            done.wait(POLL_S)
-        except KeyboardInterrupt:
-            interrupted = True
-            stop[0] = 1
-    if "error" in outcome:
-        raise outcome["error"]
-    return outcome["value"], interrupted
+    for done in events:
+        while not done.is_set():
+            try:
+                done.wait(POLL_S)
+            except KeyboardInterrupt:
+                interrupted = True
+                stop[0] = 1
+    for outcome in outcomes:
+        if "error" in outcome:
+            raise outcome["error"]
+    return [outcome["value"] for outcome in outcomes], interrupted

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 import warnings
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -21,10 +22,12 @@ from eots.sim.engine import (
     STATUS_NAMES,
     TOO_FAST,
 )
+from eots.sim.inputs import RigInputs, Steps
 from eots.sim.interrupt import SimulationInterrupted, run_interruptibly
 from eots.sim.kernels import kernels_for
-from eots.sim.packing import pack, pack_rig, pack_steps
+from eots.sim.packing import Packed, pack, pack_rig, pack_steps
 from eots.sim.result import Result
+from eots.sim.running_metrics import NO_MEASURES
 
 
 class SimulationDiverged(RuntimeError):
@@ -64,36 +67,68 @@ def simulate(scenario: Scenario | GimbalScenario, *, throw: bool = True,
         from eots.sim.simulate_azel import simulate_azel
 
         return simulate_azel(scenario, _steps, throw, allow_large)
+    run = prepare(scenario, allow_large=allow_large)
+    X, k = run.state, run.packed
+    logs = np.empty((N_LOG + len(k.kind.states), run.rows))
+    kernels = kernels_for(k.kind)
+    if run.rig is None:
+        (rows, status, t_end), _ = run_interruptibly(
+            kernels.run_ideal, (X, k.plant, k.controller, k.signals, run.steps, logs,
+                                NO_MEASURES), run.steps.stop)
+    else:
+        (rows, status, t_end), _ = run_interruptibly(
+            kernels.run_rig, (X, k.plant, k.controller, k.signals, run.steps, run.rig, logs,
+                              NO_MEASURES), run.steps.stop)
+    return to_result(scenario, run, logs, rows, status, t_end, throw)
+
+
+@dataclass(frozen=True)
+class Prepared:
+    """One-axis kernel inputs of a scenario: packed inputs, initial state X0, time grid,
+    the rig's sampled loop (``None`` in ideal mode), logged rows and the last logged time."""
+
+    packed: Packed
+    state: np.ndarray
+    steps: Steps
+    rig: RigInputs | None
+    rows: int
+    t_last: float
+
+
+def prepare(scenario: Scenario, *, allow_large: bool = False, traces: bool = True) -> Prepared:
+    """Check and pack ``scenario`` for the engine (run size only if ``traces``)."""
     k = pack(scenario)
     states = k.kind.states
-    check_run_size(scenario, log_columns=N_LOG + len(states), allow_large=allow_large)
+    if traces:
+        check_run_size(scenario, log_columns=N_LOG + len(states), allow_large=allow_large)
     check_scenario(scenario)
     X = np.zeros(N_PLANT + len(states))
     X[0], X[1] = scenario.initial_angle, scenario.initial_rate
     X[N_PLANT:] = k.state0
     solver, rig = scenario.solver, scenario.rig
-    kernels = kernels_for(k.kind)
     if rig.mode == "ideal":
         h = solver.step
         n = _steps(scenario.duration, h, "duration / solver.step")
         every = max(1, _steps(solver.log_period, h, "solver.log_period / solver.step"))
-        logs = np.empty((N_LOG + len(states), n // every + 1))
-        steps = pack_steps(h, n, every, solver.max_rate)
-        (rows, status, t_end), _ = run_interruptibly(
-            kernels.run_ideal, (X, k.plant, k.controller, k.signals, steps, logs), steps.stop)
-    else:
-        ts = rig.sample_period
-        substeps = max(1, math.ceil(ts / solver.step - 1e-9))
-        n = _steps(scenario.duration, ts, "duration / rig.sample_period")
-        h = ts / substeps
-        every = max(1, _steps(solver.log_period, h, "solver.log_period / plant step"))
-        _warn_coarse_encoder(scenario)
-        logs = np.empty((N_LOG + len(states), n * substeps // every + 1))
-        steps = pack_steps(h, n, every, solver.max_rate)
-        rig_inputs = pack_rig(rig, scenario.controller_model, substeps, n)
-        (rows, status, t_end), _ = run_interruptibly(
-            kernels.run_rig, (X, k.plant, k.controller, k.signals, steps, rig_inputs, logs),
-            steps.stop)
+        return Prepared(k, X, pack_steps(h, n, every, solver.max_rate), None, n // every + 1,
+                        (n // every) * every * h)
+    ts = rig.sample_period
+    substeps = max(1, math.ceil(ts / solver.step - 1e-9))
+    n = _steps(scenario.duration, ts, "duration / rig.sample_period")
+    h = ts / substeps
+    every = max(1, _steps(solver.log_period, h, "solver.log_period / plant step"))
+    _warn_coarse_encoder(scenario)
+    last = (n * substeps - 1) // every * every  # the last plant step logged
+    return Prepared(k, X, pack_steps(h, n, every, solver.max_rate),
+                    pack_rig(rig, scenario.controller_model, substeps, n),
+                    n * substeps // every + 1, last // substeps * ts + last % substeps * h)
+
+
+def to_result(scenario: Scenario, run: Prepared, logs: np.ndarray, rows: int, status: int,
+              t_end: float, throw: bool) -> Result:
+    """The :class:`Result` of a finished kernel call (a divergence raised if ``throw``)."""
+    rig, solver, states = scenario.rig, scenario.solver, run.packed.kind.states
+    X = run.state
     message = ""
     if status != OK:
         message = divergence(f"scenario {scenario.name!r} ({scenario.controller.kind})", status,
@@ -104,7 +139,7 @@ def simulate(scenario: Scenario | GimbalScenario, *, throw: bool = True,
         signals.pop("angle_meas")
         signals.pop("rate_meas")
     result = Result(signals, scenario.model_dump(mode="json"),
-                  {"step_s": h, "mode": rig.mode, "controller": scenario.controller_id
+                  {"step_s": run.steps.h, "mode": rig.mode, "controller": scenario.controller_id
                    or scenario.controller.kind, "status": STATUS_NAMES[status]},
                   success=status == OK, message=message)
     return finish(result, status, throw)

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import math
 import warnings
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -19,7 +20,8 @@ from eots.analysis.freqresp.excitation import (
 )
 from eots.analysis.freqresp.harmonic import Harmonic, first_harmonic
 from eots.config.scenario import Scenario
-from eots.sim.simulate import simulate
+from eots.sim.batch import simulate_batch
+from eots.sim.result import Result
 
 
 @dataclass(frozen=True)
@@ -60,27 +62,68 @@ def agree(a: Harmonic, b: Harmonic, tolerance: float) -> bool:
                                                                      b.standard_error)
 
 
+@dataclass
+class _Pending:
+    """A point still being measured: its task, current settle time, warnings seen."""
+
+    base: Scenario
+    input: Input
+    output: Output
+    frequency: float
+    amplitude: float
+    rule: SettleRule
+    background: Background
+    settle: float = 0.0
+    seen: set[tuple[str, str]] = field(default_factory=set)
+
+    def scenario(self) -> Scenario:
+        duration = self.settle + 2 * self.rule.window_periods(self.frequency) / self.frequency
+        return excited(self.base, self.input, self.frequency, self.amplitude, duration,
+                       self.background)
+
+    def judge(self, scenario: Scenario, result: Result) -> Point | None:
+        """The point, or ``None`` to run again with twice the settle time."""
+        if not result.success:
+            return Point(self.frequency, self.amplitude, complex("nan"), math.nan, False,
+                         scenario.duration, result.message, tuple(sorted(self.seen)))
+        periods = self.rule.window_periods(self.frequency)
+        first, second = _windows(result.t, result[self.output], self.frequency, periods,
+                                 scenario.duration)
+        settled = agree(first, second, self.rule.tolerance)
+        if settled or 2 * self.settle + 2 * periods / self.frequency > self.rule.max_duration:
+            return Point(self.frequency, self.amplitude, second.phasor / self.amplitude,
+                         second.distortion, settled, scenario.duration, "",
+                         tuple(sorted(self.seen)))
+        self.settle *= 2
+        return None
+
+
+def measure_all(tasks: Sequence[tuple], threads: int = 1) -> list[Point]:
+    """:func:`measure` of every (base, input, output, frequency, amplitude, rule,
+    background) task, in rounds: each round runs every unsettled point's next run as one
+    batch (:func:`eots.sim.batch.simulate_batch`) on ``threads`` threads. Each run is the
+    one :func:`measure` would make, and gives the same bits."""
+    pending = {i: _Pending(*task) for i, task in enumerate(tasks)}
+    for p in pending.values():
+        p.settle = p.rule.first_settle(p.frequency)
+    points: dict[int, Point] = {}
+    while pending:
+        order = list(pending)
+        scenarios = [pending[i].scenario() for i in order]
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")  # kept per run below
+            runs = simulate_batch(scenarios, traces=True, threads=threads)
+        for i, scenario, run in zip(order, scenarios, runs, strict=True):
+            pending[i].seen.update((c.__name__, m) for c, m in run.warnings)
+            point = pending[i].judge(scenario, run.result)
+            if point is not None:
+                points[i] = point
+                del pending[i]
+    return [points[i] for i in range(len(tasks))]
+
+
 def measure(base: Scenario, input: Input, output: Output, frequency: float,
             amplitude: float, rule: SettleRule = DEFAULT_RULE,
             background: Background = "quiet") -> Point:
     """Run ``base`` with the test sine at ``frequency`` until settled; see :class:`SettleRule`."""
-    settle = rule.first_settle(frequency)
-    periods = rule.window_periods(frequency)
-    seen: set[tuple[str, str]] = set()
-    while True:
-        duration = settle + 2 * periods / frequency
-        scenario = excited(base, input, frequency, amplitude, duration, background)
-        with warnings.catch_warnings(record=True) as caught:
-            warnings.simplefilter("always")
-            result = simulate(scenario, throw=False)
-        seen.update((w.category.__name__, str(w.message)) for w in caught)
-        if not result.success:
-            return Point(frequency, amplitude, complex("nan"), math.nan, False,
-                         scenario.duration, result.message, tuple(sorted(seen)))
-        first, second = _windows(result.t, result[output], frequency, periods,
-                                 scenario.duration)
-        settled = agree(first, second, rule.tolerance)
-        if settled or 2 * settle + 2 * periods / frequency > rule.max_duration:
-            return Point(frequency, amplitude, second.phasor / amplitude, second.distortion,
-                         settled, scenario.duration, "", tuple(sorted(seen)))
-        settle *= 2
+    return measure_all([(base, input, output, frequency, amplitude, rule, background)])[0]

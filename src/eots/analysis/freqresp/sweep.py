@@ -5,7 +5,8 @@
 >>> fr[0].magnitude_db, fr[0].phase_deg, fr[0].to_dict()
 
 Each (frequency, amplitude) is an independent run (:func:`eots.analysis.freqresp.point.
-measure`); ``jobs`` > 1 spreads them over a local process pool.
+measure`); all of them go through the batch kernel together (:func:`~eots.analysis.freqresp.
+point.measure_all`), ``jobs`` runs at a time on threads.
 """
 
 from __future__ import annotations
@@ -13,7 +14,6 @@ from __future__ import annotations
 import math
 import os
 from collections.abc import Sequence
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 from typing import Any
 
@@ -31,7 +31,7 @@ from eots.analysis.freqresp.excitation import (
     Output,
     SettleRule,
 )
-from eots.analysis.freqresp.point import Point, measure
+from eots.analysis.freqresp.point import Point, measure_all
 from eots.config.scenario import Scenario
 
 
@@ -175,8 +175,8 @@ def frequency_response(scenario: Scenario, *, input: Input = "disturbance",
                        jobs: int = 1) -> list[FrequencyResponse]:
     """Measure the response at every frequency, for each amplitude (SI: rad or N m).
 
-    One :class:`FrequencyResponse` per amplitude, in the order given. ``jobs`` worker
-    processes (at most the CPU count) share the runs.
+    One :class:`FrequencyResponse` per amplitude, in the order given. ``jobs`` threads
+    (at most the CPU count) share the runs.
     """
     frequencies = [float(f) for f in frequencies]
     amplitudes = [float(a) for a in amplitudes]
@@ -187,17 +187,9 @@ def frequency_response(scenario: Scenario, *, input: Input = "disturbance",
                                      f"got {jobs}")
     tasks = [(scenario, input, output, f, a, rule, background)
              for a in amplitudes for f in frequencies]
-    if jobs == 1:
-        points = [measure(*task) for task in tasks]
-    else:
-        with ProcessPoolExecutor(max_workers=jobs) as pool:
-            points = list(pool.map(_measure, tasks))
+    points = measure_all(tasks, threads=jobs)
     controller = scenario.controller_id or scenario.controller.kind
     n = len(frequencies)
     return [FrequencyResponse(scenario.name, controller, scenario.rig.mode, input, output, a,
                               tuple(points[i * n:(i + 1) * n]))
             for i, a in enumerate(amplitudes)]
-
-
-def _measure(task: tuple) -> Point:
-    return measure(*task)

@@ -1,0 +1,167 @@
+"""Many one-axis runs in one compiled call, parallel over the runs (docs/numerics.md
+"Batch runs").
+
+:func:`simulate_batch` packs each scenario as :func:`eots.sim.simulate.simulate` does,
+concatenates the per-run arrays (:class:`~eots.sim.inputs.Ragged`), and calls the
+kind's ``run_batch_ideal`` or ``run_batch_rig`` once per thread, each call without the
+GIL on every ``threads``-th run (numba's ``prange`` cannot take the batch's named tuples
+of arrays into its parallel region), each run through the same loop as a single run, so
+every run gives the bits it gives alone.
+Without traces a run keeps only its accumulated measures (:mod:`eots.sim.running_metrics`):
+memory grows with the number of runs, not with runs × samples.
+"""
+
+from __future__ import annotations
+
+import os
+import warnings
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from eots.config.scenario import Scenario
+from eots.sim.engine import N_LOG, OK, PLANT_STATES, STATUS_NAMES
+from eots.sim.inputs import (
+    Batch,
+    ControllerBatch,
+    Ragged,
+    RigBatch,
+    SignalsBatch,
+    StepsBatch,
+)
+from eots.sim.interrupt import run_all_interruptibly
+from eots.sim.kernels import kernels_for
+from eots.sim.result import Result
+from eots.sim.running_metrics import finish, new_accumulators
+from eots.sim.simulate import Prepared, divergence, prepare, to_result
+
+
+@dataclass(frozen=True)
+class BatchRun:
+    """One run of a batch: its status, the time it reached, its measures (``None`` if it
+    stopped early), the message of a run that stopped, its traces if asked for, and the
+    warnings its scenario raised (each also raised once by :func:`simulate_batch`)."""
+
+    status: str
+    time: float
+    measures: dict[str, float] | None
+    message: str
+    result: Result | None
+    warnings: tuple[tuple[type[Warning], str], ...] = ()
+
+
+def ragged(parts: Sequence[np.ndarray]) -> Ragged:
+    """The concatenation of ``parts`` along axis 0 with their offsets."""
+    at = np.zeros(len(parts) + 1, dtype=np.int64)
+    at[1:] = np.cumsum([len(p) for p in parts])
+    return Ragged(np.ascontiguousarray(np.concatenate(parts)), at)
+
+
+def _stack(runs: Sequence[Prepared]) -> Batch:
+    packed = [r.packed for r in runs]
+    steps = [r.steps for r in runs]
+    signals = [p.signals for p in packed]
+    controllers = [p.controller for p in packed]
+    return Batch(
+        plants=np.array([p.plant for p in packed]),
+        controller=ControllerBatch(np.array([c.params for c in controllers]),
+                                   np.array([c.lower for c in controllers]),
+                                   np.array([c.upper for c in controllers])),
+        signals=SignalsBatch(np.array([s.ref_kind for s in signals], dtype=np.int64),
+                             ragged([s.ref_params for s in signals]),
+                             ragged([s.ref_table for s in signals]),
+                             ragged([s.dist_params for s in signals]),
+                             ragged([s.dist_table for s in signals])),
+        steps=StepsBatch(np.array([s.h for s in steps]),
+                         np.array([s.count for s in steps], dtype=np.int64),
+                         np.array([s.log_every for s in steps], dtype=np.int64),
+                         np.array([s.max_rate for s in steps]), steps[0].stop))
+
+
+def _stack_rig(runs: Sequence[Prepared]) -> RigBatch:
+    rigs = [r.rig for r in runs]
+    return RigBatch(np.array([r.ts for r in rigs]),
+                    np.array([r.substeps for r in rigs], dtype=np.int64),
+                    np.array([r.resolution for r in rigs]),
+                    ragged([r.noise for r in rigs]),
+                    np.array([r.est_kind for r in rigs], dtype=np.int64),
+                    ragged([r.est_params for r in rigs]),
+                    np.array([r.delay for r in rigs], dtype=np.bool_))
+
+
+def simulate_batch(scenarios: Sequence[Scenario], *, traces: bool = False,
+                   threads: int | None = None) -> list[BatchRun]:
+    """Run every scenario on the compiled engine, ``threads`` at a time (default: the CPU
+    count), one kernel call per thread per controller kind and mode (ideal or rig).
+
+    Runs that diverge are reported, not raised (``status`` "diverged", ``measures``
+    ``None``); a Ctrl-C raises :class:`KeyboardInterrupt` after the kernel has stopped.
+    ``traces``: also return each run's :class:`Result` (memory runs × samples).
+    """
+    if not scenarios:
+        return []
+    groups: dict[tuple[str, str], list[int]] = {}
+    for i, s in enumerate(scenarios):
+        groups.setdefault((s.controller.kind, s.rig.mode), []).append(i)
+    if len(groups) > 1:  # one kernel per controller kind and mode
+        out: list[BatchRun | None] = [None] * len(scenarios)
+        for members in groups.values():
+            for i, run in zip(members, simulate_batch([scenarios[i] for i in members],
+                                                      traces=traces, threads=threads),
+                              strict=True):
+                out[i] = run
+        return out
+    runs, raised = [], []
+    for scenario in scenarios:
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            runs.append(prepare(scenario, traces=traces))
+        raised.append(tuple((w.category, str(w.message)) for w in caught))
+    for category, message in dict.fromkeys(w for ws in raised for w in ws):
+        warnings.warn(message, category, stacklevel=2)
+    if len({r.steps.stop.ctypes.data for r in runs}) != 1:
+        stop = runs[0].steps.stop
+        runs = [Prepared(r.packed, r.state, r.steps._replace(stop=stop), r.rig, r.rows,
+                         r.t_last) for r in runs]
+    kernels = kernels_for(runs[0].packed.kind)
+    X = np.array([r.state for r in runs])
+    width = max(r.rows for r in runs) if traces else 0
+    logs = np.empty((len(runs), N_LOG + X.shape[1] - len(PLANT_STATES), width))
+    acc = np.concatenate([new_accumulators(1, 0.5 * r.t_last, s.rig.drive_limit)
+                          for r, s in zip(runs, scenarios, strict=True)])
+    rows = np.zeros(len(runs), dtype=np.int64)
+    status = np.zeros(len(runs), dtype=np.int64)
+    t_end = np.zeros(len(runs))
+    batch = _stack(runs)
+    if runs[0].rig is None:
+        kernel, args = kernels.run_batch_ideal, (X, batch, logs, acc, rows, status, t_end)
+    else:
+        kernel, args = kernels.run_batch_rig, (X, batch, _stack_rig(runs), logs, acc, rows,
+                                               status, t_end)
+    count = min(threads or os.cpu_count() or 1, len(runs))
+    _, interrupted = run_all_interruptibly(
+        [(kernel, (*args, first, count)) for first in range(count)], batch.steps.stop)
+    if interrupted:
+        raise KeyboardInterrupt("batch interrupted (Ctrl-C); its runs are discarded")
+    return [_outcome(s, r, X[i], logs[i], int(rows[i]), int(status[i]), float(t_end[i]),
+                     acc[i], traces, raised[i])
+            for i, (s, r) in enumerate(zip(scenarios, runs, strict=True))]
+
+
+def _outcome(scenario: Scenario, run: Prepared, X: np.ndarray, logs: np.ndarray, rows: int,
+             status: int, t_end: float, acc: np.void, traces: bool,
+             raised: tuple[tuple[type[Warning], str], ...]) -> BatchRun:
+    if status == OK:
+        measures, message = finish(acc), ""
+    else:
+        measures = None
+        message = divergence(f"scenario {scenario.name!r} ({scenario.controller.kind})",
+                             status, t_end, (*PLANT_STATES, *run.packed.kind.states), X,
+                             scenario.solver.max_rate, throw=False)
+    result = None
+    if traces:
+        final = Prepared(run.packed, X, run.steps, run.rig, run.rows, run.t_last)
+        result = to_result(scenario, final, np.ascontiguousarray(logs), rows, status, t_end,
+                           throw=False)
+    return BatchRun(STATUS_NAMES[status], t_end, measures, message, result, raised)
