@@ -24,6 +24,7 @@ bench: $(STAMP)
 	$(BIN)/python benchmarks/bench_startup.py
 	$(BIN)/python benchmarks/bench_baseline.py
 	$(BIN)/python benchmarks/bench_azel.py
+	$(BIN)/python benchmarks/bench_peers.py
 
 lint: $(STAMP)
 	$(BIN)/ruff check .
