@@ -385,7 +385,7 @@ def _rig_loop(X, P, cp, signals, steps, rig, logs, acc, W, Xp, xc, xlog, dxc, rl
     t_end = n_samples * ts
     for k in range(n_samples):
         t = k * ts
-        angle = Xp[0] + rig.noise[k]
+        angle = Xp[0] + rig.noise[k] if rig.noise.size > 0 else Xp[0]  # x + 0.0 is x
         if resolution > 0.0:
             angle = resolution * math.floor(angle / resolution + 0.5)
         rate = estimate_rate(rig.est_kind, rig.est_params, est, k, angle, ts, u_apply)

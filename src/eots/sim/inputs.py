@@ -40,7 +40,8 @@ class Steps(NamedTuple):
 
 class RigInputs(NamedTuple):
     """The sampled loop (docs/assumptions.md): sample period, plant steps per sample,
-    encoder resolution (rad, 0 = none), angle noise per sample, rate estimator, delay."""
+    encoder resolution (rad, 0 = none), angle noise per sample (the one-axis loop reads an
+    empty array as none), rate estimator, delay."""
 
     ts: float
     substeps: int

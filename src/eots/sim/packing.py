@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -63,14 +64,20 @@ def pack_reference(ref, duration: float) -> tuple[int, np.ndarray, np.ndarray]:
     raise TypeError(f"unknown reference {type(ref).__name__}")
 
 
+@functools.lru_cache(maxsize=16)
+def _lowpass(bandwidth: float, fs: float) -> tuple[tuple[float, ...], ...]:
+    """The 2nd-order Butterworth of :func:`band_limited_noise` (designed once per band)."""
+    return tuple(map(tuple, signal.butter(2, bandwidth, fs=fs, output="sos")))
+
+
 def band_limited_noise(std: float, bandwidth: float, duration: float, seed: int) -> np.ndarray:
     """Rows [t, Δ]: white Gaussian noise through a 2nd-order Butterworth at ``bandwidth``,
     rescaled to standard deviation ``std``, sampled at max(20 × bandwidth, 100 Hz)."""
     fs = max(20.0 * bandwidth, 100.0)
     n = math.ceil(duration * fs) + 2
     rng = np.random.default_rng(seed)
-    sos = signal.butter(2, bandwidth, fs=fs, output="sos")
-    x = signal.sosfiltfilt(sos, rng.standard_normal(n + 200))[100:100 + n]
+    white = rng.standard_normal(n + 200)
+    x = signal.sosfiltfilt(np.array(_lowpass(bandwidth, fs)), white)[100:100 + n]
     x *= std / (x.std() or 1.0)
     return np.column_stack([np.arange(n) / fs, x])
 
@@ -114,12 +121,16 @@ def pack_rate_estimator(rig: Rig, nominal: Axis) -> tuple[int, np.ndarray]:
 
 
 def pack_rig(rig: Rig, nominal: Axis, substeps: int, n_samples: int,
-             seed_offset: int = 0) -> RigInputs:
+             seed_offset: int = 0, *, silent_empty: bool = False) -> RigInputs:
     """The sampled loop's inputs, with the seeded angle noise of every sample (seed
-    ``rig.seed + seed_offset``: the second gimbal axis draws its own noise)."""
-    noise = (np.random.default_rng(rig.seed + seed_offset).normal(0.0, rig.angle_noise_std,
-                                                                  n_samples)
-             if rig.angle_noise_std > 0 else np.zeros(n_samples))
+    ``rig.seed + seed_offset``: the second gimbal axis draws its own noise). Without
+    noise, ``silent_empty`` gives an empty array instead of zeros (the one-axis loop reads
+    it as no noise; a batch of silent runs then holds no per-sample arrays)."""
+    if rig.angle_noise_std > 0:
+        noise = np.random.default_rng(rig.seed + seed_offset).normal(
+            0.0, rig.angle_noise_std, n_samples)
+    else:
+        noise = np.zeros(0 if silent_empty else n_samples)
     est_kind, ep = pack_rate_estimator(rig, nominal)
     return RigInputs(ts=rig.sample_period, substeps=substeps,
                      resolution=rig.encoder_resolution, noise=noise, est_kind=est_kind,

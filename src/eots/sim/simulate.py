@@ -120,7 +120,7 @@ def prepare(scenario: Scenario, *, allow_large: bool = False, traces: bool = Tru
     _warn_coarse_encoder(scenario)
     last = (n * substeps - 1) // every * every  # the last plant step logged
     return Prepared(k, X, pack_steps(h, n, every, solver.max_rate),
-                    pack_rig(rig, scenario.controller_model, substeps, n),
+                    pack_rig(rig, scenario.controller_model, substeps, n, silent_empty=True),
                     n * substeps // every + 1, last // substeps * ts + last % substeps * h)
 
 
