@@ -76,8 +76,8 @@ def _row(values: dict[str, float], step: Result | None) -> dict[str, float | boo
 
 def evaluate_batch(scenarios: Sequence[Scenario], *, step_metrics: bool = False,
                    threads: int | None = None) -> list[dict[str, float | bool | None]]:
-    """:func:`evaluate` of many scenarios of one controller kind and mode in one batch
-    kernel call (:func:`eots.sim.batch.simulate_batch`), ``threads`` runs at a time;
+    """:func:`evaluate` of many scenarios, one batch kernel call per controller kind and
+    mode (:func:`eots.sim.batch.simulate_batch`), ``threads`` runs at a time;
     each row has the bits :func:`evaluate` gives for its scenario alone.
 
     Traces are kept only where the step measures need them (step references with

@@ -76,7 +76,8 @@ def _stack(runs: Sequence[Prepared]) -> Batch:
         steps=StepsBatch(np.array([s.h for s in steps]),
                          np.array([s.count for s in steps], dtype=np.int64),
                          np.array([s.log_every for s in steps], dtype=np.int64),
-                         np.array([s.max_rate for s in steps]), steps[0].stop))
+                         np.array([s.max_rate for s in steps]),
+                         steps[0].stop))  # one flag: every run polls the first run's
 
 
 def _stack_rig(runs: Sequence[Prepared]) -> RigBatch:
@@ -120,10 +121,6 @@ def simulate_batch(scenarios: Sequence[Scenario], *, traces: bool = False,
         raised.append(tuple((w.category, str(w.message)) for w in caught))
     for category, message in dict.fromkeys(w for ws in raised for w in ws):
         warnings.warn(message, category, stacklevel=2)
-    if len({r.steps.stop.ctypes.data for r in runs}) != 1:
-        stop = runs[0].steps.stop
-        runs = [Prepared(r.packed, r.state, r.steps._replace(stop=stop), r.rig, r.rows,
-                         r.t_last) for r in runs]
     kernels = kernels_for(runs[0].packed.kind)
     X = np.array([r.state for r in runs])
     width = max(r.rows for r in runs) if traces else 0
