@@ -9,6 +9,11 @@ inlined, so it can sit in kernels compiled with ``_nrt=False``. The equations ar
     J_a(θe) θa'' = T_a − F_a − Δ_a + τ_a,     J_e θe'' = T_e − F_e − Δ_e + τ_e
 
 with J_a, J_e from :func:`azel_inertia` and τ from :func:`azel_coupling` (docs/gimbal.md §3).
+
+The kernels of θa, θe each have a twin taking the angles' sines and cosines instead
+(``*_sc``: :func:`inertia_sc`, :func:`coupling_sc`, :func:`gyro_rates_sc`,
+:func:`los_rates_sc`, :func:`los_error_sc`), so that the engine computes them once per
+stage; the θ forms evaluate the same expressions.
 """
 
 from __future__ import annotations
@@ -47,8 +52,12 @@ def gimbal_record(gimbal: Gimbal) -> np.void:
 @njit(cache=True, inline="always")
 def azel_inertia(theta_e: float, G):
     """(J_a, J_e, dJ_a/dθe): J_a = J_Az + J_Ex sin²θe + J_Ez cos²θe, J_e = J_Ey (§3)."""
-    s = math.sin(theta_e)
-    c = math.cos(theta_e)
+    return inertia_sc(math.sin(theta_e), math.cos(theta_e), G)
+
+
+@njit(cache=True, inline="always")
+def inertia_sc(s: float, c: float, G):
+    """:func:`azel_inertia` from s = sin θe, c = cos θe."""
     j_a = G.az_inertia_z + G.el_inertia_x * s * s + G.el_inertia_z * c * c
     return j_a, G.el_inertia_y, 2.0 * s * c * (G.el_inertia_x - G.el_inertia_z)
 
@@ -63,10 +72,14 @@ def azel_coupling(theta_a: float, theta_e: float, rate_a: float, rate_e: float,
           − (J_Ay − J_Ax) p_A q_A − J_Ey p_A q_E + q_A (J_Ex cos θe p_E + J_Ez sin θe r_E)
     with ω_A = (p_A, q_A, r_A), ω_E = (p_E, q_E, r_E) the bodies' inertial rates (eq. G2–G3).
     """
-    sa = math.sin(theta_a)
-    ca = math.cos(theta_a)
-    s = math.sin(theta_e)
-    c = math.cos(theta_e)
+    return coupling_sc(math.sin(theta_a), math.cos(theta_a), math.sin(theta_e),
+                       math.cos(theta_e), rate_a, rate_e, wx, wy, wz, wxd, wyd, wzd, G)
+
+
+@njit(cache=True, inline="always")
+def coupling_sc(sa: float, ca: float, s: float, c: float, rate_a: float, rate_e: float,
+                wx: float, wy: float, wz: float, wxd: float, wyd: float, wzd: float, G):
+    """:func:`azel_coupling` from sa, ca = sin θa, cos θa and s, c = sin θe, cos θe."""
     p_a = wx * ca + wy * sa
     q_a = -wx * sa + wy * ca
     r_a = wz + rate_a
@@ -97,7 +110,14 @@ def gyro_rates(theta_a: float, theta_e: float, rate_a: float, rate_e: float,
     ω_Az = θa' + ωz;  ω_Ey = θe' − ωx sin θa + ωy cos θa. θe does not enter (kept for a
     uniform signature).
     """
-    return rate_a + wz, rate_e - wx * math.sin(theta_a) + wy * math.cos(theta_a)
+    return gyro_rates_sc(math.sin(theta_a), math.cos(theta_a), rate_a, rate_e, wx, wy, wz)
+
+
+@njit(cache=True, inline="always")
+def gyro_rates_sc(sa: float, ca: float, rate_a: float, rate_e: float, wx: float, wy: float,
+                  wz: float):
+    """:func:`gyro_rates` from sa, ca = sin θa, cos θa."""
+    return rate_a + wz, rate_e - wx * sa + wy * ca
 
 
 @njit(cache=True, inline="always")
@@ -109,11 +129,17 @@ def los_rates(theta_a: float, theta_e: float, rate_a: float, rate_e: float,
     to first order, §4); with rate_a = rate_e = 0 they are the base rates the LOS would
     see with the gimbal locked.
     """
-    sa = math.sin(theta_a)
-    ca = math.cos(theta_a)
+    return los_rates_sc(math.sin(theta_a), math.cos(theta_a), math.sin(theta_e),
+                        math.cos(theta_e), rate_a, rate_e, wx, wy, wz)
+
+
+@njit(cache=True, inline="always")
+def los_rates_sc(sa: float, ca: float, s: float, c: float, rate_a: float, rate_e: float,
+                 wx: float, wy: float, wz: float):
+    """:func:`los_rates` from sa, ca = sin θa, cos θa and s, c = sin θe, cos θe."""
     p_a = wx * ca + wy * sa
     q_a = -wx * sa + wy * ca
-    return q_a + rate_e, math.sin(theta_e) * p_a + math.cos(theta_e) * (wz + rate_a)
+    return q_a + rate_e, s * p_a + c * (wz + rate_a)
 
 
 @njit(cache=True, inline="always")
@@ -135,6 +161,14 @@ def los_error(q0: float, q1: float, q2: float, q3: float, theta_a: float, theta_
     quaternion need not be normalised (the rotation uses 2/|q|²); the target need not be a
     unit vector.
     """
+    return los_error_sc(q0, q1, q2, q3, math.sin(theta_a), math.cos(theta_a),
+                        math.sin(theta_e), math.cos(theta_e), target_x, target_y, target_z)
+
+
+@njit(cache=True, inline="always")
+def los_error_sc(q0: float, q1: float, q2: float, q3: float, sa: float, ca: float, s: float,
+                 c: float, target_x: float, target_y: float, target_z: float):
+    """:func:`los_error` from sa, ca = sin θa, cos θa and s, c = sin θe, cos θe."""
     k = 2.0 / (q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3)
     # u = R_IB^T t (the target in B); R_IB from the quaternion, transposed
     u0 = ((1.0 - k * (q2 * q2 + q3 * q3)) * target_x + k * (q1 * q2 + q0 * q3) * target_y
@@ -143,12 +177,8 @@ def los_error(q0: float, q1: float, q2: float, q3: float, theta_a: float, theta_
           + k * (q2 * q3 + q0 * q1) * target_z)
     u2 = (k * (q1 * q3 + q0 * q2) * target_x + k * (q2 * q3 - q0 * q1) * target_y
           + (1.0 - k * (q1 * q1 + q2 * q2)) * target_z)
-    sa = math.sin(theta_a)
-    ca = math.cos(theta_a)
     v0 = ca * u0 + sa * u1  # R_z(θa)^T u
     v1 = -sa * u0 + ca * u1
-    s = math.sin(theta_e)
-    c = math.cos(theta_e)
     w0 = c * v0 - s * u2  # R_y(θe)^T v
     w2 = s * v0 + c * u2
     return math.atan2(w2, math.hypot(w0, v1)), math.atan2(-v1, w0)

@@ -18,6 +18,14 @@ only stiff term. The controllers track references in the inertial angles φ: the
 input is φ_i (rig: the quantised encoder angle plus the base's contribution, taken from
 the vehicle's navigation solution as exact), their rate input the inertial rate about
 the axis (ideal: exact; rig: gyro, encoder-derived or a blend, ``AzElSensors``).
+
+Performance (docs/gimbal.md §10), besides the one-axis engine's measures: the sines and
+cosines of θa, θe are computed once per stage for every gimbal kernel (their ``*_sc``
+forms), and the step's end hands those of the new angles to the next step's start; the
+base-motion and disturbance tables are searched by a walk from the row found last
+(:func:`_azel_row`), not by a bisection per look-up; the values a logged row needs are
+written at the logged stages only; W[_RL] of the plant states is zeroed once, by the
+allocation. All of it leaves the arithmetic, and so every result, unchanged.
 """
 
 # ruff: noqa: I001  (the template-imports block must stay one block)
@@ -52,14 +60,16 @@ from eots.sim.engine import (
 from eots.model.axis import momentum_rates
 from eots.model.gimbal import (
     attitude_rates,
-    azel_coupling,
-    azel_inertia,
-    gyro_rates,
+    coupling_sc,
+    gyro_rates_sc,
+    inertia_sc,
     los_error,
+    los_error_sc,
     los_rates,
+    los_rates_sc,
 )
 from eots.sim.rate_estimators import MEMORY, estimate_rate
-from eots.sim.waveforms import disturbance_at, reference_at
+from eots.sim.waveforms import reference_at
 
 N_AZEL = 12
 AZEL_STATES = ("angle_az", "angle_el", "rate_az", "rate_el", "bristle_az", "bristle_el",
@@ -73,14 +83,33 @@ N_SHARED, N_AXIS = len(AZEL_SHARED_COLUMNS), len(AXIS_COLUMNS)
 # per-axis out = [U, F_f, Δ, s, F̂, yd, yd', yd'', inertial rate]; shared = base ω, ω'
 _AXIS_OUT, _SHARED_OUT = 9, 6
 RATE_ENCODER, RATE_GYRO, RATE_BLEND = 0, 1, 2
+# slots of the row hints (:func:`_azel_row`): base motion, azimuth and elevation disturbance
+_BASE, _DIST_AZ, _DIST_EL = range(3)
+N_HINTS = 3
 
 
 @njit(cache=True, inline="always")
-def _base_at(table, t):
+def _azel_row(column, t, hints, slot):
+    """``np.searchsorted(column, t, side="right") − 1`` (the last row at or before t, −1
+    if none) for a sorted column, found by a walk from the row ``hints[slot]`` found last
+    time (start with −1). The stage times move by h/2 and a table row spans many steps, so
+    the walk is 0 or 1 rows where the bisection took ~13 (and a quarter of a rig run)."""
+    j = hints[slot]
+    n = column.size
+    while j + 1 < n and column[j + 1] <= t:
+        j += 1
+    while j >= 0 and column[j] > t:
+        j -= 1
+    hints[slot] = j
+    return j
+
+
+@njit(cache=True, inline="always")
+def _base_at(table, t, hints):
     """(ωx, ωy, ωz, ωx', ωy', ωz') of the base at t: the table's rows interpolated
     linearly, held beyond its ends (as ``table_value``, with one search for six columns)."""
     n = table.shape[0]
-    j = np.searchsorted(table[:, 0], t, side="right") - 1
+    j = _azel_row(table[:, 0], t, hints, _BASE)
     if j < 0:
         j, f = 0, 0.0
     elif j >= n - 1:
@@ -97,39 +126,77 @@ def _base_at(table, t):
 
 
 @njit(cache=True, inline="always")
-def _gyros(plant, th_a, th_e, rate_a, rate_e, wx, wy, wz):
+def _azel_trig(th_a, th_e):
+    """(sin θa, cos θa, sin θe, cos θe), computed once per stage for every gimbal kernel."""
+    return math.sin(th_a), math.cos(th_a), math.sin(th_e), math.cos(th_e)
+
+
+@njit(cache=True, inline="always")
+def _gyros(plant, trig, rate_a, rate_e, wx, wy, wz):
     """The inertial rates the two gyros measure (without their sensor errors)."""
-    r_a, q_e = gyro_rates(th_a, th_e, rate_a, rate_e, wx, wy, wz)
+    sa, ca, se, ce = trig
+    r_a, q_e = gyro_rates_sc(sa, ca, rate_a, rate_e, wx, wy, wz)
     if plant.xel_gyro != 0.0:
-        _, r_e = los_rates(th_a, th_e, rate_a, rate_e, wx, wy, wz)
-        return r_e / math.cos(th_e), q_e
+        _, r_e = los_rates_sc(sa, ca, se, ce, rate_a, rate_e, wx, wy, wz)
+        return r_e / ce, q_e
     return r_a, q_e
 
 
 @njit(cache=True, inline="always")
-def _tracked_angles(q0, q1, q2, q3, th_a, th_e, yd_a, yd_e):
+def _tracked_angles(q0, q1, q2, q3, trig, yd_a, yd_e):
     """The angles a video tracker gives (``plant.tracker``): each reference plus the LOS
     pointing error about that axis, err_xel / cos θe for azimuth and err_el for elevation
     (eq. G14: the error is LOS − target, positive to starboard and up)."""
-    ce = math.cos(yd_e)
-    el, xel = los_error(q0, q1, q2, q3, th_a, th_e, ce * math.cos(yd_a), ce * math.sin(yd_a),
-                        -math.sin(yd_e))
-    return yd_a + xel / math.cos(th_e), yd_e + el
+    sa, ca, se, ce = trig
+    cd = math.cos(yd_e)
+    el, xel = los_error_sc(q0, q1, q2, q3, sa, ca, se, ce, cd * math.cos(yd_a),
+                           cd * math.sin(yd_a), -math.sin(yd_e))
+    return yd_a + xel / ce, yd_e + el
 
 
 @njit(cache=True, inline="always")
-def _axis_signals(ideal, sig, t):
+def _disturbance(dp, table, t, hints, slot):
+    """Δ(t) in the same arithmetic as ``disturbance_at`` and ``table_value``
+    (:mod:`eots.sim.waveforms`; a test checks the two agree bit for bit), the table's row
+    found by :func:`_azel_row` instead of a bisection."""
+    d = dp[0]
+    for i in range((dp.size - 1) // 3):
+        d += dp[1 + 3 * i] * math.sin(dp[2 + 3 * i] * t + dp[3 + 3 * i])
+    n = table.shape[0]
+    if n == 0:
+        return d
+    j = _azel_row(table[:, 0], t, hints, slot)
+    if j < 0:
+        return d + table[0, 1]
+    if j >= n - 1:
+        return d + table[n - 1, 1]
+    if table[j, 0] == t:
+        return d + table[j, 1]
+    slope = (table[j + 1, 1] - table[j, 1]) / (table[j + 1, 0] - table[j, 0])
+    return d + (slope * (t - table[j, 0]) + table[j, 1])
+
+
+@njit(cache=True, inline="always")
+def _axis_signals(ideal, sig, t, hints, slot):
+    """(yd, yd', yd'', Δ) of one axis at t (the table row of Δ from ``hints[slot]``)."""
     if ideal:
         yd, yd1, yd2 = reference_at(sig.ref_kind, sig.ref_params, sig.ref_table, t)
     else:
         yd = yd1 = yd2 = 0.0
-    return yd, yd1, yd2, disturbance_at(sig.dist_params, sig.dist_table, t)
+    return yd, yd1, yd2, _disturbance(sig.dist_params, sig.dist_table, t, hints, slot)
 
 
 @njit(cache=True, inline="always")
-def _law(W, offset, cp, theta, omega, sig, xc, dxc, rlc, out):
+def _azel_signals_at(ideal, signals, base, t, hints):
+    """Both axes' (yd, yd', yd'', Δ) and the base motion at t."""
+    return (_axis_signals(ideal, signals.az, t, hints, _DIST_AZ),
+            _axis_signals(ideal, signals.el, t, hints, _DIST_EL), _base_at(base, t, hints))
+
+
+@njit(cache=True, inline="always")
+def _law(W, offset, cp, theta, omega, sig, xc, dxc, rlc):
     """One axis's controller in ideal mode: its states from W at ``offset``, their rates
-    into W; (U, s, F̂) into out."""
+    into W. Returns (U, s, F̂)."""
     yd, yd1, yd2, _ = sig
     for i in range(xc.size):
         xc[i] = W[_XS, offset + i]
@@ -137,34 +204,39 @@ def _law(W, offset, cp, theta, omega, sig, xc, dxc, rlc, out):
     for i in range(xc.size):
         W[_F, offset + i] = dxc[i]
         W[_RL, offset + i] = rlc[i]
-    out[3], out[4] = s, f_hat
-    return u
+    return u, s, f_hat
 
 
 @njit(cache=True, inline="always")
-def _azel_rates(W, ideal, ua_hold, ue_hold, plant, cps, sig_a, sig_e, base, xca, xce, dxc,
-                rlc, out_a, out_e, out_s):
-    """W[_F] = Y', W[_RL] = relaxation rates at Y = W[_XS] (eq. G10, G12, quaternion)."""
+def _azel_rates(W, ideal, log, ua_hold, ue_hold, plant, cps, at, trig, xca, xce, dxc, rlc,
+                out_a, out_e, out_s):
+    """W[_F] = Y', W[_RL] = relaxation rates at Y = W[_XS] (eq. G10, G12, quaternion),
+    with ``at`` the signals and base motion (:func:`_azel_signals_at`) and ``trig`` the sines
+    and cosines of θa = W[_XS, 0], θe = W[_XS, 1]; the values a row logs into out_a,
+    out_e, out_s if ``log``. W[_RL, 0:12] but the bristles' stay 0 from the allocation."""
     Pa, Pe, G = plant.az, plant.el, plant.gimbal
-    th_a, th_e, z_a, z_e = W[_XS, 0], W[_XS, 1], W[_XS, 4], W[_XS, 5]
-    ja, je, dja = azel_inertia(th_e, G)
+    sig_a, sig_e, base = at
+    z_a, z_e = W[_XS, 4], W[_XS, 5]
+    ja, je, dja = inertia_sc(trig[2], trig[3], G)
     rate_a = (W[_XS, 2] - Pa.mu * Pa.sigma1 * z_a) / ja
     rate_e = (W[_XS, 3] - Pe.mu * Pe.sigma1 * z_e) / je
     wx, wy, wz, wxd, wyd, wzd = base
-    g_a, g_e = _gyros(plant, th_a, th_e, rate_a, rate_e, wx, wy, wz)
+    g_a, g_e = _gyros(plant, trig, rate_a, rate_e, wx, wy, wz)
+    s_a = f_a = s_e = f_e = 0.0
     if ideal:
         n = xca.size
         ang_a, ang_e = W[_XS, 6], W[_XS, 7]
         if plant.tracker != 0.0:
-            ang_a, ang_e = _tracked_angles(W[_XS, 8], W[_XS, 9], W[_XS, 10], W[_XS, 11], th_a,
-                                           th_e, sig_a[0], sig_e[0])
-        ua = _law(W, N_AZEL, cps.az, ang_a, g_a, sig_a, xca, dxc, rlc, out_a)
-        ue = _law(W, N_AZEL + n, cps.el, ang_e, g_e, sig_e, xce, dxc, rlc, out_e)
+            ang_a, ang_e = _tracked_angles(W[_XS, 8], W[_XS, 9], W[_XS, 10], W[_XS, 11], trig,
+                                           sig_a[0], sig_e[0])
+        ua, s_a, f_a = _law(W, N_AZEL, cps.az, ang_a, g_a, sig_a, xca, dxc, rlc)
+        ue, s_e, f_e = _law(W, N_AZEL + n, cps.el, ang_e, g_e, sig_e, xce, dxc, rlc)
     else:
         ua, ue = ua_hold, ue_hold
     dpa, dza, ffa, aa = momentum_rates(z_a, rate_a, ua, sig_a[3], Pa)
     dpe, dze, ffe, ae = momentum_rates(z_e, rate_e, ue, sig_e[3], Pe)
-    tau_a, tau_e = azel_coupling(th_a, th_e, rate_a, rate_e, wx, wy, wz, wxd, wyd, wzd, G)
+    tau_a, tau_e = coupling_sc(trig[0], trig[1], trig[2], trig[3], rate_a, rate_e, wx, wy, wz,
+                               wxd, wyd, wzd, G)
     W[_F, 0], W[_F, 1] = rate_a, rate_e
     W[_F, 2] = dpa + tau_a + dja * rate_e * rate_a
     W[_F, 3] = dpe + tau_e
@@ -173,11 +245,13 @@ def _azel_rates(W, ideal, ua_hold, ue_hold, plant, cps, sig_a, sig_e, base, xca,
     dq = attitude_rates(W[_XS, 8], W[_XS, 9], W[_XS, 10], W[_XS, 11], wx, wy, wz)
     for i in range(4):
         W[_F, 8 + i] = dq[i]
-    for i in range(N_AZEL):
-        W[_RL, i] = 0.0
     W[_RL, 4], W[_RL, 5] = aa, ae
-    for out, u, ff, sig, g in ((out_a, ua, ffa, sig_a, g_a), (out_e, ue, ffe, sig_e, g_e)):
+    if not log:
+        return
+    for out, u, ff, sig, g, s, f_hat in ((out_a, ua, ffa, sig_a, g_a, s_a, f_a),
+                                         (out_e, ue, ffe, sig_e, g_e, s_e, f_e)):
         out[0], out[1], out[2] = u, ff, sig[3]
+        out[3], out[4] = s, f_hat
         out[5], out[6], out[7] = sig[0], sig[1], sig[2]
         out[8] = g
     for i in range(6):
@@ -185,43 +259,44 @@ def _azel_rates(W, ideal, ua_hold, ue_hold, plant, cps, sig_a, sig_e, base, xca,
 
 
 @njit(cache=True, inline="always")
-def _azel_start(X, t, ideal, ua, ue, plant, cps, signals, W, xca, xce, dxc, rlc, out_a,
-                out_e, out_s):
-    """Stage 1: Y = X with the momenta for the rates, rates at (t, Y), values into out."""
-    ja, je, _ = azel_inertia(X[1], plant.gimbal)
+def _azel_start(X, trig, t, ideal, log, ua, ue, plant, cps, signals, W, hints, xca, xce, dxc,
+                rlc, out_a, out_e, out_s):
+    """Stage 1: Y = X with the momenta for the rates, rates at (t, Y), the values a row
+    logs into out if ``log``; ``trig`` is :func:`_azel_trig` of X[0], X[1]."""
+    ja, je, _ = inertia_sc(trig[2], trig[3], plant.gimbal)
     for i in range(X.size):
         W[_Y, i] = X[i]
     W[_Y, 2] = ja * X[2] + plant.az.mu * plant.az.sigma1 * X[4]
     W[_Y, 3] = je * X[3] + plant.el.mu * plant.el.sigma1 * X[5]
     for i in range(X.size):
         W[_XS, i] = W[_Y, i]
-    _azel_rates(W, ideal, ua, ue, plant, cps, _axis_signals(ideal, signals.az, t),
-                _axis_signals(ideal, signals.el, t), _base_at(plant.base, t), xca, xce, dxc,
-                rlc, out_a, out_e, out_s)
+    at = _azel_signals_at(ideal, signals, plant.base, t, hints)
+    _azel_rates(W, ideal, log, ua, ue, plant, cps, at, trig, xca, xce, dxc, rlc, out_a, out_e,
+                out_s)
 
 
 @njit(cache=True, inline="always")
-def _azel_advance(X, t, h, ideal, ua, ue, plant, cps, signals, W, xca, xce, dxc, rlc, ta, te,
-                  ts_):
+def _azel_advance(X, t, h, ideal, ua, ue, plant, cps, signals, W, hints, xca, xce, dxc, rlc,
+                  out_a, out_e, out_s):
     """Stages 2–4 of the ETDRK4 step begun by :func:`_azel_start` (as the one-axis
     engine's ``_advance``: stages 2 and 3 share the signals at t + h/2), then the rates
-    back from the momenta at the new θe."""
+    back from the momenta at the new θe. Logs nothing (out_a, out_e, out_s untouched).
+    Returns :func:`_azel_trig` of the new angles, for the next step's start."""
     n = X.size
     etd_first_stage(W, n, h)
-    tt = t + 0.5 * h
-    sig_a, sig_e = _axis_signals(ideal, signals.az, tt), _axis_signals(ideal, signals.el, tt)
-    base = _base_at(plant.base, tt)
+    at = _azel_signals_at(ideal, signals, plant.base, t + 0.5 * h, hints)
     for stage in range(2, 5):
         if stage == 4:
-            sig_a = _axis_signals(ideal, signals.az, t + h)
-            sig_e = _axis_signals(ideal, signals.el, t + h)
-            base = _base_at(plant.base, t + h)
-        _azel_rates(W, ideal, ua, ue, plant, cps, sig_a, sig_e, base, xca, xce, dxc, rlc, ta,
-                    te, ts_)
+            at = _azel_signals_at(ideal, signals, plant.base, t + h, hints)
+        trig = _azel_trig(W[_XS, 0], W[_XS, 1])
+        _azel_rates(W, ideal, False, ua, ue, plant, cps, at, trig, xca, xce, dxc, rlc, out_a,
+                    out_e, out_s)
         etd_stage(W, n, stage, X)
-    ja, je, _ = azel_inertia(X[1], plant.gimbal)
+    trig = _azel_trig(X[0], X[1])
+    ja, je, _ = inertia_sc(trig[2], trig[3], plant.gimbal)
     X[2] = (X[2] - plant.az.mu * plant.az.sigma1 * X[4]) / ja
     X[3] = (X[3] - plant.el.mu * plant.el.sigma1 * X[5]) / je
+    return trig
 
 
 @njit(cache=True, _nrt=False)
@@ -277,31 +352,31 @@ def run_azel_ideal(X, plant, cps, signals, steps, logs):
     """Both continuous controllers (ideal mode). Returns (rows, status, time reached)."""
     n = (X.size - N_AZEL) // 2
     return _azel_ideal_loop(X, plant, cps, signals, steps, logs, np.zeros((_W_ROWS, X.size)),
-                            np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n),
-                            np.zeros(_AXIS_OUT), np.zeros(_AXIS_OUT), np.zeros(_SHARED_OUT),
-                            np.zeros(_AXIS_OUT), np.zeros(_AXIS_OUT), np.zeros(_SHARED_OUT),
-                            np.zeros(4))
+                            np.full(N_HINTS, -1), np.zeros(n), np.zeros(n), np.zeros(n),
+                            np.zeros(n), np.zeros(_AXIS_OUT), np.zeros(_AXIS_OUT),
+                            np.zeros(_SHARED_OUT), np.zeros(4))
 
 
 @njit(cache=True, _nrt=False)
-def _azel_ideal_loop(X, plant, cps, signals, steps, logs, W, xa, xe, dxc, rlc, out_a, out_e,
-                     out_s, ta, te, ts_, meas):
+def _azel_ideal_loop(X, plant, cps, signals, steps, logs, W, hints, xa, xe, dxc, rlc, out_a,
+                     out_e, out_s, meas):
     h, n_steps, log_every = steps.h, steps.count, steps.log_every
     row = 0
+    trig = _azel_trig(X[0], X[1])
     for k in range(n_steps + 1):
         t = k * h
         logging = k % log_every == 0 and row < logs.shape[1]
         if logging or k < n_steps:
-            _azel_start(X, t, True, 0.0, 0.0, plant, cps, signals, W, xa, xe, dxc, rlc, out_a,
-                        out_e, out_s)
+            _azel_start(X, trig, t, True, logging, 0.0, 0.0, plant, cps, signals, W, hints, xa, xe,
+                        dxc, rlc, out_a, out_e, out_s)
         if logging:
             meas[0], meas[1], meas[2], meas[3] = X[6], out_a[8], X[7], out_e[8]
             _azel_log(logs, row, t, X, xa, xe, out_a, out_e, out_s, meas)
             row += 1
         if k == n_steps:
             break
-        _azel_advance(X, t, h, True, 0.0, 0.0, plant, cps, signals, W, xa, xe, dxc, rlc, ta,
-                      te, ts_)
+        trig = _azel_advance(X, t, h, True, 0.0, 0.0, plant, cps, signals, W, hints, xa, xe,
+                             dxc, rlc, out_a, out_e, out_s)
         _azel_clamp(cps, X, xa, xe)
         status = _azel_check(X, steps.max_rate)
         if status != OK:
@@ -346,17 +421,16 @@ def run_azel_rig(X, plant, cps, signals, steps, rig_a, rig_e, sensors, logs):
     """Both controllers sampled with ZOH (rig mode). Returns (rows, status, failure time)."""
     n = (X.size - N_AZEL) // 2
     return _azel_rig_loop(X, plant, cps, signals, steps, rig_a, rig_e, sensors, logs,
-                          np.zeros((_W_ROWS, N_AZEL)), np.zeros(N_AZEL), np.zeros(n),
+                          np.zeros((_W_ROWS, N_AZEL)), np.full(N_HINTS, -1), np.zeros(N_AZEL),
                           np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n),
-                          np.zeros(MEMORY), np.zeros(MEMORY), np.zeros(_AXIS_OUT),
-                          np.zeros(_AXIS_OUT), np.zeros(_SHARED_OUT), np.zeros(_AXIS_OUT),
+                          np.zeros(n), np.zeros(MEMORY), np.zeros(MEMORY), np.zeros(_AXIS_OUT),
                           np.zeros(_AXIS_OUT), np.zeros(_SHARED_OUT), np.zeros(4), np.zeros(2),
                           np.zeros(2))
 
 
 @njit(cache=True, _nrt=False)
-def _azel_rig_loop(X, plant, cps, signals, steps, rig_a, rig_e, sensors, logs, W, Xp, xa, xe,
-                   la, le, dxc, rlc, est_a, est_e, out_a, out_e, out_s, ta, te, ts_, meas,
+def _azel_rig_loop(X, plant, cps, signals, steps, rig_a, rig_e, sensors, logs, W, hints, Xp,
+                   xa, xe, la, le, dxc, rlc, est_a, est_e, out_a, out_e, out_s, meas,
                    gyro_state, u_pending):
     n = xa.size
     for i in range(n):
@@ -373,15 +447,16 @@ def _azel_rig_loop(X, plant, cps, signals, steps, rig_a, rig_e, sensors, logs, W
     status = OK
     t_end = steps.count * ts
     tracker = plant.tracker != 0.0
+    trig = _azel_trig(Xp[0], Xp[1])
     for k in range(steps.count):
         t = k * ts
-        wx, wy, wz, _, _, _ = _base_at(plant.base, t)
-        g_a, g_e = _gyros(plant, Xp[0], Xp[1], Xp[2], Xp[3], wx, wy, wz)
+        wx, wy, wz, _, _, _ = _base_at(plant.base, t, hints)
+        g_a, g_e = _gyros(plant, trig, Xp[2], Xp[3], wx, wy, wz)
         yda, yda1, yda2 = reference_at(sa.ref_kind, sa.ref_params, sa.ref_table, t)
         yde, yde1, yde2 = reference_at(se.ref_kind, se.ref_params, se.ref_table, t)
         tr_a = tr_e = 0.0
         if tracker:
-            tr_a, tr_e = _tracked_angles(Xp[8], Xp[9], Xp[10], Xp[11], Xp[0], Xp[1], yda, yde)
+            tr_a, tr_e = _tracked_angles(Xp[8], Xp[9], Xp[10], Xp[11], trig, yda, yde)
         meas[0], meas[1] = _measure(k, 0, sensors, rig_a, est_a, Xp[0], Xp[6], tr_a, g_a,
                                     gyro_state, ua, ts, tracker)
         meas[2], meas[3] = _measure(k, 1, sensors, rig_e, est_e, Xp[1], Xp[7], tr_e, g_e,
@@ -400,9 +475,10 @@ def _azel_rig_loop(X, plant, cps, signals, steps, rig_a, rig_e, sensors, logs, W
             ua, ue = new_a, new_e
         for j in range(substeps):
             tj = t + j * h
-            _azel_start(Xp, tj, False, ua, ue, plant, cps, signals, W, xa, xe, dxc, rlc, out_a,
-                        out_e, out_s)
-            if step % steps.log_every == 0 and row < logs.shape[1]:
+            logging = step % steps.log_every == 0 and row < logs.shape[1]
+            _azel_start(Xp, trig, tj, False, logging, ua, ue, plant, cps, signals, W, hints, xa, xe,
+                        dxc, rlc, out_a, out_e, out_s)
+            if logging:
                 out_a[3], out_a[4], out_e[3], out_e[4] = s_a, f_a, s_e, f_e
                 out_a[5], out_a[6], out_a[7] = reference_at(sa.ref_kind, sa.ref_params,
                                                             sa.ref_table, tj)
@@ -410,8 +486,8 @@ def _azel_rig_loop(X, plant, cps, signals, steps, rig_a, rig_e, sensors, logs, W
                                                             se.ref_table, tj)
                 _azel_log(logs, row, tj, Xp, la, le, out_a, out_e, out_s, meas)
                 row += 1
-            _azel_advance(Xp, tj, h, False, ua, ue, plant, cps, signals, W, xa, xe, dxc, rlc,
-                          ta, te, ts_)
+            trig = _azel_advance(Xp, tj, h, False, ua, ue, plant, cps, signals, W, hints, xa,
+                                 xe, dxc, rlc, out_a, out_e, out_s)
             step += 1
             status = _azel_check(Xp, steps.max_rate)
             if status != OK:
