@@ -61,7 +61,8 @@ def in_process(runs: int, duration: str) -> list[tuple[str, float]]:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("--runs", type=int, default=1000, help="runs of the campaign command")
+    parser.add_argument("--runs", type=int, default=200,
+                        help="runs of the campaign command (bench_targets.py times 1000)")
     parser.add_argument("--in-process-runs", type=int, default=40)
     parser.add_argument("--duration", default="60 s")
     args = parser.parse_args()
