@@ -94,6 +94,9 @@ class GimbalScenario(Model):
                                      f"{self.sensors.rate_source!r} reads a gyro")
         if self.solver.log_period > self.duration:
             raise ValueError("solver.log_period exceeds the duration")
+        if self.solver.refine is not None:
+            raise ValueError("solver.refine: the two-axis engine takes fixed steps only; "
+                             "remove it")
         return self
 
     @property

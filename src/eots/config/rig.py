@@ -8,9 +8,9 @@ saturates at ``drive_limit``.
 
 from __future__ import annotations
 
-from typing import Literal
+from typing import Any, Literal
 
-from pydantic import Field, model_validator
+from pydantic import Field, field_validator, model_validator
 
 from eots.config._base import Dimensional, Model
 
@@ -40,6 +40,7 @@ class TrackingObserver(Model):
 
 
 RateEstimator = BackwardDifference | TrackingObserver
+MAX_SUBSTEPS = 1000
 
 
 class Rig(Model):
@@ -64,9 +65,28 @@ class Rig(Model):
         return self
 
 
+class Refinement(Model):
+    """Substeps where the velocity error is near zero (ideal loop; docs/numerics.md "NFTSM
+    ideal: refinement at e2 = 0"): a step that starts with |ω − yd'| below
+    ``rate_error_below`` is taken as ``substeps`` steps of ``step / substeps``."""
+
+    rate_error_below: Dimensional("rad/s") = Field(gt=0)
+    substeps: int = Field(ge=2, le=MAX_SUBSTEPS)
+
+    @field_validator("substeps", mode="before")
+    @classmethod
+    def _whole_number(cls, value: Any) -> Any:
+        if isinstance(value, bool):
+            raise ValueError(f"expected a whole number of substeps (2 … {MAX_SUBSTEPS}), got "
+                             f"the boolean {str(value).lower()}")
+        return value
+
+
 class Solver(Model):
-    """Fixed-step integration settings (docs/model.md §1 "Numerics")."""
+    """Fixed-step integration settings (docs/model.md §1 "Numerics"); ``refine``: none
+    by default (every step the same), see :class:`Refinement`."""
 
     step: Dimensional("s") = Field(default=1e-4, gt=0, le=1e-2)
     log_period: Dimensional("s") = Field(default=1e-3, gt=0)
     max_rate: Dimensional("rad/s") = Field(default=50.0, gt=0)
+    refine: Refinement | None = None

@@ -60,6 +60,9 @@ class Scenario(Model):
             )
         if self.solver.log_period > self.duration:
             raise ValueError("solver.log_period exceeds the duration")
+        if self.rig.mode == "rig" and self.solver.refine is not None:
+            raise ValueError("solver.refine applies to rig.mode = 'ideal' only (the rig's "
+                             "controller is sampled); remove it")
         self._tables_cover_the_run()
         message = start_limit_error(self)
         if message is not None:

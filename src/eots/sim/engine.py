@@ -306,6 +306,36 @@ def _clamp(cp, X, xc):
         X[N_PLANT + i] = xc[i]
 
 
+@njit(cache=True, inline="always")
+def _ideal_step(X, t, h, P, cp, signals, steps, W, xc, dxc, rlc, out, tmp):
+    """Advance the ideal loop's X from t by h, after :func:`_start` at t (docs/numerics.md
+    "NFTSM ideal: refinement at e2 = 0").
+
+    One ETDRK4 step (:func:`_advance`), or, where the velocity error e2 = ω − yd' at t is
+    below ``steps.refine_below`` in magnitude (never by default), the substeps of
+    :func:`_refined_step`: near e2 = 0 the NFTSM law's sig^(2−φ2)(e2) makes the loop
+    stiff as 1/√|e2| (docs/model.md §3a.5). ``out[6]`` holds yd'(t) from :func:`_start`.
+    """
+    if abs(X[1] - out[6]) < steps.refine_below:
+        _refined_step(X, t, h, P, cp, signals, steps, W, xc, dxc, rlc, tmp)
+    else:
+        _advance(X, t, h, True, 0.0, P, cp, signals, W, xc, dxc, rlc, tmp)
+
+
+@njit(cache=True, _nrt=False)
+def _refined_step(X, t, h, P, cp, signals, steps, W, xc, dxc, rlc, tmp):
+    """``steps.refine_substeps`` ETDRK4 steps of h/m from t, the first from the rates
+    :func:`_start` left in W; counted in ``steps.refined[0]``. Not inlined, so that the
+    fixed-step loop keeps its code."""
+    steps.refined[0] += 1
+    m = steps.refine_substeps
+    hm = h / m
+    _advance(X, t, hm, True, 0.0, P, cp, signals, W, xc, dxc, rlc, tmp)
+    for j in range(1, m):
+        _clamp(cp, X, xc)
+        _start(X, t + j * hm, True, 0.0, P, cp, signals, W, xc, dxc, rlc, tmp)
+        _advance(X, t + j * hm, hm, True, 0.0, P, cp, signals, W, xc, dxc, rlc, tmp)
+
 @njit(cache=True, nogil=True)
 def run_ideal(X, P, cp, signals, steps, logs):
     """Continuous controller (ideal mode). Returns (rows logged, status, time reached)."""
@@ -330,7 +360,7 @@ def _ideal_loop(X, P, cp, signals, steps, logs, W, xc, dxc, rlc, out, tmp):
             row += 1
         if k == n_steps:
             break
-        _advance(X, t, h, True, 0.0, P, cp, signals, W, xc, dxc, rlc, tmp)
+        _ideal_step(X, t, h, P, cp, signals, steps, W, xc, dxc, rlc, out, tmp)
         _clamp(cp, X, xc)
         status = _check(X, steps.max_rate)
         if status != OK:

@@ -28,13 +28,19 @@ class Signals(NamedTuple):
 
 class Steps(NamedTuple):
     """Time grid: plant step h (s), steps (ideal) or samples (rig), log decimation, |ω|
-    limit, and ``stop``: one int the loops poll; non-zero asks them to return (Ctrl-C)."""
+    limit, and ``stop``: one int the loops poll; non-zero asks them to return (Ctrl-C).
+    The ideal loop takes a step that starts with |ω − yd'| < ``refine_below`` (rad/s; 0:
+    never) as ``refine_substeps`` substeps and counts those steps in ``refined[0]``
+    (docs/numerics.md "NFTSM ideal: refinement at e2 = 0")."""
 
     h: float
     count: int
     log_every: int
     max_rate: float
     stop: np.ndarray
+    refine_below: float
+    refine_substeps: int
+    refined: np.ndarray
 
 
 class RigInputs(NamedTuple):

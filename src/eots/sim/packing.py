@@ -10,7 +10,7 @@ import numpy as np
 from scipy import interpolate, signal
 
 from eots.config.plant import Axis
-from eots.config.rig import BackwardDifference, Rig, TrackingObserver
+from eots.config.rig import BackwardDifference, Refinement, Rig, TrackingObserver
 from eots.config.scenario import Scenario
 from eots.config.signals import (
     Disturbance,
@@ -126,9 +126,16 @@ def pack_rig(rig: Rig, nominal: Axis, substeps: int, n_samples: int,
                      est_params=ep, delay=bool(rig.computation_delay))
 
 
-def pack_steps(h: float, count: int, log_every: int, max_rate: float) -> Steps:
+def pack_steps(h: float, count: int, log_every: int, max_rate: float,
+               refine: Refinement | None = None) -> Steps:
+    """The time grid; ``refine`` (``solver.refine``) the ideal loop's refinement near
+    e2 = 0 (docs/numerics.md), none by default."""
+    below, substeps = (0.0, 1) if refine is None else (refine.rate_error_below,
+                                                        refine.substeps)
     return Steps(h=float(h), count=int(count), log_every=int(log_every),
-                 max_rate=float(max_rate), stop=np.zeros(1, dtype=np.int64))
+                 max_rate=float(max_rate), stop=np.zeros(1, dtype=np.int64),
+                 refine_below=float(below), refine_substeps=int(substeps),
+                 refined=np.zeros(1, dtype=np.int64))
 
 
 def pack(scenario: Scenario) -> Packed:

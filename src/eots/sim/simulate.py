@@ -78,7 +78,7 @@ def simulate(scenario: Scenario | GimbalScenario, *, throw: bool = True,
         n = _steps(scenario.duration, h, "duration / solver.step")
         every = max(1, _steps(solver.log_period, h, "solver.log_period / solver.step"))
         logs = np.empty((N_LOG + len(states), n // every + 1))
-        steps = pack_steps(h, n, every, solver.max_rate)
+        steps = pack_steps(h, n, every, solver.max_rate, solver.refine)
         (rows, status, t_end), _ = run_interruptibly(
             kernels.run_ideal, (X, k.plant, k.controller, k.signals, steps, logs), steps.stop)
     else:
