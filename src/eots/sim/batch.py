@@ -77,7 +77,10 @@ def _stack(runs: Sequence[Prepared]) -> Batch:
                          np.array([s.count for s in steps], dtype=np.int64),
                          np.array([s.log_every for s in steps], dtype=np.int64),
                          np.array([s.max_rate for s in steps]),
-                         steps[0].stop))  # one flag: every run polls the first run's
+                         steps[0].stop,  # one flag: every run polls the first run's
+                         np.array([s.refine_below for s in steps]),
+                         np.array([s.refine_substeps for s in steps], dtype=np.int64),
+                         np.zeros(len(steps), dtype=np.int64)))
 
 
 def _stack_rig(runs: Sequence[Prepared]) -> RigBatch:

@@ -309,6 +309,36 @@ def _clamp(cp, X, xc):
         X[N_PLANT + i] = xc[i]
 
 
+@njit(cache=True, inline="always")
+def _ideal_step(X, t, h, P, cp, signals, steps, W, xc, dxc, rlc, out, tmp):
+    """Advance the ideal loop's X from t by h, after :func:`_start` at t (docs/numerics.md
+    "NFTSM ideal: refinement at e2 = 0").
+
+    One ETDRK4 step (:func:`_advance`), or, where the velocity error e2 = ω − yd' at t is
+    below ``steps.refine_below`` in magnitude (never by default), the substeps of
+    :func:`_refined_step`: near e2 = 0 the NFTSM law's sig^(2−φ2)(e2) makes the loop
+    stiff as 1/√|e2| (docs/model.md §3a.5). ``out[6]`` holds yd'(t) from :func:`_start`.
+    """
+    if abs(X[1] - out[6]) < steps.refine_below:
+        _refined_step(X, t, h, P, cp, signals, steps, W, xc, dxc, rlc, tmp)
+    else:
+        _advance(X, t, h, True, 0.0, P, cp, signals, W, xc, dxc, rlc, tmp)
+
+
+@njit(cache=True, _nrt=False)
+def _refined_step(X, t, h, P, cp, signals, steps, W, xc, dxc, rlc, tmp):
+    """``steps.refine_substeps`` ETDRK4 steps of h/m from t, the first from the rates
+    :func:`_start` left in W; counted in ``steps.refined[0]``. Not inlined, so that the
+    fixed-step loop keeps its code."""
+    steps.refined[0] += 1
+    m = steps.refine_substeps
+    hm = h / m
+    _advance(X, t, hm, True, 0.0, P, cp, signals, W, xc, dxc, rlc, tmp)
+    for j in range(1, m):
+        _clamp(cp, X, xc)
+        _start(X, t + j * hm, True, 0.0, P, cp, signals, W, xc, dxc, rlc, tmp)
+        _advance(X, t + j * hm, hm, True, 0.0, P, cp, signals, W, xc, dxc, rlc, tmp)
+
 @njit(cache=True, nogil=True)
 def run_ideal(X, P, cp, signals, steps, logs, acc):
     """Continuous controller (ideal mode). Returns (rows logged, status, time reached).
@@ -341,7 +371,7 @@ def _ideal_loop(X, P, cp, signals, steps, logs, acc, W, xc, dxc, rlc, out, tmp):
             accumulate(acc[0], t, X[0] - out[5], out[0])
         if k == n_steps:
             break
-        _advance(X, t, h, True, 0.0, P, cp, signals, W, xc, dxc, rlc, tmp)
+        _ideal_step(X, t, h, P, cp, signals, steps, W, xc, dxc, rlc, out, tmp)
         _clamp(cp, X, xc)
         status = _check(X, steps.max_rate)
         if status != OK:
@@ -442,7 +472,8 @@ def _run_inputs(batch, i):
     cp = ControllerInputs(c.params[i], c.lower[i], c.upper[i])
     signals = Signals(s.ref_kind[i], _part(s.ref_params, i), _part(s.ref_table, i),
                       _part(s.dist_params, i), _part(s.dist_table, i))
-    steps = Steps(g.h[i], g.count[i], g.log_every[i], g.max_rate[i], g.stop)
+    steps = Steps(g.h[i], g.count[i], g.log_every[i], g.max_rate[i], g.stop,
+                  g.refine_below[i], g.refine_substeps[i], g.refined[i:i + 1])
     return cp, signals, steps
 
 

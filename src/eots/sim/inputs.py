@@ -29,13 +29,19 @@ class Signals(NamedTuple):
 
 class Steps(NamedTuple):
     """Time grid: plant step h (s), steps (ideal) or samples (rig), log decimation, |ω|
-    limit, and ``stop``: one int the loops poll; non-zero asks them to return (Ctrl-C)."""
+    limit, and ``stop``: one int the loops poll; non-zero asks them to return (Ctrl-C).
+    The ideal loop takes a step that starts with |ω − yd'| < ``refine_below`` (rad/s; 0:
+    never) as ``refine_substeps`` substeps and counts those steps in ``refined[0]``
+    (docs/numerics.md "NFTSM ideal: refinement at e2 = 0")."""
 
     h: float
     count: int
     log_every: int
     max_rate: float
     stop: np.ndarray
+    refine_below: float
+    refine_substeps: int
+    refined: np.ndarray
 
 
 class RigInputs(NamedTuple):
@@ -71,13 +77,17 @@ class SignalsBatch(NamedTuple):
 
 
 class StepsBatch(NamedTuple):
-    """:class:`Steps` of many runs, one entry per run; one ``stop`` flag for all."""
+    """:class:`Steps` of many runs, one entry per run (``refined``: one counter per run);
+    one ``stop`` flag for all."""
 
     h: np.ndarray
     count: np.ndarray
     log_every: np.ndarray
     max_rate: np.ndarray
     stop: np.ndarray
+    refine_below: np.ndarray
+    refine_substeps: np.ndarray
+    refined: np.ndarray
 
 
 class ControllerBatch(NamedTuple):

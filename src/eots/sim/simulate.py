@@ -110,8 +110,8 @@ def prepare(scenario: Scenario, *, allow_large: bool = False, traces: bool = Tru
         h = solver.step
         n = _steps(scenario.duration, h, "duration / solver.step")
         every = max(1, _steps(solver.log_period, h, "solver.log_period / solver.step"))
-        return Prepared(k, X, pack_steps(h, n, every, solver.max_rate), None, n // every + 1,
-                        (n // every) * every * h)
+        return Prepared(k, X, pack_steps(h, n, every, solver.max_rate, solver.refine), None,
+                        n // every + 1, (n // every) * every * h)
     ts = rig.sample_period
     substeps = max(1, math.ceil(ts / solver.step - 1e-9))
     n = _steps(scenario.duration, ts, "duration / rig.sample_period")
