@@ -17,6 +17,7 @@ import hashlib
 import importlib.util
 import inspect
 import os
+import re
 import sys
 import tempfile
 from pathlib import Path
@@ -24,6 +25,7 @@ from types import ModuleType
 
 from eots.control.registry import ControllerKind
 
+_DEF = re.compile(r"^def (\w+)", re.M)
 PLACEHOLDER = "LAW: Any = None  # <bound per controller kind by eots.sim.kernels>"
 
 
@@ -36,6 +38,9 @@ def _engine_source() -> str:
     azel = Path(inspect.getfile(engine_azel)).read_text()
     if PLACEHOLDER not in text:
         raise RuntimeError("eots.sim.engine lost its LAW placeholder line")
+    clash = set(_DEF.findall(text)) & set(_DEF.findall(azel))
+    if clash:  # one namespace: the later definition would silently replace the first
+        raise RuntimeError(f"eots.sim.engine and eots.sim.engine_azel both define {sorted(clash)}")
     start, end = azel.index("# <template-imports>"), azel.index("# </template-imports>")
     azel = azel[:start] + azel[end:].replace("from __future__ import annotations\n", "")
     return text + "\n\n# --- eots/sim/engine_azel.py ---\n" + azel.replace(
