@@ -15,7 +15,7 @@ import numpy as np
 from numba import njit
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def exponential_euler(x: np.ndarray, dx: np.ndarray, relax: np.ndarray, h: float) -> None:
     """x ← x + h φ1(−λh)(dx) with φ1(z) = (e^z − 1)/z; plain Euler where λ = 0."""
     for i in range(x.size):

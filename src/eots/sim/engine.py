@@ -128,14 +128,14 @@ def _evaluate(p, x, theta, omega, yd, yd1, yd2, dx, relax):
     return saturate(u_raw, p.umax), u_raw, s, f_hat
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def evaluate(cp, x, theta, omega, yd, yd1, yd2, dx, relax):
     """The continuous-time law at one instant (:func:`_evaluate`); ``cp`` the
     :class:`~eots.control.params.ControllerInputs`."""
     return _evaluate(cp.params, x, theta, omega, yd, yd1, yd2, dx, relax)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def sample_update(cp, x, theta, omega, yd, yd1, yd2, ts, dx, relax):
     """One controller sample: U from the measurements, then the states advanced by ``ts``
     (exponential Euler) and clamped into their bounds (docs/model.md §3a.2–3).
@@ -195,25 +195,27 @@ def _start(X, t, ideal, u_hold, P, cp, signals, W, xc, dxc, rlc, out):
 
 
 @njit(cache=True, inline="always")
-def _etd_weights(W, i, h):
-    """ETDRK4 weights of state i for z = −L0 h: e^z, e^(z/2), (h/2)φ1(z/2), f_u, f_ab, f_c.
+def _weights(L0, h):
+    """ETDRK4 weights for z = −L0 h: (e^z, e^(z/2), (h/2)φ1(z/2), f_u, f_ab, f_c).
 
     With L0 = 0 they are classical RK4's (1, 1, h/2, h/6, h/3, h/6), exactly.
     """
-    L0 = W[_RL, i]
-    W[_L0, i] = L0
     if L0 == 0.0:
-        W[_E, i], W[_E2, i], W[_P1, i] = 1.0, 1.0, 0.5 * h
-        W[_FU, i], W[_FAB, i], W[_FC, i] = h / 6.0, h / 3.0, h / 6.0
-        return
+        return 1.0, 1.0, 0.5 * h, h / 6.0, h / 3.0, h / 6.0
     z = -L0 * h
     E2 = math.exp(0.5 * z)
     half, _, _ = _phi(0.5 * z)
     p1, p2, p3 = _phi(z)
-    W[_E, i], W[_E2, i], W[_P1, i] = E2 * E2, E2, 0.5 * h * half
-    W[_FU, i] = h * (p1 - 3.0 * p2 + 4.0 * p3)
-    W[_FAB, i] = h * (2.0 * p2 - 4.0 * p3)
-    W[_FC, i] = h * (4.0 * p3 - p2)
+    return (E2 * E2, E2, 0.5 * h * half, h * (p1 - 3.0 * p2 + 4.0 * p3),
+            h * (2.0 * p2 - 4.0 * p3), h * (4.0 * p3 - p2))
+
+
+@njit(cache=True, inline="always")
+def _etd_weights(W, i, h):
+    """The :func:`_weights` of state i, for its relaxation rate W[_RL, i], into W."""
+    L0 = W[_RL, i]
+    W[_L0, i] = L0
+    W[_E, i], W[_E2, i], W[_P1, i], W[_FU, i], W[_FAB, i], W[_FC, i] = _weights(L0, h)
 
 
 @njit(cache=True, inline="always")
@@ -231,8 +233,12 @@ def _advance(X, t, h, ideal, u_hold, P, cp, signals, W, xc, dxc, rlc, tmp):
     f_u = h(φ1 − 3φ2 + 4φ3), f_ab = h(2φ2 − 4φ3), f_c = h(4φ3 − φ2) at z = −L0 h. Unlike
     the Lawson (integrating-factor) form it is exact for a constant forcing, so the
     bristle deflection settles at g(ω) sgn(ω) at any a h. Where L0 = 0 it is classical
-    RK4. Stages 2 and 3 share the reference and disturbance.
+    RK4. Stages 2 and 3 share the reference and disturbance. In rig mode
+    :func:`_advance_plant` does the same arithmetic in scalars.
     """
+    if not ideal:
+        _advance_plant(X, t, h, u_hold, P, signals, W)
+        return
     n = X.size
     sig = _signals_at(ideal, signals, t + 0.5 * h)
     etd_first_stage(W, n, h)
@@ -242,6 +248,51 @@ def _advance(X, t, h, ideal, u_hold, P, cp, signals, W, xc, dxc, rlc, tmp):
             sig = _signals_at(ideal, signals, t + h)
         _rates(W, ideal, u_hold, P, cp, sig, xc, dxc, rlc, tmp)
         etd_stage(W, n, stage, X)
+    X[1] = rate_from_momentum(X[1], X[2], P)
+
+
+@njit(cache=True, inline="always")
+def _plant_rates(theta, p, z, u, delta, P):
+    """(θ', p', z', a) of the plant alone at (θ, p, z) under U = u: :func:`_rates` in rig
+    mode (θ is not read: the rates do not depend on it)."""
+    omega = rate_from_momentum(p, z, P)
+    dp, dz, _, a = momentum_rates(z, omega, u, delta, P)
+    return omega, dp, dz, a
+
+
+@njit(cache=True, inline="always")
+def _advance_plant(X, t, h, u, P, signals, W):
+    """:func:`_advance` in rig mode, where X is the plant's (θ, ω, z) alone: the same
+    operations in the same order (bit-identical), on scalars instead of W's rows, so that
+    the stage chain stays in registers (docs/numerics.md "Cost of a plant step").
+
+    θ and p relax at L0 = 0 (classical RK4), z at L0 = a from :func:`_start`'s W[_RL, 2].
+    """
+    y0, y1, y2 = W[_Y, 0], W[_Y, 1], W[_Y, 2]
+    f0, f1, f2, lz = W[_F, 0], W[_F, 1], W[_F, 2], W[_RL, 2]
+    delta = _signals_at(False, signals, t + 0.5 * h)[3]
+    e, e2, p1, fu, fab, fc = _weights(0.0, h)  # θ and p
+    ez, e2z, p1z, fuz, fabz, fcz = _weights(lz, h)  # z
+    # stage 1: N(Y) and a
+    k10, k11, k12 = f0 + 0.0 * y0, f1 + 0.0 * y1, f2 + lz * y2
+    a0, a1, a2 = e2 * y0 + p1 * k10, e2 * y1 + p1 * k11, e2z * y2 + p1z * k12
+    # stage 2: N(a) and b
+    g0, g1, g2, _ = _plant_rates(a0, a1, a2, u, delta, P)
+    k20, k21, k22 = g0 + 0.0 * a0, g1 + 0.0 * a1, g2 + lz * a2
+    b0, b1, b2 = e2 * y0 + p1 * k20, e2 * y1 + p1 * k21, e2z * y2 + p1z * k22
+    # stage 3: N(b) and c
+    g0, g1, g2, _ = _plant_rates(b0, b1, b2, u, delta, P)
+    k30, k31, k32 = g0 + 0.0 * b0, g1 + 0.0 * b1, g2 + lz * b2
+    c0 = e2 * a0 + p1 * (2.0 * k30 - k10)
+    c1 = e2 * a1 + p1 * (2.0 * k31 - k11)
+    c2 = e2z * a2 + p1z * (2.0 * k32 - k12)
+    # stage 4: N(c) and the new state
+    delta = _signals_at(False, signals, t + h)[3]
+    g0, g1, g2, _ = _plant_rates(c0, c1, c2, u, delta, P)
+    k40, k41, k42 = g0 + 0.0 * c0, g1 + 0.0 * c1, g2 + lz * c2
+    X[0] = e * y0 + fu * k10 + fab * (k20 + k30) + fc * k40
+    X[1] = e * y1 + fu * k11 + fab * (k21 + k31) + fc * k41
+    X[2] = ez * y2 + fuz * k12 + fabz * (k22 + k32) + fcz * k42
     X[1] = rate_from_momentum(X[1], X[2], P)
 
 
@@ -272,7 +323,7 @@ def etd_stage(W, n, stage, X):
                     + W[_FAB, i] * (W[_K2, i] + W[_K3, i]) + W[_FC, i] * slope)
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True, _nrt=False, error_model="numpy")
 def _check(X, max_rate):
     for i in range(X.size):
         if not math.isfinite(X[i]):
@@ -282,7 +333,7 @@ def _check(X, max_rate):
     return OK
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True, _nrt=False, error_model="numpy")
 def _log(logs, row, t, X, xc, out, angle_meas, rate_meas):
     """Write column ``row`` of ``logs`` (one row per name in ``LOG_COLUMNS``, then one per
     controller state, so that each signal is contiguous): plant state X[0:3], states xc."""
@@ -296,7 +347,7 @@ def _log(logs, row, t, X, xc, out, angle_meas, rate_meas):
         logs[N_LOG + i, row] = xc[i]
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True, _nrt=False, error_model="numpy")
 def _clamp(cp, X, xc):
     """Projection of the controller states held in X[3:] (via the work copy xc)."""
     for i in range(xc.size):
@@ -306,7 +357,7 @@ def _clamp(cp, X, xc):
         X[N_PLANT + i] = xc[i]
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, error_model="numpy")
 def run_ideal(X, P, cp, signals, steps, logs):
     """Continuous controller (ideal mode). Returns (rows logged, status, time reached)."""
     n_ctrl = X.size - N_PLANT
@@ -315,7 +366,7 @@ def run_ideal(X, P, cp, signals, steps, logs):
                        np.zeros(n_ctrl), np.zeros(_OUT_SIZE), np.zeros(_OUT_SIZE))
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True, _nrt=False, error_model="numpy")
 def _ideal_loop(X, P, cp, signals, steps, logs, W, xc, dxc, rlc, out, tmp):
     """The time loop of :func:`run_ideal` over its preallocated work arrays."""
     h, n_steps, log_every = steps.h, steps.count, steps.log_every
@@ -340,7 +391,7 @@ def _ideal_loop(X, P, cp, signals, steps, logs, W, xc, dxc, rlc, out, tmp):
     return row, OK, n_steps * h
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, error_model="numpy")
 def run_rig(X, P, cp, signals, steps, rig, logs):
     """Sampled controller with ZOH (rig mode). Returns (rows logged, status, failure time)."""
     n_ctrl = X.size - N_PLANT
@@ -350,7 +401,7 @@ def run_rig(X, P, cp, signals, steps, rig, logs):
                      np.zeros(MEMORY), np.zeros(_OUT_SIZE), np.zeros(_OUT_SIZE))
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True, _nrt=False, error_model="numpy")
 def _rig_loop(X, P, cp, signals, steps, rig, logs, W, Xp, xc, xlog, dxc, rlc,
               est, out, tmp):
     """The sample loop of :func:`run_rig` over its preallocated work arrays: ``xc`` the

@@ -22,7 +22,7 @@ MAX_WINDOW = 1000
 MEMORY = 4 + MAX_WINDOW
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def estimate_rate(kind: int, ep: np.ndarray, memory: np.ndarray, k: int, angle: float,
                   ts: float, u_prev: float) -> float:
     """Rate estimate at sample k from the measured angle (rad/s)."""

@@ -23,15 +23,33 @@ REF_SINE, REF_STEP, REF_TABLE, REF_RAMP = 0, 1, 2, 3
 
 
 @njit(cache=True, inline="always")
+def table_row(table: np.ndarray, t: float) -> int:
+    """The row j with table[j, 0] <= t < table[j + 1, 0] (0 <= j < n − 1, n ≥ 2 rows,
+    table[0, 0] <= t < table[n − 1, 0], column 0 nondecreasing).
+
+    That j is unique, so this is ``np.searchsorted(table[:, 0], t, side="right") − 1``;
+    on an evenly spaced column (the disturbance noise, docs/numerics.md "Cost of a plant
+    step") the linear guess and its neighbours find it without the binary search.
+    """
+    n = table.shape[0]
+    t0, span = table[0, 0], table[n - 1, 0] - table[0, 0]
+    j = min(n - 2, int((t - t0) / span * (n - 1)))
+    for guess in (j, j - 1, j + 1):
+        if 0 <= guess < n - 1 and table[guess, 0] <= t < table[guess + 1, 0]:
+            return guess
+    return np.searchsorted(table[:, 0], t, side="right") - 1
+
+
+@njit(cache=True, inline="always")
 def table_value(table: np.ndarray, col: int, t: float) -> float:
     """Linear interpolation of column ``col`` against column 0 at t, held constant beyond
     the ends: the same numbers as ``np.interp(t, table[:, 0], table[:, col])``."""
     n = table.shape[0]
-    j = np.searchsorted(table[:, 0], t, side="right") - 1  # table[j, 0] <= t < table[j+1, 0]
-    if j < 0:
+    if t < table[0, 0]:
         return table[0, col]
-    if j >= n - 1:
+    if not t < table[n - 1, 0]:  # beyond the end, or t = NaN (searchsorted puts it last)
         return table[n - 1, col]
+    j = table_row(table, t)
     if table[j, 0] == t:
         return table[j, col]
     slope = (table[j + 1, col] - table[j, col]) / (table[j + 1, 0] - table[j, 0])
