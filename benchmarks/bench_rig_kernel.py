@@ -4,7 +4,8 @@ Times ``kernels_for(kind).run_rig`` on a preset (default ``sine`` with NFTSM: 60
 1 kHz sampling, 10 plant steps per sample, 600 000 plant steps) without ``simulate``'s
 packing and Result, and prints the median wall and CPU (thread) time, CPU ns per plant
 step, the load average, and a digest of the logs and final state (equal digests:
-bit-identical runs).
+bit-identical runs), and the CPU time of the same number of plant steps alone under a
+constant U (``_start`` and ``_advance`` in a bare loop: no controller, log or checks).
 With ``--against DIR`` (a folder holding another commit's ``eots`` package, e.g. from
 ``git archive``) it times that engine in a subprocess of the same Python, alternating
 the two ``--rounds`` times, and prints both medians and their ratio (docs/numerics.md
@@ -40,7 +41,8 @@ every = max(1, round(sc.solver.log_period / h))
 logs = np.empty((N_LOG + k.state0.size, n * substeps // every + 1))
 steps = pack_steps(h, n, every, sc.solver.max_rate)
 rig = pack_rig(sc.rig, sc.controller_model, substeps, n)
-run_rig = kernels_for(k.kind).run_rig
+mod = kernels_for(k.kind)
+run_rig = mod.run_rig
 def run():
     X = np.zeros(N_PLANT + k.state0.size)
     X[0], X[1] = sc.initial_angle, sc.initial_rate
@@ -54,9 +56,27 @@ for _ in range(runs):
     X, out = run()
     cpus.append(time.thread_time() - c)
     times.append(time.perf_counter() - t)
+# the plant's steps alone under a constant U (no controller, estimator, log or check)
+from numba import njit
+@njit(error_model="numpy")
+def plant_loop(X, P, cp, signals, W, xc, dxc, rlc, out, tmp, h, n, u):
+    for k in range(n):
+        t = k * h
+        mod._start(X, t, False, u, P, cp, signals, W, xc, dxc, rlc, out)
+        mod._advance(X, t, h, False, u, P, cp, signals, W, xc, dxc, rlc, tmp)
+    return X[0]
+def plant():
+    W = np.zeros((mod._W_ROWS, N_PLANT)); work = [np.zeros(k.state0.size) for _ in range(3)]
+    return plant_loop(np.zeros(N_PLANT), k.plant, k.controller, k.signals, W, *work,
+                      np.zeros(mod._OUT_SIZE), np.zeros(mod._OUT_SIZE), h, n * substeps, 2.0)
+plant()
+plant_cpus = []
+for _ in range(runs):
+    c = time.thread_time(); plant(); plant_cpus.append(time.thread_time() - c)
 digest = hashlib.sha1(logs[:, :out[0]].tobytes() + X.tobytes()).hexdigest()[:16]
 print(json.dumps({"median": statistics.median(times), "min": min(times),
                   "cpu": statistics.median(cpus), "cpu_min": min(cpus),
+                  "plant_cpu": statistics.median(plant_cpus),
                   "plant_steps": n * substeps, "digest": digest, "status": out[1]}))
 """
 
@@ -95,6 +115,8 @@ def main() -> None:
               f"CPU median {cpu * 1e3:7.2f} ms = {cpu / n * 1e9:6.1f} ns/plant step "
               f"(min {cpu_min * 1e3:6.2f} ms)  "
               f"digest {rows[0]['digest']} "
+              f"plant alone (constant U) CPU median "
+              f"{statistics.median(r['plant_cpu'] for r in rows) * 1e3:7.2f} ms "
               f"status {rows[0]['status']}")
     if args.against:
         for key in ("median", "cpu", "cpu_min"):

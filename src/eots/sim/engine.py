@@ -75,6 +75,9 @@ STATUS_NAMES = ("ok", "diverged", "diverged", "interrupted")
 # the stage slopes N1..N3, the stage-2 state, the stage state, the start-of-step state
 _F, _RL, _L0, _E, _E2, _P1, _FU, _FAB, _FC, _K1, _K2, _K3, _A, _XS, _Y = range(15)
 _W_ROWS = 15
+# in rig mode (_start_plant, _advance_plant) the stage rows are unused and this one holds
+# [t, Δ(t), 1.0 once set] of the last stage-4 disturbance
+_DELTA = _K1
 # below |z| = 1/2, φ3(z) = Σ_j z^j/(j+3)! by its Taylor series (the closed forms cancel
 # there); 13 terms leave a remainder below 0.5**13 / 16! ≈ 6e-18
 _SERIES_BELOW = 0.5
@@ -183,7 +186,11 @@ def _rates(W, ideal, u_hold, P, cp, sig, xc, dxc, rlc, out):
 @njit(cache=True, inline="always")
 def _start(X, t, ideal, u_hold, P, cp, signals, W, xc, dxc, rlc, out):
     """Stage 1 of a step: Y = X with p for ω into W[_Y], rates at (t, Y), start-of-step
-    values into ``out``. X is the whole state (ideal) or the plant's alone (rig)."""
+    values into ``out``. X is the whole state (ideal) or the plant's alone (rig, then
+    :func:`_start_plant`)."""
+    if not ideal:
+        _start_plant(X, t, u_hold, P, signals, W, out)
+        return
     n = X.size
     for i in range(n):
         W[_Y, i] = X[i]
@@ -192,6 +199,24 @@ def _start(X, t, ideal, u_hold, P, cp, signals, W, xc, dxc, rlc, out):
         W[_XS, i] = W[_Y, i]
     sig = _signals_at(ideal, signals, t)
     _rates(W, ideal, u_hold, P, cp, sig, xc, dxc, rlc, out)
+
+
+@njit(cache=True, inline="always")
+def _start_plant(X, t, u, P, signals, W, out):
+    """:func:`_start` in rig mode in scalars, the same operations: W[_Y] and the rates
+    W[_F], W[_RL, 2] of the plant alone. Δ(t) is taken from W[_DELTA] when the step
+    before ended at this very t (the same number; about 70 % of the steps at 1e-4 s)."""
+    theta, p, z = X[0], momentum(X[1], X[2], P), X[2]
+    W[_Y, 0], W[_Y, 1], W[_Y, 2] = theta, p, z
+    if W[_DELTA, 2] == 1.0 and W[_DELTA, 0] == t:
+        delta = W[_DELTA, 1]
+    else:
+        delta = _signals_at(False, signals, t)[3]
+    omega = rate_from_momentum(p, z, P)
+    dp, dz, ff, a = momentum_rates(z, omega, u, delta, P)
+    W[_F, 0], W[_F, 1], W[_F, 2] = omega, dp, dz
+    W[_RL, 0], W[_RL, 1], W[_RL, 2] = 0.0, 0.0, a
+    out[0], out[1], out[2], out[5], out[6], out[7] = u, ff, delta, 0.0, 0.0, 0.0
 
 
 @njit(cache=True, inline="always")
@@ -286,8 +311,9 @@ def _advance_plant(X, t, h, u, P, signals, W):
     c0 = e2 * a0 + p1 * (2.0 * k30 - k10)
     c1 = e2 * a1 + p1 * (2.0 * k31 - k11)
     c2 = e2z * a2 + p1z * (2.0 * k32 - k12)
-    # stage 4: N(c) and the new state
+    # stage 4: N(c) and the new state; Δ(t + h) kept for the next step's _start_plant
     delta = _signals_at(False, signals, t + h)[3]
+    W[_DELTA, 0], W[_DELTA, 1], W[_DELTA, 2] = t + h, delta, 1.0
     g0, g1, g2, _ = _plant_rates(c0, c1, c2, u, delta, P)
     k40, k41, k42 = g0 + 0.0 * c0, g1 + 0.0 * c1, g2 + lz * c2
     X[0] = e * y0 + fu * k10 + fab * (k20 + k30) + fc * k40
