@@ -5,10 +5,11 @@ Times ``kernels_for(kind).run_rig`` on a preset (default ``sine`` with NFTSM: 60
 packing and Result, and prints the median wall and CPU (thread) time, CPU ns per plant
 step, the load average, and a digest of the logs and final state (equal digests:
 bit-identical runs), and the CPU time of the same number of plant steps alone under a
-constant U (``_start`` and ``_advance`` in a bare loop: no controller, log or checks).
+U = 0 (``_start`` and ``_advance`` in a bare loop: no controller, log or checks; the
+axis stays in presliding under the disturbance, a different regime from the run).
 With ``--against DIR`` (a folder holding another commit's ``eots`` package, e.g. from
-``git archive``) it times that engine in a subprocess of the same Python, alternating
-the two ``--rounds`` times, and prints both medians and their ratio (docs/numerics.md
+``git archive``) it times that engine too (repeatable), each in a subprocess of the same
+Python, alternating them ``--rounds`` times, and prints the medians and ratios (docs/numerics.md
 "Cost of a plant step").
 """
 
@@ -56,7 +57,7 @@ for _ in range(runs):
     X, out = run()
     cpus.append(time.thread_time() - c)
     times.append(time.perf_counter() - t)
-# the plant's steps alone under a constant U (no controller, estimator, log or check)
+# the plant alone at U = 0 (presliding under the disturbance: no controller, log, check)
 from numba import njit
 @njit(error_model="numpy")
 def plant_loop(X, P, cp, signals, W, xc, dxc, rlc, out, tmp, h, n, u):
@@ -68,7 +69,7 @@ def plant_loop(X, P, cp, signals, W, xc, dxc, rlc, out, tmp, h, n, u):
 def plant():
     W = np.zeros((mod._W_ROWS, N_PLANT)); work = [np.zeros(k.state0.size) for _ in range(3)]
     return plant_loop(np.zeros(N_PLANT), k.plant, k.controller, k.signals, W, *work,
-                      np.zeros(mod._OUT_SIZE), np.zeros(mod._OUT_SIZE), h, n * substeps, 2.0)
+                      np.zeros(mod._OUT_SIZE), np.zeros(mod._OUT_SIZE), h, n * substeps, 0.0)
 plant()
 plant_cpus = []
 for _ in range(runs):
@@ -95,10 +96,11 @@ def main() -> None:
     parser.add_argument("--controller", default="nftsm")
     parser.add_argument("--runs", type=int, default=9)
     parser.add_argument("--rounds", type=int, default=3)
-    parser.add_argument("--against", type=Path, help="another commit's src folder")
+    parser.add_argument("--against", type=Path, action="append", default=[],
+                        help="another commit's src folder (repeatable)")
     args = parser.parse_args()
     here = Path(__file__).resolve().parents[1] / "src"
-    engines = {"this": here, **({"other": args.against} if args.against else {})}
+    engines = {"this": here, **{str(src): src for src in args.against}}
     results: dict[str, list[dict]] = {name: [] for name in engines}
     print(f"load average {os.getloadavg()[0]:.2f}; {args.scenario} rig {args.controller}, "
           f"{args.runs} warm runs x {args.rounds} rounds")
@@ -111,19 +113,20 @@ def main() -> None:
         cpu = statistics.median(r["cpu"] for r in rows)
         cpu_min = min(r["cpu_min"] for r in rows)
         n = rows[0]["plant_steps"]
-        print(f"{name:6s} wall median {med * 1e3:7.2f} ms  min {best * 1e3:7.2f} ms  "
+        print(f"{name}\n  wall median {med * 1e3:7.2f} ms  min {best * 1e3:7.2f} ms  "
               f"CPU median {cpu * 1e3:7.2f} ms = {cpu / n * 1e9:6.1f} ns/plant step "
               f"(min {cpu_min * 1e3:6.2f} ms)  "
               f"digest {rows[0]['digest']} "
-              f"plant alone (constant U) CPU median "
+              f"plant alone (U = 0) CPU median "
               f"{statistics.median(r['plant_cpu'] for r in rows) * 1e3:7.2f} ms "
               f"status {rows[0]['status']}")
-    if args.against:
+    for src in args.against:
+        ratios = []
         for key in ("median", "cpu", "cpu_min"):
             pick = min if key == "cpu_min" else statistics.median
-            ratio = (pick(r[key] for r in results["this"])
-                     / pick(r[key] for r in results["other"]))
-            print(f"this/other ({key}) {ratio:.3f}")
+            mine = pick(r[key] for r in results["this"])
+            ratios.append(f"{key} {mine / pick(r[key] for r in results[str(src)]):.3f}")
+        print(f"this / {src}: " + ", ".join(ratios))
     print(f"load average {os.getloadavg()[0]:.2f} at the end")
 
 

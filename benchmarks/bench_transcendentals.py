@@ -7,14 +7,14 @@ Times, in numba loops of 2 000 000 calls (docs/numerics.md "Cost of a plant step
   the previous result, as along the engine's stage chain);
 - ``np.searchsorted`` on a 6 002-row column (the ``sine`` preset's disturbance table,
   100 Hz over 60 s) at increasing times, and a forward cursor over the same column.
-Prints ns per call (median of 5 runs after compiling) and the load average.
+Prints ns per call (the fastest of 7 runs after compiling: the machine is shared) and
+the load average.
 """
 
 from __future__ import annotations
 
 import math
 import os
-import statistics
 import time
 
 import numpy as np
@@ -84,15 +84,15 @@ def _cursor(col, t0, dt):
 def _ns(fn, *args) -> float:
     fn(*args)
     times = []
-    for _ in range(5):
+    for _ in range(7):
         t = time.perf_counter()
         fn(*args)
         times.append(time.perf_counter() - t)
-    return statistics.median(times) / N * 1e9
+    return min(times) / N * 1e9
 
 
 def main() -> None:
-    print(f"load average {os.getloadavg()[0]:.2f}; ns per call, median of 5 x {N} calls")
+    print(f"load average {os.getloadavg()[0]:.2f}; ns per call, fastest of 7 x {N} calls")
     print(f"{'operation':22s} {'throughput':>11s} {'latency':>9s}")
     for name, (op, x0, dx) in OPS.items():
         thr, lat = _loops(op)
