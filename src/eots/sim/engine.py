@@ -513,7 +513,10 @@ def _rig_loop(X, P, cp, signals, steps, rig, logs, acc, W, Xp, xc, xlog, dxc, rl
             on_grid = step % steps.log_every == 0
             logging = on_grid and row < logs.shape[1]
             if logging or (on_grid and acc.size > 0):
-                out[5], out[6], out[7] = reference_at(rkind, rp, rtab, tj)
+                if j == 0:  # tj is t: the sample's reference
+                    out[5], out[6], out[7] = yd, yd1, yd2
+                else:
+                    out[5], out[6], out[7] = reference_at(rkind, rp, rtab, tj)
                 if acc.size > 0:
                     accumulate(acc[0], tj, Xp[0] - out[5], out[0])
             if logging:
