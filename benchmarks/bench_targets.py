@@ -5,7 +5,7 @@
 |---|---|
 | rig ``sine`` 60 s, NFTSM, one run, one thread | ≤ 20 ms |
 | ``eots campaign montecarlo sine --runs 1000 --processes 2``, wall incl. start-up | ≥ 100 runs/s |
-| NFTSM ideal 60 s (SPEC §3 starting gains) at ≤ 1e-6 rad RMS from the h = 1e-5 s run | ≤ 0.5 s |
+| NFTSM ideal 60 s (the docs/model.md §3 starting gains) at ≤ 1e-6 rad RMS from the h = 1e-5 s run | ≤ 0.5 s |
 | PID + friction feed-forward ideal 60 s at ≤ 1e-6 rad | ≤ 20 ms |
 
 Times are medians of ``--runs`` warm runs through the public ``simulate``; the load average
