@@ -5,7 +5,7 @@
 |---|---|
 | rig ``sine`` 60 s, NFTSM, one run, one thread | ≤ 20 ms |
 | ``eots campaign montecarlo sine --runs 1000 --processes 2``, wall incl. start-up | ≥ 100 runs/s |
-| NFTSM ideal 60 s (the docs/model.md §3 starting gains) at ≤ 1e-6 rad RMS from the h = 1e-5 s run | ≤ 0.5 s |
+| NFTSM ideal 60 s, docs/model.md §3 starting gains, ≤ 1e-6 rad RMS from h = 1e-5 s | ≤ 0.5 s |
 | PID + friction feed-forward ideal 60 s at ≤ 1e-6 rad | ≤ 20 ms |
 
 Times are medians of ``--runs`` warm runs through the public ``simulate``; the load average
@@ -39,7 +39,7 @@ def ideal_row(name: str, gains, step: float, reference, runs: int, limit: float,
     timing = Timing(lambda: simulate(sc), runs)
     deviation = rms(timing.result.angle, reference.angle)
     met = timing.median <= limit and deviation <= TOLERANCE
-    setting = f"h = {step:g} s" + "".join(f", {k} = {v}" for k, v in solver.items())
+    setting = f"h = {step:g} s" + ("" if not solver else ", refined")
     return [name, setting, timing.median, limit, deviation, "met" if met else
             f"missed ({timing.median / limit:.1f}x the time)" if deviation <= TOLERANCE else
             "missed (deviation)"]
@@ -56,6 +56,8 @@ def main() -> None:
     with_nftsm = simulate(scenario(SPEC_NFTSM, REFERENCE_STEP))
     with_pid = simulate(scenario(PID_FF, REFERENCE_STEP))
     rows.append(ideal_row("NFTSM ideal 60 s", SPEC_NFTSM, 2.5e-5, with_nftsm, args.runs, 0.5))
+    rows.append(ideal_row("NFTSM ideal 60 s, refined", SPEC_NFTSM, 2e-4, with_nftsm, args.runs,
+                          0.5, refine={"rate_error_below": "1e-8 rad/s", "substeps": 8}))
     rows.append(ideal_row("PID + FF ideal 60 s", PID_FF, 1e-3, with_pid, args.runs, 20e-3))
     rig = load_scenario("sine", "nftsm")
     simulate(rig)
