@@ -15,12 +15,7 @@ from eots.campaigns.objective import evaluate_batch
 from eots.campaigns.runner import chunks
 from eots.sim.batch import ragged, simulate_batch
 
-
-@pytest.fixture(autouse=True)
-def _quiet():
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", UserWarning)
-        yield
+pytestmark = pytest.mark.filterwarnings("ignore::UserWarning")
 
 
 @pytest.fixture(scope="module")
