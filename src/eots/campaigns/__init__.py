@@ -1,7 +1,7 @@
 """Campaigns: many scenarios at once (DESIGN "Campaign") — Monte Carlo, grids, tuning.
 
-Runs go through :func:`run_cases`, in this process, on a process pool or on a Dask
-cluster; tuning (:mod:`eots.campaigns.tuning`) is the fair procedure of docs/baselines.md §4.
+Runs go through :func:`run_cases`, on the batch kernel's threads in this process or on a
+Dask cluster; tuning (:mod:`eots.campaigns.tuning`) is the fair procedure of docs/baselines.md §4.
 """
 
 from eots.campaigns.cases import Case, with_values
