@@ -2,13 +2,15 @@
 
 from __future__ import annotations
 
+import functools
+import inspect
 import math
 import warnings
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from contextlib import contextmanager
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 from pathlib import Path
-from typing import Annotated
+from typing import Annotated, get_type_hints
 
 import typer
 
@@ -37,28 +39,46 @@ Resume = Annotated[bool, typer.Option(
     "--resume", help="skip the runs an interrupted campaign into the same --out finished")]
 Force = Annotated[bool, typer.Option(
     "--force", help="discard an unfinished campaign's runs in OUT.incomplete.jsonl")]
-TRACKING_SUMMARY = ("rms_error_deg", "max_error_deg", "rms_control_V",
-                    "control_variation_V_per_s")
-STEP_SUMMARY = ("settling_time_s", "settling_time_001deg_s", "overshoot_pct",
-                "steady_state_error_deg", "rms_control_V", "control_variation_V_per_s")
+CONTROL_SUMMARY = ("rms_control_V", "control_variation_V_per_s")
+TRACKING_SUMMARY = ("rms_error_deg", "max_error_deg", *CONTROL_SUMMARY)
 CONNECT_TIMEOUT_S = 5
 
 
 @dataclass(frozen=True)
 class Where:
-    """Where and how the runs go (the options every campaign command shares)."""
+    """Where and how the runs go: the options every campaign command shares, declared
+    once here (their types are the typer options, their defaults the commands')."""
 
-    dask: str | None
-    local_cluster: int | None
-    host: str
-    dashboard: bool
-    processes: int
-    out: Path | None
-    resume: bool
-    force: bool
+    dask: DaskAddress = None
+    local_cluster: LocalCluster = None
+    host: Host = "127.0.0.1"
+    dashboard: Dashboard = False
+    processes: Processes = 1
+    out: Out = None
+    resume: Resume = False
+    force: Force = False
+
+
+def _where_options(command: Callable[..., None]) -> Callable[..., None]:
+    """``command(..., where)`` as a typer command taking :class:`Where`'s fields as
+    options after its own; they reach it packed in one ``where``."""
+    hints = get_type_hints(Where, include_extras=True)
+    shared = [inspect.Parameter(f.name, inspect.Parameter.KEYWORD_ONLY, default=f.default,
+                                annotation=hints[f.name]) for f in fields(Where)]
+    signature = inspect.signature(command, eval_str=True)
+    own = [p for p in signature.parameters.values() if p.name != "where"]
+
+    @functools.wraps(command)
+    def with_where(**options) -> None:
+        where = Where(**{f.name: options.pop(f.name) for f in fields(Where)})
+        command(**options, where=where)
+
+    with_where.__signature__ = signature.replace(parameters=[*own, *shared])
+    return with_where
 
 
 @campaign.command("montecarlo")
+@_where_options
 def montecarlo(
     scenario: Annotated[str, typer.Argument(help="scenario id or TOML file")],
     controller: Controller = "nftsm",
@@ -72,14 +92,8 @@ def montecarlo(
     disturbance: Annotated[float, typer.Option(
         help="relative half-width of the disturbance amplitudes")] = 0.2,
     duration: Duration = None,
-    dask: DaskAddress = None,
-    local_cluster: LocalCluster = None,
-    host: Host = "127.0.0.1",
-    dashboard: Dashboard = False,
-    processes: Processes = 1,
-    out: Out = None,
-    resume: Resume = False,
-    force: Force = False,
+    *,
+    where: Where,
 ) -> None:
     """Seeded perturbations of the true plant (μ, ν, J, disturbance, noise seeds).
 
@@ -97,25 +111,19 @@ def montecarlo(
         cases = monte_carlo(base, runs, seed, spread)
     except ValueError as exc:  # pydantic's ValidationError included
         raise fail(first_error_line(exc)) from None
-    where = Where(dask, local_cluster, host, dashboard, processes, out, resume, force)
     _run(cases, where, f"eots campaign montecarlo {scenario}", per_point=False)
 
 
 @campaign.command("grid")
+@_where_options
 def grid(
     scenario: Annotated[str, typer.Argument(help="scenario id or TOML file")],
     param: Annotated[list[str], typer.Option(
         "--set", help="PATH=V1,V2,... e.g. axis.friction.mu=0.8,1,1.2 (repeatable)")],
     controller: Controller = "nftsm",
     duration: Duration = None,
-    dask: DaskAddress = None,
-    local_cluster: LocalCluster = None,
-    host: Host = "127.0.0.1",
-    dashboard: Dashboard = False,
-    processes: Processes = 1,
-    out: Out = None,
-    resume: Resume = False,
-    force: Force = False,
+    *,
+    where: Where,
 ) -> None:
     """Every combination of the values given (numbers are SI; '24 V' carries a unit).
 
@@ -128,7 +136,6 @@ def grid(
         cases = make_grid(base, dict(_assignment(p) for p in param))
     except ValueError as exc:
         raise fail(str(exc)) from None
-    where = Where(dask, local_cluster, host, dashboard, processes, out, resume, force)
     _run(cases, where, f"eots campaign grid {scenario}", per_point=True)
 
 
@@ -211,7 +218,7 @@ def _run(cases, where: Where, command: str, *, per_point: bool) -> None:
             raise fail(str(exc)) from None
     processes = capped_workers(where.processes, "--processes")
     announce_compiles()  # the batch kernel compiles in this process, once per kind
-    columns = STEP_SUMMARY if cases[0].scenario.reference.kind == "step" else TRACKING_SUMMARY
+    columns = _columns(cases[0].scenario)
     err = Console(stderr=True)
     with _client(where) as client:
         journal = Journal(where.out, cases, command) if where.out else None
@@ -253,6 +260,17 @@ def _run(cases, where: Where, command: str, *, per_point: bool) -> None:
     tables = [_points_table(frame, cases, columns)] if per_point else []
     for table in [*tables, _stats_table(summarize(frame, columns))]:
         _print_whole(table)
+
+
+def _columns(scenario) -> tuple[str, ...]:
+    """The measures printed for a campaign of ``scenario``: for a step the step measures
+    a run records (:data:`eots.campaigns.objective.STEP_METRICS`), else the error
+    measures; then the control effort."""
+    from eots.campaigns.objective import STEP_METRICS
+
+    if scenario.reference.kind == "step":
+        return (*STEP_METRICS, *CONTROL_SUMMARY)
+    return TRACKING_SUMMARY
 
 
 def _print_whole(table) -> None:
