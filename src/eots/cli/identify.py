@@ -6,7 +6,6 @@ input, 3 a parameter is unreliable (its reason is printed; no identified.toml is
 
 from __future__ import annotations
 
-import json
 import math
 import warnings
 from pathlib import Path
@@ -65,8 +64,9 @@ def _finish(outcome, out: Path | None, printed: dict[str, Any], as_json: bool,
     """Print ``printed`` as JSON, or ``lines`` for a human; write the files; exit 3 when a
     parameter is unreliable and not accepted."""
     from eots.identify.io import write_outputs
+    from eots.io.jsonout import dumps_finite
 
-    typer.echo(json.dumps(printed, indent=2, allow_nan=False) if as_json else "\n".join(lines))
+    typer.echo(dumps_finite(printed, indent=2) if as_json else "\n".join(lines))
     if out is not None:
         try:
             written, removed = write_outputs(out, outcome.files, command, force=force)

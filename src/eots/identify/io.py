@@ -15,7 +15,6 @@ from __future__ import annotations
 import contextlib
 import io
 import json
-import uuid
 from pathlib import Path
 
 import numpy as np
@@ -23,6 +22,7 @@ import pandas as pd
 
 from eots.identify.diagnostics import IdentificationError
 from eots.identify.validation import Where, check_presliding, check_static
+from eots.io.outputs import temporary_name
 from eots.io.tables import read_columns
 from eots.units import from_si, has_dimension
 
@@ -98,8 +98,9 @@ def figure_bytes(figure) -> bytes:
 
 
 def write_files(directory: Path | str, files: dict[str, bytes]) -> list[Path]:
-    """Write every file or none: each goes to a temporary file in ``directory`` first, and
-    only when all are written are they renamed into place."""
+    """Write every file or none: each goes to a temporary file in ``directory`` first (a
+    hidden sibling, :func:`eots.io.outputs.temporary_name`), and only when all are written
+    are they renamed into place."""
     directory = Path(directory)
     if directory.exists() and not directory.is_dir():
         raise NotADirectoryError(f"{directory} exists and is not a directory")
@@ -110,7 +111,7 @@ def write_files(directory: Path | str, files: dict[str, bytes]) -> list[Path]:
     staged: list[tuple[str, Path]] = []
     try:
         for name, data in files.items():
-            tmp = directory / f".{name}.{uuid.uuid4().hex}.partial"
+            tmp = temporary_name(directory / name)
             staged.append((name, tmp))
             with tmp.open("xb") as fh:
                 fh.write(data)
