@@ -14,6 +14,8 @@ from dataclasses import dataclass
 from eots.reproduction.plan import SCENARIO_BY_ID
 from eots.reproduction.verdicts import METRIC_NAMES, Metrics, beats, show_metric, value
 
+# Every error metric of a step run, steady-state oscillation included; not the shorter
+# list of eots.campaigns.objective.STEP_METRICS, which is what a campaign row records.
 STEP_METRICS = ("settling_time_s", "settling_time_001deg_s", "overshoot_pct",
                 "steady_state_error_deg", "steady_state_oscillation_deg")
 TRACKING_METRICS = ("rms_error_deg", "max_error_deg", "peak_to_peak_error_deg")
