@@ -5,9 +5,10 @@ substeps per sample, gyros, ship motion) against a 60 s single-axis rig run (``s
 NFTSM, the same rig), both through the public ``simulate``. Compilation is excluded: one
 short run of each first loads or compiles the kernels. Printed: the median wall time
 and CPU time of ``--runs`` warm runs each, the time of the compiled kernel alone
-(``simulate`` minus packing and building the Result), their ratios, and the load average
-(the machine is shared; the CPU-time ratio is the steadier figure). The issue's target is
-a ratio of at most 2.5.
+(``simulate`` minus packing and building the Result), their ratios, and the load average.
+The two runs alternate, and the verdict takes the median of each round's CPU-time ratio:
+on a shared machine the load drifts between rounds, and a ratio of two medians taken one
+after the other carries that drift. The issue's target is a ratio of at most 2.5.
 """
 
 from __future__ import annotations
@@ -44,15 +45,19 @@ def scenarios(duration: float):
             double.model_copy(update={"duration": duration}))
 
 
-def timed(fn, runs: int) -> tuple[float, float]:
-    """Median wall and CPU seconds of ``runs`` calls."""
-    walls, cpus = [], []
-    for _ in range(runs):
-        w0, c0 = time.perf_counter(), time.process_time()
-        fn()
-        cpus.append(time.process_time() - c0)
-        walls.append(time.perf_counter() - w0)
-    return statistics.median(walls), statistics.median(cpus)
+def timed(fn) -> tuple[float, float]:
+    """Wall and CPU seconds of one call."""
+    w0, c0 = time.perf_counter(), time.process_time()
+    fn()
+    return time.perf_counter() - w0, time.process_time() - c0
+
+
+def alternated(one, two, runs: int) -> tuple[float, float, float, float, float]:
+    """``runs`` rounds of one(), two(): median wall and CPU seconds of each, and the median
+    of the rounds' CPU-time ratios two / one."""
+    rounds = [(*timed(one), *timed(two)) for _ in range(runs)]
+    w1, c1, w2, c2 = (statistics.median(r[i] for r in rounds) for i in range(4))
+    return w1, c1, w2, c2, statistics.median(r[3] / r[1] for r in rounds)
 
 
 def single_kernel(sc):
@@ -122,21 +127,19 @@ def main() -> None:
     for what, one, two in (
             ("simulate", lambda: simulate(single), lambda: simulate(double)),
             ("kernel alone", single_kernel(single), double_kernel(double))):
-        w1, c1 = timed(one, args.runs)
-        w2, c2 = timed(two, args.runs)
-        rows.append((what, w1, c1, w2, c2))
+        rows.append((what, *alternated(one, two, args.runs)))
 
     print(f"\n{args.duration:g} s rig runs, NFTSM, medians of {args.runs} warm runs:")
     print(f"{'':14s} {'sine (1 axis)':>22s} {'stab-ship (2 axes)':>22s} {'ratio':>14s}")
     print(f"{'':14s} {'wall ms':>10s} {'cpu ms':>11s} {'wall ms':>10s} {'cpu ms':>11s} "
-          f"{'wall':>6s} {'cpu':>7s}")
-    for what, w1, c1, w2, c2 in rows:
+          f"{'wall':>6s} {'cpu':>7s} {'rounds':>7s}")
+    for what, w1, c1, w2, c2, ratio in rows:
         print(f"{what:14s} {w1 * 1e3:10.1f} {c1 * 1e3:11.1f} {w2 * 1e3:10.1f} {c2 * 1e3:11.1f} "
-              f"{w2 / w1:6.2f} {c2 / c1:7.2f}")
-    _, w1, c1, w2, c2 = rows[0]
-    verdict = "met" if c2 / c1 <= TARGET_RATIO else "NOT met"
-    print(f"\ntwo-axis / single-axis (simulate, CPU time): {c2 / c1:.2f}x, wall {w2 / w1:.2f}x; "
-          f"target ≤ {TARGET_RATIO:g}x: {verdict}")
+              f"{w2 / w1:6.2f} {c2 / c1:7.2f} {ratio:7.2f}")
+    ratio = rows[0][-1]
+    verdict = "met" if ratio <= TARGET_RATIO else "NOT met"
+    print(f"\ntwo-axis / single-axis (simulate, median of the rounds' CPU-time ratios): "
+          f"{ratio:.2f}x; target ≤ {TARGET_RATIO:g}x: {verdict}")
     print(f"load average at end: {os.getloadavg()[0]:.2f}")
 
 

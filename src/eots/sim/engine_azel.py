@@ -22,10 +22,13 @@ the axis (ideal: exact; rig: gyro, encoder-derived or a blend, ``AzElSensors``).
 Performance (docs/gimbal.md §10), besides the one-axis engine's measures: the sines and
 cosines of θa, θe are computed once per stage for every gimbal kernel (their ``*_sc``
 forms), and the step's end hands those of the new angles to the next step's start; the
-base-motion and disturbance tables are searched by a walk from the row found last
-(:func:`_azel_row`), not by a bisection per look-up; the values a logged row needs are
-written at the logged stages only; W[_RL] of the plant states is zeroed once, by the
-allocation. All of it leaves the arithmetic, and so every result, unchanged.
+tables are searched by ``waveforms.table_row`` (a linear guess on evenly spaced rows);
+the values a logged row needs are written at the logged stages only. In rig mode, where
+X is the plant's 12 states and U is held, a step runs on 12-tuples instead of W's rows
+(:func:`_azel_start_plant`, :func:`_azel_advance_plant`: the one-axis engine's
+``_start_plant`` / ``_advance_plant``), and the stage-4 signals of one step serve the
+next step's start when its time is the same number (:func:`_rig_signals`). All of it
+leaves the arithmetic, and so every result, unchanged.
 """
 
 # ruff: noqa: I001  (the template-imports block must stay one block)
@@ -51,6 +54,7 @@ from eots.sim.engine import (
     STOP_EVERY_STEPS,
     TOO_FAST,
     _evaluate,
+    _weights,
     etd_first_stage,
     etd_stage,
     sample_update,
@@ -69,7 +73,7 @@ from eots.model.gimbal import (
     los_rates_sc,
 )
 from eots.sim.rate_estimators import MEMORY, estimate_rate
-from eots.sim.waveforms import reference_at
+from eots.sim.waveforms import disturbance_at, reference_at, table_row
 
 N_AZEL = 12
 AZEL_STATES = ("angle_az", "angle_el", "rate_az", "rate_el", "bristle_az", "bristle_el",
@@ -83,38 +87,20 @@ N_SHARED, N_AXIS = len(AZEL_SHARED_COLUMNS), len(AXIS_COLUMNS)
 # per-axis out = [U, F_f, Δ, s, F̂, yd, yd', yd'', inertial rate]; shared = base ω, ω'
 _AXIS_OUT, _SHARED_OUT = 9, 6
 RATE_ENCODER, RATE_GYRO, RATE_BLEND = 0, 1, 2
-# slots of the row hints (:func:`_azel_row`): base motion, azimuth and elevation disturbance
-_BASE, _DIST_AZ, _DIST_EL = range(3)
-N_HINTS = 3
+_MEMO_SIZE = 10  # [t, 1.0 once set, Δa, Δe, base ω, ω'] (:func:`_rig_signals`)
 
 
 @njit(cache=True, inline="always")
-def _azel_row(column, t, hints, slot):
-    """``np.searchsorted(column, t, side="right") − 1`` (the last row at or before t, −1
-    if none) for a sorted column, found by a walk from the row ``hints[slot]`` found last
-    time (start with −1). The stage times move by h/2 and a table row spans many steps, so
-    the walk is 0 or 1 rows where the bisection took ~13 (and a quarter of a rig run)."""
-    j = hints[slot]
-    n = column.size
-    while j + 1 < n and column[j + 1] <= t:
-        j += 1
-    while j >= 0 and column[j] > t:
-        j -= 1
-    hints[slot] = j
-    return j
-
-
-@njit(cache=True, inline="always")
-def _base_at(table, t, hints):
+def _base_at(table, t):
     """(ωx, ωy, ωz, ωx', ωy', ωz') of the base at t: the table's rows interpolated
     linearly, held beyond its ends (as ``table_value``, with one search for six columns)."""
     n = table.shape[0]
-    j = _azel_row(table[:, 0], t, hints, _BASE)
-    if j < 0:
+    if n < 2 or t < table[0, 0]:
         j, f = 0, 0.0
-    elif j >= n - 1:
+    elif not t < table[n - 1, 0]:
         j, f = n - 1, 0.0
     else:
+        j = table_row(table, t)
         f = (t - table[j, 0]) / (table[j + 1, 0] - table[j, 0])
     k = min(j + 1, n - 1)
     return (table[j, 1] + f * (table[k, 1] - table[j, 1]),
@@ -155,42 +141,20 @@ def _tracked_angles(q0, q1, q2, q3, trig, yd_a, yd_e):
 
 
 @njit(cache=True, inline="always")
-def _disturbance(dp, table, t, hints, slot):
-    """Δ(t) in the same arithmetic as ``disturbance_at`` and ``table_value``
-    (:mod:`eots.sim.waveforms`; a test checks the two agree bit for bit), the table's row
-    found by :func:`_azel_row` instead of a bisection."""
-    d = dp[0]
-    for i in range((dp.size - 1) // 3):
-        d += dp[1 + 3 * i] * math.sin(dp[2 + 3 * i] * t + dp[3 + 3 * i])
-    n = table.shape[0]
-    if n == 0:
-        return d
-    j = _azel_row(table[:, 0], t, hints, slot)
-    if j < 0:
-        return d + table[0, 1]
-    if j >= n - 1:
-        return d + table[n - 1, 1]
-    if table[j, 0] == t:
-        return d + table[j, 1]
-    slope = (table[j + 1, 1] - table[j, 1]) / (table[j + 1, 0] - table[j, 0])
-    return d + (slope * (t - table[j, 0]) + table[j, 1])
-
-
-@njit(cache=True, inline="always")
-def _axis_signals(ideal, sig, t, hints, slot):
-    """(yd, yd', yd'', Δ) of one axis at t (the table row of Δ from ``hints[slot]``)."""
+def _axis_signals(ideal, sig, t):
+    """(yd, yd', yd'', Δ) of one axis at t."""
     if ideal:
         yd, yd1, yd2 = reference_at(sig.ref_kind, sig.ref_params, sig.ref_table, t)
     else:
         yd = yd1 = yd2 = 0.0
-    return yd, yd1, yd2, _disturbance(sig.dist_params, sig.dist_table, t, hints, slot)
+    return yd, yd1, yd2, disturbance_at(sig.dist_params, sig.dist_table, t)
 
 
 @njit(cache=True, inline="always")
-def _azel_signals_at(ideal, signals, base, t, hints):
+def _azel_signals_at(ideal, signals, base, t):
     """Both axes' (yd, yd', yd'', Δ) and the base motion at t."""
-    return (_axis_signals(ideal, signals.az, t, hints, _DIST_AZ),
-            _axis_signals(ideal, signals.el, t, hints, _DIST_EL), _base_at(base, t, hints))
+    return (_axis_signals(ideal, signals.az, t), _axis_signals(ideal, signals.el, t),
+            _base_at(base, t))
 
 
 @njit(cache=True, inline="always")
@@ -208,61 +172,84 @@ def _law(W, offset, cp, theta, omega, sig, xc, dxc, rlc):
 
 
 @njit(cache=True, inline="always")
-def _azel_rates(W, ideal, log, ua_hold, ue_hold, plant, cps, at, trig, xca, xce, dxc, rlc,
-                out_a, out_e, out_s):
-    """W[_F] = Y', W[_RL] = relaxation rates at Y = W[_XS] (eq. G10, G12, quaternion),
-    with ``at`` the signals and base motion (:func:`_azel_signals_at`) and ``trig`` the sines
-    and cosines of θa = W[_XS, 0], θe = W[_XS, 1]; the values a row logs into out_a,
-    out_e, out_s if ``log``. W[_RL, 0:12] but the bristles' stay 0 from the allocation."""
-    Pa, Pe, G = plant.az, plant.el, plant.gimbal
-    sig_a, sig_e, base = at
-    z_a, z_e = W[_XS, 4], W[_XS, 5]
-    ja, je, dja = inertia_sc(trig[2], trig[3], G)
-    rate_a = (W[_XS, 2] - Pa.mu * Pa.sigma1 * z_a) / ja
-    rate_e = (W[_XS, 3] - Pe.mu * Pe.sigma1 * z_e) / je
-    wx, wy, wz, wxd, wyd, wzd = base
-    g_a, g_e = _gyros(plant, trig, rate_a, rate_e, wx, wy, wz)
-    s_a = f_a = s_e = f_e = 0.0
-    if ideal:
-        n = xca.size
-        ang_a, ang_e = W[_XS, 6], W[_XS, 7]
-        if plant.tracker != 0.0:
-            ang_a, ang_e = _tracked_angles(W[_XS, 8], W[_XS, 9], W[_XS, 10], W[_XS, 11], trig,
-                                           sig_a[0], sig_e[0])
-        ua, s_a, f_a = _law(W, N_AZEL, cps.az, ang_a, g_a, sig_a, xca, dxc, rlc)
-        ue, s_e, f_e = _law(W, N_AZEL + n, cps.el, ang_e, g_e, sig_e, xce, dxc, rlc)
-    else:
-        ua, ue = ua_hold, ue_hold
-    dpa, dza, ffa, aa = momentum_rates(z_a, rate_a, ua, sig_a[3], Pa)
-    dpe, dze, ffe, ae = momentum_rates(z_e, rate_e, ue, sig_e[3], Pe)
-    tau_a, tau_e = coupling_sc(trig[0], trig[1], trig[2], trig[3], rate_a, rate_e, wx, wy, wz,
-                               wxd, wyd, wzd, G)
-    W[_F, 0], W[_F, 1] = rate_a, rate_e
-    W[_F, 2] = dpa + tau_a + dja * rate_e * rate_a
-    W[_F, 3] = dpe + tau_e
-    W[_F, 4], W[_F, 5] = dza, dze
-    W[_F, 6], W[_F, 7] = g_a, g_e
-    dq = attitude_rates(W[_XS, 8], W[_XS, 9], W[_XS, 10], W[_XS, 11], wx, wy, wz)
-    for i in range(4):
-        W[_F, 8 + i] = dq[i]
-    W[_RL, 4], W[_RL, 5] = aa, ae
-    if not log:
-        return
-    for out, u, ff, sig, g, s, f_hat in ((out_a, ua, ffa, sig_a, g_a, s_a, f_a),
-                                         (out_e, ue, ffe, sig_e, g_e, s_e, f_e)):
-        out[0], out[1], out[2] = u, ff, sig[3]
-        out[3], out[4] = s, f_hat
-        out[5], out[6], out[7] = sig[0], sig[1], sig[2]
-        out[8] = g
-    for i in range(6):
-        out_s[i] = base[i]
+def _azel_kinematics(plant, trig, y, base):
+    """(θa', θe', the two gyros' rates, dJ_a/dθe) at the plant states y (a 12-tuple in Y's
+    variables, momenta for the rates; eq. G10) under the base rates ``base``."""
+    Pa, Pe = plant.az, plant.el
+    ja, je, dja = inertia_sc(trig[2], trig[3], plant.gimbal)
+    rate_a = (y[2] - Pa.mu * Pa.sigma1 * y[4]) / ja
+    rate_e = (y[3] - Pe.mu * Pe.sigma1 * y[5]) / je
+    g_a, g_e = _gyros(plant, trig, rate_a, rate_e, base[0], base[1], base[2])
+    return rate_a, rate_e, g_a, g_e, dja
 
 
 @njit(cache=True, inline="always")
-def _azel_start(X, trig, t, ideal, log, ua, ue, plant, cps, signals, W, hints, xca, xce, dxc,
-                rlc, out_a, out_e, out_s):
-    """Stage 1: Y = X with the momenta for the rates, rates at (t, Y), the values a row
-    logs into out if ``log``; ``trig`` is :func:`_azel_trig` of X[0], X[1]."""
+def _azel_dynamics(plant, trig, y, kin, ua, ue, delta_a, delta_e, base):
+    """(Y' as a 12-tuple, the bristles' relaxation rates a_a, a_e, the frictions F_a, F_e)
+    at y under the voltages ua, ue (eq. G10, G12, the quaternion's q' = ½ q ⊗ ω);
+    ``kin`` is :func:`_azel_kinematics` at y."""
+    rate_a, rate_e, g_a, g_e, dja = kin
+    wx, wy, wz, wxd, wyd, wzd = base
+    dpa, dza, ffa, aa = momentum_rates(y[4], rate_a, ua, delta_a, plant.az)
+    dpe, dze, ffe, ae = momentum_rates(y[5], rate_e, ue, delta_e, plant.el)
+    tau_a, tau_e = coupling_sc(trig[0], trig[1], trig[2], trig[3], rate_a, rate_e, wx, wy, wz,
+                               wxd, wyd, wzd, plant.gimbal)
+    dq0, dq1, dq2, dq3 = attitude_rates(y[8], y[9], y[10], y[11], wx, wy, wz)
+    dy = (rate_a, rate_e, dpa + tau_a + dja * rate_e * rate_a, dpe + tau_e, dza, dze, g_a, g_e,
+          dq0, dq1, dq2, dq3)
+    return dy, aa, ae, ffa, ffe
+
+
+@njit(cache=True, inline="always")
+def _log_values(out_a, out_e, out_s, at, u, ff, g, s, f_hat):
+    """The values a logged row takes from a stage-1 evaluation: per axis (a pair for each
+    argument) into out_a, out_e, the base motion into out_s."""
+    for k in range(2):
+        out, sig = (out_a, at[0]) if k == 0 else (out_e, at[1])
+        out[0], out[1], out[2] = u[k], ff[k], sig[3]
+        out[3], out[4] = s[k], f_hat[k]
+        out[5], out[6], out[7] = sig[0], sig[1], sig[2]
+        out[8] = g[k]
+    for i in range(6):
+        out_s[i] = at[2][i]
+
+
+@njit(cache=True, inline="always")
+def _state_row(W, r):
+    """W[r, 0:12] as a tuple."""
+    return (W[r, 0], W[r, 1], W[r, 2], W[r, 3], W[r, 4], W[r, 5], W[r, 6], W[r, 7], W[r, 8],
+            W[r, 9], W[r, 10], W[r, 11])
+
+
+@njit(cache=True, inline="always")
+def _azel_rates(W, log, plant, cps, at, trig, xca, xce, dxc, rlc, out_a, out_e, out_s):
+    """W[_F] = Y', W[_RL] = relaxation rates at Y = W[_XS] in ideal mode (both laws inside),
+    with ``at`` the signals and base motion (:func:`_azel_signals_at`) and ``trig`` the sines
+    and cosines of θa = W[_XS, 0], θe = W[_XS, 1]; the values a row logs into out_a,
+    out_e, out_s if ``log``. W[_RL, 0:12] but the bristles' stay 0 from the allocation."""
+    sig_a, sig_e, base = at
+    y = _state_row(W, _XS)
+    kin = _azel_kinematics(plant, trig, y, base)
+    g_a, g_e = kin[2], kin[3]
+    ang_a, ang_e = y[6], y[7]
+    if plant.tracker != 0.0:
+        ang_a, ang_e = _tracked_angles(y[8], y[9], y[10], y[11], trig, sig_a[0], sig_e[0])
+    ua, s_a, f_a = _law(W, N_AZEL, cps.az, ang_a, g_a, sig_a, xca, dxc, rlc)
+    ue, s_e, f_e = _law(W, N_AZEL + xca.size, cps.el, ang_e, g_e, sig_e, xce, dxc, rlc)
+    dy, aa, ae, ffa, ffe = _azel_dynamics(plant, trig, y, kin, ua, ue, sig_a[3], sig_e[3], base)
+    for i in range(N_AZEL):
+        W[_F, i] = dy[i]
+    W[_RL, 4], W[_RL, 5] = aa, ae
+    if log:
+        _log_values(out_a, out_e, out_s, at, (ua, ue), (ffa, ffe), (g_a, g_e), (s_a, s_e),
+                    (f_a, f_e))
+
+
+@njit(cache=True, inline="always")
+def _azel_start(X, trig, t, log, plant, cps, signals, W, xca, xce, dxc, rlc, out_a, out_e,
+                out_s):
+    """Stage 1 (ideal mode): Y = X with the momenta for the rates, rates at (t, Y), the
+    values a row logs into out if ``log``; ``trig`` is :func:`_azel_trig` of X[0], X[1]."""
     ja, je, _ = inertia_sc(trig[2], trig[3], plant.gimbal)
     for i in range(X.size):
         W[_Y, i] = X[i]
@@ -270,36 +257,143 @@ def _azel_start(X, trig, t, ideal, log, ua, ue, plant, cps, signals, W, hints, x
     W[_Y, 3] = je * X[3] + plant.el.mu * plant.el.sigma1 * X[5]
     for i in range(X.size):
         W[_XS, i] = W[_Y, i]
-    at = _azel_signals_at(ideal, signals, plant.base, t, hints)
-    _azel_rates(W, ideal, log, ua, ue, plant, cps, at, trig, xca, xce, dxc, rlc, out_a, out_e,
-                out_s)
+    at = _azel_signals_at(True, signals, plant.base, t)
+    _azel_rates(W, log, plant, cps, at, trig, xca, xce, dxc, rlc, out_a, out_e, out_s)
 
 
 @njit(cache=True, inline="always")
-def _azel_advance(X, t, h, ideal, ua, ue, plant, cps, signals, W, hints, xca, xce, dxc, rlc,
-                  out_a, out_e, out_s):
+def _rates_from_momenta(X, trig, plant):
+    """X[2], X[3] from the momenta back to the rates, at the new θe (``trig`` of X[0:2])."""
+    ja, je, _ = inertia_sc(trig[2], trig[3], plant.gimbal)
+    X[2] = (X[2] - plant.az.mu * plant.az.sigma1 * X[4]) / ja
+    X[3] = (X[3] - plant.el.mu * plant.el.sigma1 * X[5]) / je
+
+
+@njit(cache=True, inline="always")
+def _azel_advance(X, t, h, plant, cps, signals, W, xca, xce, dxc, rlc, out_a, out_e, out_s):
     """Stages 2–4 of the ETDRK4 step begun by :func:`_azel_start` (as the one-axis
     engine's ``_advance``: stages 2 and 3 share the signals at t + h/2), then the rates
     back from the momenta at the new θe. Logs nothing (out_a, out_e, out_s untouched).
     Returns :func:`_azel_trig` of the new angles, for the next step's start."""
     n = X.size
     etd_first_stage(W, n, h)
-    at = _azel_signals_at(ideal, signals, plant.base, t + 0.5 * h, hints)
+    at = _azel_signals_at(True, signals, plant.base, t + 0.5 * h)
     for stage in range(2, 5):
         if stage == 4:
-            at = _azel_signals_at(ideal, signals, plant.base, t + h, hints)
+            at = _azel_signals_at(True, signals, plant.base, t + h)
         trig = _azel_trig(W[_XS, 0], W[_XS, 1])
-        _azel_rates(W, ideal, False, ua, ue, plant, cps, at, trig, xca, xce, dxc, rlc, out_a,
-                    out_e, out_s)
+        _azel_rates(W, False, plant, cps, at, trig, xca, xce, dxc, rlc, out_a, out_e, out_s)
         etd_stage(W, n, stage, X)
     trig = _azel_trig(X[0], X[1])
-    ja, je, _ = inertia_sc(trig[2], trig[3], plant.gimbal)
-    X[2] = (X[2] - plant.az.mu * plant.az.sigma1 * X[4]) / ja
-    X[3] = (X[3] - plant.el.mu * plant.el.sigma1 * X[5]) / je
+    _rates_from_momenta(X, trig, plant)
     return trig
 
 
-@njit(cache=True, _nrt=False)
+# Rig mode: X is the plant's 12 states alone and U is held, so a step is the same ETDRK4
+# arithmetic as _azel_start + _azel_advance (bit for bit) done on 12-tuples instead of W's
+# rows: the stage chain stays in registers (the one-axis engine's _start_plant and
+# _advance_plant; docs/gimbal.md §10). Only the bristles relax (L0 = a_a, a_e); the ten
+# other states step by classical RK4, whose ETD weights are (1, 1, h/2, h/6, h/3, h/6).
+@njit(cache=True, inline="always")
+def _lin(a, x, b, y):
+    """a∘x + b∘y, elementwise, for 12-tuples."""
+    return (a[0] * x[0] + b[0] * y[0], a[1] * x[1] + b[1] * y[1], a[2] * x[2] + b[2] * y[2],
+            a[3] * x[3] + b[3] * y[3], a[4] * x[4] + b[4] * y[4], a[5] * x[5] + b[5] * y[5],
+            a[6] * x[6] + b[6] * y[6], a[7] * x[7] + b[7] * y[7], a[8] * x[8] + b[8] * y[8],
+            a[9] * x[9] + b[9] * y[9], a[10] * x[10] + b[10] * y[10],
+            a[11] * x[11] + b[11] * y[11])
+
+
+@njit(cache=True, inline="always")
+def _slope(f, a_a, a_e, y):
+    """N = Y' + L0∘Y, the ETD slope, for L0 = a_a, a_e on the bristles and 0 elsewhere:
+    there N is Y' itself (what f + 0.0·y gives for a finite y, but for the sign of a zero)."""
+    return (f[0], f[1], f[2], f[3], f[4] + a_a * y[4], f[5] + a_e * y[5], f[6], f[7], f[8],
+            f[9], f[10], f[11])
+
+
+@njit(cache=True, inline="always")
+def _spread(v, v_a, v_e):
+    """The 12-tuple of one value per state: v_a, v_e for the bristles z_a, z_e, v elsewhere."""
+    return v, v, v, v, v_a, v_e, v, v, v, v, v, v
+
+
+@njit(cache=True, inline="always")
+def _rig_signals(memo, signals, base, t):
+    """:func:`_azel_signals_at` in rig mode (Δ and the base motion; no reference), taken
+    from ``memo`` = [t, 1.0 once set, Δa, Δe, base…] when the step before ended at this
+    very t (the same numbers)."""
+    if memo[1] == 1.0 and memo[0] == t:
+        return ((0.0, 0.0, 0.0, memo[2]), (0.0, 0.0, 0.0, memo[3]),
+                (memo[4], memo[5], memo[6], memo[7], memo[8], memo[9]))
+    return _azel_signals_at(False, signals, base, t)
+
+
+@njit(cache=True, inline="always")
+def _keep_signals(memo, t, at):
+    """Store the stage-4 signals ``at`` of time t for :func:`_rig_signals`."""
+    memo[0], memo[1], memo[2], memo[3] = t, 1.0, at[0][3], at[1][3]
+    for i in range(6):
+        memo[4 + i] = at[2][i]
+
+
+@njit(cache=True, inline="always")
+def _azel_plant_rates(plant, y, trig, ua, ue, at):
+    """(Y', a_a, a_e, F_a, F_e, the gyros' rates) of the plant alone at the 12-tuple y
+    (``trig``: :func:`_azel_trig` of y[0], y[1])."""
+    kin = _azel_kinematics(plant, trig, y, at[2])
+    dy, aa, ae, ffa, ffe = _azel_dynamics(plant, trig, y, kin, ua, ue, at[0][3], at[1][3],
+                                          at[2])
+    return dy, aa, ae, ffa, ffe, kin[2], kin[3]
+
+
+@njit(cache=True, inline="always")
+def _azel_start_plant(X, trig, t, log, ua, ue, plant, signals, memo, out_a, out_e, out_s):
+    """:func:`_azel_start` in rig mode: (Y, Y', a_a, a_e) at t for
+    :func:`_azel_advance_plant`, the values a row logs into out if ``log``."""
+    ja, je, _ = inertia_sc(trig[2], trig[3], plant.gimbal)
+    y = (X[0], X[1], ja * X[2] + plant.az.mu * plant.az.sigma1 * X[4],
+         je * X[3] + plant.el.mu * plant.el.sigma1 * X[5], X[4], X[5], X[6], X[7], X[8], X[9],
+         X[10], X[11])
+    at = _rig_signals(memo, signals, plant.base, t)
+    dy, aa, ae, ffa, ffe, g_a, g_e = _azel_plant_rates(plant, y, trig, ua, ue, at)
+    if log:
+        _log_values(out_a, out_e, out_s, at, (ua, ue), (ffa, ffe), (g_a, g_e), (0.0, 0.0),
+                    (0.0, 0.0))
+    return y, dy, aa, ae
+
+
+@njit(cache=True, inline="always")
+def _azel_advance_plant(X, t, h, start, ua, ue, plant, signals, memo):
+    """:func:`_azel_advance` in rig mode from ``start`` (:func:`_azel_start_plant`): the
+    new state into X, the stage-4 signals into ``memo``. Returns :func:`_azel_trig` of the
+    new angles."""
+    y, f, aa, ae = start
+    e, e2, p1, fu, fab, fc = _weights(0.0, h)
+    ea, e2a, p1a, fua, faba, fca = _weights(aa, h)
+    ee, e2e, p1e, fue, fabe, fce = _weights(ae, h)
+    one, E2, P1 = _spread(1.0, 1.0, 1.0), _spread(e2, e2a, e2e), _spread(p1, p1a, p1e)
+    k1 = _slope(f, aa, ae, y)
+    a = _lin(E2, y, P1, k1)
+    at = _azel_signals_at(False, signals, plant.base, t + 0.5 * h)
+    k2 = _slope(_azel_plant_rates(plant, a, _azel_trig(a[0], a[1]), ua, ue, at)[0], aa, ae, a)
+    b = _lin(E2, y, P1, k2)
+    k3 = _slope(_azel_plant_rates(plant, b, _azel_trig(b[0], b[1]), ua, ue, at)[0], aa, ae, b)
+    c = _lin(E2, a, P1, _lin(_spread(2.0, 2.0, 2.0), k3, _spread(-1.0, -1.0, -1.0), k1))
+    at = _azel_signals_at(False, signals, plant.base, t + h)
+    _keep_signals(memo, t + h, at)
+    k4 = _slope(_azel_plant_rates(plant, c, _azel_trig(c[0], c[1]), ua, ue, at)[0], aa, ae, c)
+    x = _lin(_spread(e, ea, ee), y, _spread(fu, fua, fue), k1)
+    x = _lin(one, x, _spread(fab, faba, fabe), _lin(one, k2, one, k3))
+    x = _lin(one, x, _spread(fc, fca, fce), k4)
+    for i in range(N_AZEL):
+        X[i] = x[i]
+    trig = _azel_trig(X[0], X[1])
+    _rates_from_momenta(X, trig, plant)
+    return trig
+
+
+@njit(cache=True, _nrt=False, error_model="numpy")
 def _azel_check(X, max_rate):
     for i in range(X.size):
         if not math.isfinite(X[i]):
@@ -309,7 +403,7 @@ def _azel_check(X, max_rate):
     return OK
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True, _nrt=False, error_model="numpy")
 def _azel_log(logs, row, t, X, xa, xe, out_a, out_e, out_s, meas):
     """Column ``row``: shared columns, then each axis's (``AXIS_COLUMNS`` + its states)."""
     yda, yde = out_a[5], out_e[5]
@@ -334,7 +428,7 @@ def _azel_log(logs, row, t, X, xa, xe, out_a, out_e, out_s, meas):
             logs[base + N_AXIS + i, row] = x[i]
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True, _nrt=False, error_model="numpy")
 def _azel_clamp(cps, X, xa, xe):
     n = xa.size
     for i in range(n):
@@ -347,18 +441,18 @@ def _azel_clamp(cps, X, xa, xe):
         X[N_AZEL + n + i] = xe[i]
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, error_model="numpy")
 def run_azel_ideal(X, plant, cps, signals, steps, logs):
     """Both continuous controllers (ideal mode). Returns (rows, status, time reached)."""
     n = (X.size - N_AZEL) // 2
     return _azel_ideal_loop(X, plant, cps, signals, steps, logs, np.zeros((_W_ROWS, X.size)),
-                            np.full(N_HINTS, -1), np.zeros(n), np.zeros(n), np.zeros(n),
+                            np.zeros(n), np.zeros(n), np.zeros(n),
                             np.zeros(n), np.zeros(_AXIS_OUT), np.zeros(_AXIS_OUT),
                             np.zeros(_SHARED_OUT), np.zeros(4))
 
 
-@njit(cache=True, _nrt=False)
-def _azel_ideal_loop(X, plant, cps, signals, steps, logs, W, hints, xa, xe, dxc, rlc, out_a,
+@njit(cache=True, _nrt=False, error_model="numpy")
+def _azel_ideal_loop(X, plant, cps, signals, steps, logs, W, xa, xe, dxc, rlc, out_a,
                      out_e, out_s, meas):
     h, n_steps, log_every = steps.h, steps.count, steps.log_every
     row = 0
@@ -367,16 +461,16 @@ def _azel_ideal_loop(X, plant, cps, signals, steps, logs, W, hints, xa, xe, dxc,
         t = k * h
         logging = k % log_every == 0 and row < logs.shape[1]
         if logging or k < n_steps:
-            _azel_start(X, trig, t, True, logging, 0.0, 0.0, plant, cps, signals, W, hints, xa, xe,
-                        dxc, rlc, out_a, out_e, out_s)
+            _azel_start(X, trig, t, logging, plant, cps, signals, W, xa, xe, dxc, rlc, out_a,
+                        out_e, out_s)
         if logging:
             meas[0], meas[1], meas[2], meas[3] = X[6], out_a[8], X[7], out_e[8]
             _azel_log(logs, row, t, X, xa, xe, out_a, out_e, out_s, meas)
             row += 1
         if k == n_steps:
             break
-        trig = _azel_advance(X, t, h, True, 0.0, 0.0, plant, cps, signals, W, hints, xa, xe,
-                             dxc, rlc, out_a, out_e, out_s)
+        trig = _azel_advance(X, t, h, plant, cps, signals, W, xa, xe, dxc, rlc, out_a, out_e,
+                             out_s)
         _azel_clamp(cps, X, xa, xe)
         status = _azel_check(X, steps.max_rate)
         if status != OK:
@@ -416,20 +510,20 @@ def _measure(k, axis, sensors, rig, est, angle_true, inertial_angle, tracked, in
     return angle, sensors.blend * rate + (1.0 - sensors.blend) * encoder_rate
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, error_model="numpy")
 def run_azel_rig(X, plant, cps, signals, steps, rig_a, rig_e, sensors, logs):
     """Both controllers sampled with ZOH (rig mode). Returns (rows, status, failure time)."""
     n = (X.size - N_AZEL) // 2
     return _azel_rig_loop(X, plant, cps, signals, steps, rig_a, rig_e, sensors, logs,
-                          np.zeros((_W_ROWS, N_AZEL)), np.full(N_HINTS, -1), np.zeros(N_AZEL),
+                          np.zeros(_MEMO_SIZE), np.zeros(N_AZEL),
                           np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n),
                           np.zeros(n), np.zeros(MEMORY), np.zeros(MEMORY), np.zeros(_AXIS_OUT),
                           np.zeros(_AXIS_OUT), np.zeros(_SHARED_OUT), np.zeros(4), np.zeros(2),
                           np.zeros(2))
 
 
-@njit(cache=True, _nrt=False)
-def _azel_rig_loop(X, plant, cps, signals, steps, rig_a, rig_e, sensors, logs, W, hints, Xp,
+@njit(cache=True, _nrt=False, error_model="numpy")
+def _azel_rig_loop(X, plant, cps, signals, steps, rig_a, rig_e, sensors, logs, memo, Xp,
                    xa, xe, la, le, dxc, rlc, est_a, est_e, out_a, out_e, out_s, meas,
                    gyro_state, u_pending):
     n = xa.size
@@ -450,7 +544,7 @@ def _azel_rig_loop(X, plant, cps, signals, steps, rig_a, rig_e, sensors, logs, W
     trig = _azel_trig(Xp[0], Xp[1])
     for k in range(steps.count):
         t = k * ts
-        wx, wy, wz, _, _, _ = _base_at(plant.base, t, hints)
+        wx, wy, wz, _, _, _ = _base_at(plant.base, t)
         g_a, g_e = _gyros(plant, trig, Xp[2], Xp[3], wx, wy, wz)
         yda, yda1, yda2 = reference_at(sa.ref_kind, sa.ref_params, sa.ref_table, t)
         yde, yde1, yde2 = reference_at(se.ref_kind, se.ref_params, se.ref_table, t)
@@ -476,8 +570,8 @@ def _azel_rig_loop(X, plant, cps, signals, steps, rig_a, rig_e, sensors, logs, W
         for j in range(substeps):
             tj = t + j * h
             logging = step % steps.log_every == 0 and row < logs.shape[1]
-            _azel_start(Xp, trig, tj, False, logging, ua, ue, plant, cps, signals, W, hints, xa, xe,
-                        dxc, rlc, out_a, out_e, out_s)
+            start = _azel_start_plant(Xp, trig, tj, logging, ua, ue, plant, signals, memo,
+                                      out_a, out_e, out_s)
             if logging:
                 out_a[3], out_a[4], out_e[3], out_e[4] = s_a, f_a, s_e, f_e
                 out_a[5], out_a[6], out_a[7] = reference_at(sa.ref_kind, sa.ref_params,
@@ -486,8 +580,7 @@ def _azel_rig_loop(X, plant, cps, signals, steps, rig_a, rig_e, sensors, logs, W
                                                             se.ref_table, tj)
                 _azel_log(logs, row, tj, Xp, la, le, out_a, out_e, out_s, meas)
                 row += 1
-            trig = _azel_advance(Xp, tj, h, False, ua, ue, plant, cps, signals, W, hints, xa,
-                                 xe, dxc, rlc, out_a, out_e, out_s)
+            trig = _azel_advance_plant(Xp, tj, h, start, ua, ue, plant, signals, memo)
             step += 1
             status = _azel_check(Xp, steps.max_rate)
             if status != OK:
