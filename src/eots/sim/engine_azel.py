@@ -67,9 +67,7 @@ from eots.model.gimbal import (
     coupling_sc,
     gyro_rates_sc,
     inertia_sc,
-    los_error,
     los_error_sc,
-    los_rates,
     los_rates_sc,
 )
 from eots.sim.rate_estimators import MEMORY, estimate_rate
@@ -404,16 +402,18 @@ def _azel_check(X, max_rate):
 
 
 @njit(cache=True, _nrt=False, error_model="numpy")
-def _azel_log(logs, row, t, X, xa, xe, out_a, out_e, out_s, meas):
-    """Column ``row``: shared columns, then each axis's (``AXIS_COLUMNS`` + its states)."""
+def _azel_log(logs, row, t, X, trig, xa, xe, out_a, out_e, out_s, meas):
+    """Column ``row``: shared columns, then each axis's (``AXIS_COLUMNS`` + its states);
+    ``trig`` is :func:`_azel_trig` of X[0], X[1]."""
     yda, yde = out_a[5], out_e[5]
-    ce = math.cos(yde)
+    cd = math.cos(yde)
+    sa, ca, se, ce = trig
     # the target: the inertial direction at the references' azimuth and elevation
-    el, xel = los_error(X[8], X[9], X[10], X[11], X[0], X[1], ce * math.cos(yda),
-                        ce * math.sin(yda), -math.sin(yde))
+    el, xel = los_error_sc(X[8], X[9], X[10], X[11], sa, ca, se, ce, cd * math.cos(yda),
+                           cd * math.sin(yda), -math.sin(yde))
     wx, wy, wz = out_s[0], out_s[1], out_s[2]
-    q_e, r_e = los_rates(X[0], X[1], X[2], X[3], wx, wy, wz)
-    q_0, r_0 = los_rates(X[0], X[1], 0.0, 0.0, wx, wy, wz)
+    q_e, r_e = los_rates_sc(sa, ca, se, ce, X[2], X[3], wx, wy, wz)
+    q_0, r_0 = los_rates_sc(sa, ca, se, ce, 0.0, 0.0, wx, wy, wz)
     shared = (t, el, xel, wx, wy, wz, q_e, r_e, q_0, r_0)
     for i in range(N_SHARED):
         logs[i, row] = shared[i]
@@ -465,7 +465,7 @@ def _azel_ideal_loop(X, plant, cps, signals, steps, logs, W, xa, xe, dxc, rlc, o
                         out_e, out_s)
         if logging:
             meas[0], meas[1], meas[2], meas[3] = X[6], out_a[8], X[7], out_e[8]
-            _azel_log(logs, row, t, X, xa, xe, out_a, out_e, out_s, meas)
+            _azel_log(logs, row, t, X, trig, xa, xe, out_a, out_e, out_s, meas)
             row += 1
         if k == n_steps:
             break
@@ -574,11 +574,15 @@ def _azel_rig_loop(X, plant, cps, signals, steps, rig_a, rig_e, sensors, logs, m
                                       out_a, out_e, out_s)
             if logging:
                 out_a[3], out_a[4], out_e[3], out_e[4] = s_a, f_a, s_e, f_e
-                out_a[5], out_a[6], out_a[7] = reference_at(sa.ref_kind, sa.ref_params,
-                                                            sa.ref_table, tj)
-                out_e[5], out_e[6], out_e[7] = reference_at(se.ref_kind, se.ref_params,
-                                                            se.ref_table, tj)
-                _azel_log(logs, row, tj, Xp, la, le, out_a, out_e, out_s, meas)
+                if j == 0:  # tj is t: the sample's references
+                    out_a[5], out_a[6], out_a[7] = yda, yda1, yda2
+                    out_e[5], out_e[6], out_e[7] = yde, yde1, yde2
+                else:
+                    out_a[5], out_a[6], out_a[7] = reference_at(sa.ref_kind, sa.ref_params,
+                                                                sa.ref_table, tj)
+                    out_e[5], out_e[6], out_e[7] = reference_at(se.ref_kind, se.ref_params,
+                                                                se.ref_table, tj)
+                _azel_log(logs, row, tj, Xp, trig, la, le, out_a, out_e, out_s, meas)
                 row += 1
             trig = _azel_advance_plant(Xp, tj, h, start, ua, ue, plant, signals, memo)
             step += 1
