@@ -2,7 +2,7 @@
 
 State X = [θ, ω, z, controller states…] (the controller's states are named by its
 :class:`~eots.control.registry.ControllerKind`). A fixed step h advances it by an exponential RK4
-(Cox & Matthews' ETDRK4, :func:`_advance`) in the variables Y = [θ, p, z, ẑ, …], where
+(Cox & Matthews' ETDRK4, :func:`_stages`) in the variables Y = [θ, p, z, ẑ, …], where
 the generalized momentum p = J ω + μ σ1 z replaces ω. The linear bristle relaxation
 −|ω|/g(ω)·z of the plant (and of the observer's ẑ) is frozen at the step's start and
 integrated exactly, the rest to fourth order. Both choices matter at slew speed, where
@@ -87,6 +87,7 @@ _SERIES_BELOW = 0.5
 _PHI3_COEFFS = tuple(1.0 / math.factorial(j + 3) for j in range(13))
 # out = [U, F_f, Δ, s, F̂, yd, yd', yd'']
 _OUT_SIZE = 8
+_NO_SIG = (0.0, 0.0, 0.0, 0.0)  # (yd, yd', yd'', Δ) not evaluated yet (at time NaN)
 
 
 @njit(cache=True, inline="always")
@@ -155,25 +156,23 @@ def sample_update(cp, x, theta, omega, yd, yd1, yd2, ts, dx, relax):
 
 
 @njit(cache=True, inline="always")
-def _rates(W, ideal, u_hold, P, cp, sig, xc, dxc, rlc, out):
-    """W[_F] = Y', W[_RL] = relaxation rates at Y = W[_XS]; out = [U, F_f, Δ, s, F̂, yd, …].
+def _rates(W, P, cp, sig, xc, dxc, rlc, out):
+    """W[_F] = Y', W[_RL] = relaxation rates at Y = W[_XS] (ideal mode: the law at the
+    stage); out = [U, F_f, Δ, s, F̂, yd, …].
 
     ``sig`` = (yd, yd', yd'', Δ) at the stage time; ``xc`` receives a copy of the
-    controller states (ideal mode) for the law to read.
+    controller states for the law to read.
     """
     yd, yd1, yd2, delta = sig
     theta, z = W[_XS, 0], W[_XS, 2]
     omega = rate_from_momentum(W[_XS, 1], z, P)
-    if ideal:
-        for i in range(xc.size):
-            xc[i] = W[_XS, N_PLANT + i]
-        u, _, s, f_hat = _evaluate(cp.params, xc, theta, omega, yd, yd1, yd2, dxc, rlc)
-        for i in range(xc.size):
-            W[_F, N_PLANT + i] = dxc[i]
-            W[_RL, N_PLANT + i] = rlc[i]
-        out[3], out[4] = s, f_hat
-    else:
-        u = u_hold  # rig mode: X holds the plant only
+    for i in range(xc.size):
+        xc[i] = W[_XS, N_PLANT + i]
+    u, _, s, f_hat = _evaluate(cp.params, xc, theta, omega, yd, yd1, yd2, dxc, rlc)
+    for i in range(xc.size):
+        W[_F, N_PLANT + i] = dxc[i]
+        W[_RL, N_PLANT + i] = rlc[i]
+    out[3], out[4] = s, f_hat
     dp, dz, ff, a = momentum_rates(z, omega, u, delta, P)
     W[_F, 0], W[_F, 1], W[_F, 2] = omega, dp, dz
     W[_RL, 0], W[_RL, 1], W[_RL, 2] = 0.0, 0.0, a
@@ -189,19 +188,24 @@ def _rates(W, ideal, u_hold, P, cp, sig, xc, dxc, rlc, out):
 @njit(cache=True, inline="always")
 def _start(X, t, ideal, u_hold, P, cp, signals, W, xc, dxc, rlc, out):
     """Stage 1 of a step: Y = X with p for ω into W[_Y], rates at (t, Y), start-of-step
-    values into ``out``. X is the whole state (ideal) or the plant's alone (rig, then
-    :func:`_start_plant`)."""
-    if not ideal:
+    values into ``out``. X is the whole state (ideal, :func:`_stages`) or the plant's
+    alone (rig, :func:`_start_plant`). The engine's loops call those two directly; this
+    and :func:`_advance` are the step for callers from outside (eots.codegen)."""
+    if ideal:
+        _stages(X, t, 0.0, 1, 1, P, cp, signals, W, xc, dxc, rlc, out, math.nan, _NO_SIG)
+    else:
         _start_plant(X, t, u_hold, P, signals, W, out)
-        return
+
+
+@njit(cache=True, inline="always")
+def _load_start(X, W, P):
+    """Y = X with p for ω into W[_Y] and into the stage state W[_XS] (stage 1)."""
     n = X.size
     for i in range(n):
         W[_Y, i] = X[i]
     W[_Y, 1] = momentum(X[1], X[2], P)
     for i in range(n):
         W[_XS, i] = W[_Y, i]
-    sig = _signals_at(ideal, signals, t)
-    _rates(W, ideal, u_hold, P, cp, sig, xc, dxc, rlc, out)
 
 
 @njit(cache=True, inline="always")
@@ -248,7 +252,34 @@ def _etd_weights(W, i, h):
 
 @njit(cache=True, inline="always")
 def _advance(X, t, h, ideal, u_hold, P, cp, signals, W, xc, dxc, rlc, tmp):
-    """Finish the ETDRK4 step of size h begun by :func:`_start`: stages 2–4, then X.
+    """Finish the ETDRK4 step of size h begun by :func:`_start`: stages 2–4, then X
+    (:func:`_stages` in ideal mode, :func:`_advance_plant` in rig mode)."""
+    if ideal:
+        _stages(X, t, h, 2, 4, P, cp, signals, W, xc, dxc, rlc, tmp, math.nan, _NO_SIG)
+    else:
+        _advance_plant(X, t, h, u_hold, P, signals, W)
+
+
+@njit(cache=True, inline="always")
+def _stage_time(stage, t, h):
+    """The time of ETDRK4 stage 1, 2, 3 or 4 of the step of size h from t."""
+    if stage == 1:
+        return t
+    if stage < 4:
+        return t + 0.5 * h
+    return t + h
+
+
+@njit(cache=True, inline="always")
+def _stages(X, t, h, first, last, P, cp, signals, W, xc, dxc, rlc, out, t_sig, sig):
+    """Stages ``first``..``last`` of the ideal mode's ETDRK4 step of size h from t:
+    1..1 (the step's start: Y from X, its rates and values into ``out``), 2..4 (the rest
+    of the step, X then the new state) or 1..4 (a whole step). Returns the time and
+    values (yd, yd', yd'', Δ) of its last stage's signals, which it was given as
+    (``t_sig``, ``sig``) from the call before: a stage at that very time takes them
+    instead of evaluating them again (the same numbers): stage 3 those of stage 2, and
+    stage 1 those of the step before's stage 4 where k h = (k − 1) h + h in floating
+    point.
 
     Cox & Matthews' exponential time differencing RK4 (J. Comput. Phys. 176, 2002) with
     the diagonal linear part −L0·Y frozen at the step's start and N = Y' + L0·Y:
@@ -261,22 +292,26 @@ def _advance(X, t, h, ideal, u_hold, P, cp, signals, W, xc, dxc, rlc, tmp):
     f_u = h(φ1 − 3φ2 + 4φ3), f_ab = h(2φ2 − 4φ3), f_c = h(4φ3 − φ2) at z = −L0 h. Unlike
     the Lawson (integrating-factor) form it is exact for a constant forcing, so the
     bristle deflection settles at g(ω) sgn(ω) at any a h. Where L0 = 0 it is classical
-    RK4. Stages 2 and 3 share the reference and disturbance. In rig mode
-    :func:`_advance_plant` does the same arithmetic in scalars.
+    RK4. In rig mode :func:`_advance_plant` does the same arithmetic in scalars.
+
+    The four stages are one loop around one call of :func:`_rates`, so that the law is
+    compiled (inlined) once per kernel (docs/numerics.md "Compile time").
     """
-    if not ideal:
-        _advance_plant(X, t, h, u_hold, P, signals, W)
-        return
     n = X.size
-    sig = _signals_at(ideal, signals, t + 0.5 * h)
-    etd_first_stage(W, n, h)
-    # stages 2–4 in one loop, so that the law is compiled (inlined) once, not three times
-    for stage in range(2, 5):
-        if stage == 4:
-            sig = _signals_at(ideal, signals, t + h)
-        _rates(W, ideal, u_hold, P, cp, sig, xc, dxc, rlc, tmp)
-        etd_stage(W, n, stage, X)
-    X[1] = rate_from_momentum(X[1], X[2], P)
+    for stage in range(first, last + 1):
+        if stage == 1:
+            _load_start(X, W, P)
+        elif stage == 2:
+            etd_first_stage(W, n, h)
+        ts = _stage_time(stage, t, h)
+        if ts != t_sig:  # one call site: the reference is compiled once too
+            t_sig, sig = ts, _signals_at(True, signals, ts)
+        _rates(W, P, cp, sig, xc, dxc, rlc, out)
+        if stage > 1:
+            etd_stage(W, n, stage, X)
+    if last == 4:
+        X[1] = rate_from_momentum(X[1], X[2], P)
+    return t_sig, sig
 
 
 @njit(cache=True, inline="always")
@@ -386,37 +421,6 @@ def _clamp(cp, X, xc):
         X[N_PLANT + i] = xc[i]
 
 
-@njit(cache=True, inline="always")
-def _ideal_step(X, t, h, P, cp, signals, steps, W, xc, dxc, rlc, out, tmp):
-    """Advance the ideal loop's X from t by h, after :func:`_start` at t (docs/numerics.md
-    "NFTSM ideal: refinement at e2 = 0").
-
-    One ETDRK4 step (:func:`_advance`), or, where the velocity error e2 = ω − yd' at t is
-    below ``steps.refine_below`` in magnitude (never by default), the substeps of
-    :func:`_refined_step`: near e2 = 0 the NFTSM law's sig^(2−φ2)(e2) makes the loop
-    stiff as 1/√|e2| (docs/model.md §3a.5). ``out[6]`` holds yd'(t) from :func:`_start`.
-    """
-    if abs(X[1] - out[6]) < steps.refine_below:
-        _refined_step(X, t, h, P, cp, signals, steps, W, xc, dxc, rlc, tmp)
-    else:
-        _advance(X, t, h, True, 0.0, P, cp, signals, W, xc, dxc, rlc, tmp)
-
-
-@njit(cache=True, _nrt=False, error_model="numpy")
-def _refined_step(X, t, h, P, cp, signals, steps, W, xc, dxc, rlc, tmp):
-    """``steps.refine_substeps`` ETDRK4 steps of h/m from t, the first from the rates
-    :func:`_start` left in W; counted in ``steps.refined[0]``. Not inlined, so that the
-    fixed-step loop keeps its code."""
-    steps.refined[0] += 1
-    m = steps.refine_substeps
-    hm = h / m
-    _advance(X, t, hm, True, 0.0, P, cp, signals, W, xc, dxc, rlc, tmp)
-    for j in range(1, m):
-        _clamp(cp, X, xc)
-        _start(X, t + j * hm, True, 0.0, P, cp, signals, W, xc, dxc, rlc, tmp)
-        _advance(X, t + j * hm, hm, True, 0.0, P, cp, signals, W, xc, dxc, rlc, tmp)
-
-
 @njit(cache=True, nogil=True, error_model="numpy")
 def run_ideal(X, P, cp, signals, steps, logs, acc):
     """Continuous controller (ideal mode). Returns (rows logged, status, time reached).
@@ -427,29 +431,56 @@ def run_ideal(X, P, cp, signals, steps, logs, acc):
     n_ctrl = X.size - N_PLANT
     return _ideal_loop(X, P, cp, signals, steps, logs, acc,
                        np.zeros((_W_ROWS, X.size)), np.zeros(n_ctrl), np.zeros(n_ctrl),
-                       np.zeros(n_ctrl), np.zeros(_OUT_SIZE), np.zeros(_OUT_SIZE))
+                       np.zeros(n_ctrl), np.zeros(_OUT_SIZE))
 
 
 @njit(cache=True, _nrt=False, error_model="numpy")
-def _ideal_loop(X, P, cp, signals, steps, logs, acc, W, xc, dxc, rlc, out, tmp):
-    """The time loop of :func:`run_ideal` over its preallocated work arrays."""
+def _ideal_loop(X, P, cp, signals, steps, logs, acc, W, xc, dxc, rlc, out):
+    """The time loop of :func:`run_ideal` over its preallocated work arrays.
+
+    Each step runs :func:`_stages` 1..1 at t (the values logged, and the refinement
+    test, read ``out`` before the later stages overwrite it), then 2..4; or, where
+    the velocity error e2 = ω − yd' at t is below ``steps.refine_below`` in magnitude
+    (never by default), ``steps.refine_substeps`` ETDRK4 steps of h/m, the first from the
+    rates at t, counted in ``steps.refined[0]``: near e2 = 0 the NFTSM law's
+    sig^(2−φ2)(e2) makes the loop stiff as 1/√|e2| (docs/numerics.md "NFTSM ideal:
+    refinement at e2 = 0"). One call site of :func:`_stages`, so one copy of the law.
+    """
     h, n_steps, log_every = steps.h, steps.count, steps.log_every
     row = 0
+    t_sig, sig = math.nan, _NO_SIG  # the signals of the last stage (none yet)
     for k in range(n_steps + 1):
         t = k * h
         on_grid = k % log_every == 0
         logging = on_grid and row < logs.shape[1]
         measuring = on_grid and acc.size > 0
-        if logging or measuring or k < n_steps:
-            _start(X, t, True, 0.0, P, cp, signals, W, xc, dxc, rlc, out)
-        if logging:
-            _log(logs, row, t, X, xc, out, X[0], X[1])
-            row += 1
-        if measuring:
-            accumulate(acc[0], t, X[0] - out[5], out[0])
+        if not (logging or measuring or k < n_steps):
+            break
+        j, m, hm = 0, 1, h  # substep j of m, of size hm
+        first, last = 1, 1
+        while j < m:
+            t_sig, sig = _stages(X, t + j * hm, hm, first, last, P, cp, signals, W, xc, dxc,
+                                 rlc, out, t_sig, sig)
+            if last == 1:  # the step's start, at t
+                if logging:
+                    _log(logs, row, t, X, xc, out, X[0], X[1])
+                    row += 1
+                if measuring:
+                    accumulate(acc[0], t, X[0] - out[5], out[0])
+                if k == n_steps:
+                    break
+                if abs(X[1] - out[6]) < steps.refine_below:
+                    steps.refined[0] += 1
+                    m = steps.refine_substeps
+                    hm = h / m
+                first, last = 2, 4
+            else:
+                j += 1
+                if j < m:
+                    _clamp(cp, X, xc)
+                    first = 1
         if k == n_steps:
             break
-        _ideal_step(X, t, h, P, cp, signals, steps, W, xc, dxc, rlc, out, tmp)
         _clamp(cp, X, xc)
         status = _check(X, steps.max_rate)
         if status != OK:
@@ -467,12 +498,12 @@ def run_rig(X, P, cp, signals, steps, rig, logs, acc):
     return _rig_loop(X, P, cp, signals, steps, rig, logs, acc,
                      np.zeros((_W_ROWS, N_PLANT)), np.zeros(N_PLANT), np.zeros(n_ctrl),
                      np.zeros(n_ctrl), np.zeros(n_ctrl), np.zeros(n_ctrl),
-                     np.zeros(MEMORY), np.zeros(_OUT_SIZE), np.zeros(_OUT_SIZE))
+                     np.zeros(MEMORY), np.zeros(_OUT_SIZE))
 
 
 @njit(cache=True, _nrt=False, error_model="numpy")
 def _rig_loop(X, P, cp, signals, steps, rig, logs, acc, W, Xp, xc, xlog, dxc, rlc,
-              est, out, tmp):
+              est, out):
     """The sample loop of :func:`run_rig` over its preallocated work arrays: ``xc`` the
     controller states (advanced once per sample), ``xlog`` the states the held U was
     computed from, ``est`` the rate estimator's memory. ``steps.count`` is the number of
@@ -509,7 +540,7 @@ def _rig_loop(X, P, cp, signals, steps, rig, logs, acc, W, Xp, xc, xlog, dxc, rl
         out[3], out[4] = s, f_hat
         for j in range(substeps):
             tj = t + j * h
-            _start(Xp, tj, False, u_apply, P, cp, signals, W, xc, dxc, rlc, out)
+            _start_plant(Xp, tj, u_apply, P, signals, W, out)
             on_grid = step % steps.log_every == 0
             logging = on_grid and row < logs.shape[1]
             if logging or (on_grid and acc.size > 0):
@@ -522,7 +553,7 @@ def _rig_loop(X, P, cp, signals, steps, rig, logs, acc, W, Xp, xc, xlog, dxc, rl
             if logging:
                 _log(logs, row, tj, Xp, xlog, out, angle, rate)
                 row += 1
-            _advance(Xp, tj, h, False, u_apply, P, cp, signals, W, xc, dxc, rlc, tmp)
+            _advance_plant(Xp, tj, h, u_apply, P, signals, W)
             step += 1
             status = _check(Xp, steps.max_rate)
             if status != OK:
@@ -566,7 +597,7 @@ def _batch_ideal_run(i, X, batch, logs, acc, rows, status, t_end):
     rows[i], status[i], t_end[i] = _ideal_loop(
         X[i], batch.plants[i], cp, signals, steps, logs[i], acc[i:i + 1],
         np.zeros((_W_ROWS, X.shape[1])), np.zeros(n_ctrl), np.zeros(n_ctrl),
-        np.zeros(n_ctrl), np.zeros(_OUT_SIZE), np.zeros(_OUT_SIZE))
+        np.zeros(n_ctrl), np.zeros(_OUT_SIZE))
 
 
 @njit(cache=True, error_model="numpy")
@@ -580,7 +611,7 @@ def _batch_rig_run(i, X, batch, rig, logs, acc, rows, status, t_end):
         X[i], batch.plants[i], cp, signals, steps, rig_i, logs[i], acc[i:i + 1],
         np.zeros((_W_ROWS, N_PLANT)), np.zeros(N_PLANT), np.zeros(n_ctrl),
         np.zeros(n_ctrl), np.zeros(n_ctrl), np.zeros(n_ctrl),
-        np.zeros(MEMORY), np.zeros(_OUT_SIZE), np.zeros(_OUT_SIZE))
+        np.zeros(MEMORY), np.zeros(_OUT_SIZE))
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
