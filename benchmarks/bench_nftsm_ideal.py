@@ -33,6 +33,7 @@ from eots import simulate
 from eots.sim.engine import N_LOG, N_PLANT
 from eots.sim.kernels import kernels_for
 from eots.sim.packing import pack, pack_steps
+from eots.sim.running_metrics import NO_MEASURES
 
 REFERENCE_STEP = 1e-5
 TARGET_TIME, TARGET_DEVIATION = 0.5, 1e-6
@@ -64,7 +65,7 @@ def steps_taken(sc) -> int:
     X = np.zeros(N_PLANT + k.state0.size)
     X[N_PLANT:] = k.state0
     logs = np.empty((N_LOG + k.state0.size, n // every + 1))
-    kernels_for(k.kind).run_ideal(X, k.plant, k.controller, k.signals, steps, logs)
+    kernels_for(k.kind).run_ideal(X, k.plant, k.controller, k.signals, steps, logs, NO_MEASURES)
     extra = 0 if sc.solver.refine is None else sc.solver.refine.substeps - 1
     return n + int(steps.refined[0]) * extra
 

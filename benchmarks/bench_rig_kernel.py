@@ -31,6 +31,11 @@ from eots import load_scenario
 from eots.sim.engine import N_LOG, N_PLANT
 from eots.sim.kernels import kernels_for
 from eots.sim.packing import pack, pack_rig, pack_steps
+try:  # the running measures' argument (engines since the batch kernel)
+    from eots.sim.running_metrics import NO_MEASURES
+    measures = (NO_MEASURES,)
+except ImportError:
+    measures = ()
 scenario, controller, runs = sys.argv[1], sys.argv[2], int(sys.argv[3])
 sc = load_scenario(scenario, controller)
 k = pack(sc)
@@ -48,7 +53,7 @@ def run():
     X = np.zeros(N_PLANT + k.state0.size)
     X[0], X[1] = sc.initial_angle, sc.initial_rate
     X[N_PLANT:] = k.state0
-    out = run_rig(X, k.plant, k.controller, k.signals, steps, rig, logs)
+    out = run_rig(X, k.plant, k.controller, k.signals, steps, rig, logs, *measures)
     return X, out
 run()  # compile or load from cache
 times, cpus = [], []
