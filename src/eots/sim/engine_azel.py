@@ -232,8 +232,17 @@ def _azel_rates(W, log, plant, cps, at, trig, xca, xce, dxc, rlc, out_a, out_e, 
     ang_a, ang_e = y[6], y[7]
     if plant.tracker != 0.0:
         ang_a, ang_e = _tracked_angles(y[8], y[9], y[10], y[11], trig, sig_a[0], sig_e[0])
-    ua, s_a, f_a = _law(W, N_AZEL, cps.az, ang_a, g_a, sig_a, xca, dxc, rlc)
-    ue, s_e, f_e = _law(W, N_AZEL + xca.size, cps.el, ang_e, g_e, sig_e, xce, dxc, rlc)
+    ua = s_a = f_a = ue = s_e = f_e = 0.0
+    for k in range(2):  # one call of the law: compiled once, not once per axis
+        if k == 0:
+            cp, ang, g, sig, xc, offset = cps.az, ang_a, g_a, sig_a, xca, N_AZEL
+        else:
+            cp, ang, g, sig, xc, offset = cps.el, ang_e, g_e, sig_e, xce, N_AZEL + xca.size
+        u, s_k, f_k = _law(W, offset, cp, ang, g, sig, xc, dxc, rlc)
+        if k == 0:
+            ua, s_a, f_a = u, s_k, f_k
+        else:
+            ue, s_e, f_e = u, s_k, f_k
     dy, aa, ae, ffa, ffe = _azel_dynamics(plant, trig, y, kin, ua, ue, sig_a[3], sig_e[3], base)
     for i in range(N_AZEL):
         W[_F, i] = dy[i]
@@ -241,22 +250,6 @@ def _azel_rates(W, log, plant, cps, at, trig, xca, xce, dxc, rlc, out_a, out_e, 
     if log:
         _log_values(out_a, out_e, out_s, at, (ua, ue), (ffa, ffe), (g_a, g_e), (s_a, s_e),
                     (f_a, f_e))
-
-
-@njit(cache=True, inline="always")
-def _azel_start(X, trig, t, log, plant, cps, signals, W, xca, xce, dxc, rlc, out_a, out_e,
-                out_s):
-    """Stage 1 (ideal mode): Y = X with the momenta for the rates, rates at (t, Y), the
-    values a row logs into out if ``log``; ``trig`` is :func:`_azel_trig` of X[0], X[1]."""
-    ja, je, _ = inertia_sc(trig[2], trig[3], plant.gimbal)
-    for i in range(X.size):
-        W[_Y, i] = X[i]
-    W[_Y, 2] = ja * X[2] + plant.az.mu * plant.az.sigma1 * X[4]
-    W[_Y, 3] = je * X[3] + plant.el.mu * plant.el.sigma1 * X[5]
-    for i in range(X.size):
-        W[_XS, i] = W[_Y, i]
-    at = _azel_signals_at(True, signals, plant.base, t)
-    _azel_rates(W, log, plant, cps, at, trig, xca, xce, dxc, rlc, out_a, out_e, out_s)
 
 
 @njit(cache=True, inline="always")
@@ -268,28 +261,59 @@ def _rates_from_momenta(X, trig, plant):
 
 
 @njit(cache=True, inline="always")
-def _azel_advance(X, t, h, plant, cps, signals, W, xca, xce, dxc, rlc, out_a, out_e, out_s):
-    """Stages 2–4 of the ETDRK4 step begun by :func:`_azel_start` (as the one-axis
-    engine's ``_advance``: stages 2 and 3 share the signals at t + h/2), then the rates
-    back from the momenta at the new θe. Logs nothing (out_a, out_e, out_s untouched).
-    Returns :func:`_azel_trig` of the new angles, for the next step's start."""
+def _azel_load_start(X, trig, plant, W):
+    """Stage 1's state: Y = X with the momenta for the rates, into W[_Y] and W[_XS]."""
+    ja, je, _ = inertia_sc(trig[2], trig[3], plant.gimbal)
+    for i in range(X.size):
+        W[_Y, i] = X[i]
+    W[_Y, 2] = ja * X[2] + plant.az.mu * plant.az.sigma1 * X[4]
+    W[_Y, 3] = je * X[3] + plant.el.mu * plant.el.sigma1 * X[5]
+    for i in range(X.size):
+        W[_XS, i] = W[_Y, i]
+
+
+_NO_SIGNALS = ((0.0, 0.0, 0.0, 0.0), (0.0, 0.0, 0.0, 0.0), (0.0, 0.0, 0.0, 0.0, 0.0, 0.0))
+
+
+@njit(cache=True, inline="always")
+def _azel_step(X, trig, t, h, last, log, row, logs, plant, cps, signals, W, xca, xce, dxc,
+               rlc, out_a, out_e, out_s, meas, t_sig, at):
+    """Stages 1..``last`` (4: a whole step; 1: the start alone, for the last row) of the
+    ideal ETDRK4 step of size h from t, as the one-axis engine's ``_stages``: stage 1 loads
+    Y from X (``trig`` of X[0], X[1]) and, if ``log``, writes log column ``row``; stages
+    2 and 3 share the signals at t + h/2; after stage 4 the rates come back from the
+    momenta. One call of :func:`_azel_rates`, so the law is compiled once per kernel. The
+    signals of the last stage, (``t_sig``, ``at``), serve a stage at that very time.
+    Returns (``trig`` of the new angles, t_sig, at)."""
     n = X.size
-    etd_first_stage(W, n, h)
-    at = _azel_signals_at(True, signals, plant.base, t + 0.5 * h)
-    for stage in range(2, 5):
-        if stage == 4:
-            at = _azel_signals_at(True, signals, plant.base, t + h)
-        trig = _azel_trig(W[_XS, 0], W[_XS, 1])
-        _azel_rates(W, False, plant, cps, at, trig, xca, xce, dxc, rlc, out_a, out_e, out_s)
-        etd_stage(W, n, stage, X)
+    for stage in range(1, last + 1):
+        if stage == 1:
+            _azel_load_start(X, trig, plant, W)
+            tr = trig
+        else:
+            if stage == 2:
+                etd_first_stage(W, n, h)
+            tr = _azel_trig(W[_XS, 0], W[_XS, 1])
+        ts = t if stage == 1 else (t + 0.5 * h if stage < 4 else t + h)
+        if ts != t_sig:  # one call site: the references are compiled once too
+            t_sig, at = ts, _azel_signals_at(True, signals, plant.base, ts)
+        _azel_rates(W, log and stage == 1, plant, cps, at, tr, xca, xce, dxc, rlc, out_a,
+                    out_e, out_s)
+        if stage == 1 and log:
+            meas[0], meas[1], meas[2], meas[3] = X[6], out_a[8], X[7], out_e[8]
+            _azel_log(logs, row, t, X, trig, xca, xce, out_a, out_e, out_s, meas)
+        if stage > 1:
+            etd_stage(W, n, stage, X)
+    if last < 4:
+        return trig, t_sig, at
     trig = _azel_trig(X[0], X[1])
     _rates_from_momenta(X, trig, plant)
-    return trig
+    return trig, t_sig, at
 
 
 # Rig mode: X is the plant's 12 states alone and U is held, so a step is the same ETDRK4
-# arithmetic as _azel_start + _azel_advance (bit for bit) done on 12-tuples instead of W's
-# rows: the stage chain stays in registers (the one-axis engine's _start_plant and
+# arithmetic as _azel_step (bit for bit) done on 12-tuples instead of W's rows: the
+# stage chain stays in registers (the one-axis engine's _start_plant and
 # _advance_plant; docs/gimbal.md §10). Only the bristles relax (L0 = a_a, a_e); the ten
 # other states step by classical RK4, whose ETD weights are (1, 1, h/2, h/6, h/3, h/6).
 @njit(cache=True, inline="always")
@@ -347,7 +371,7 @@ def _azel_plant_rates(plant, y, trig, ua, ue, at):
 
 @njit(cache=True, inline="always")
 def _azel_start_plant(X, trig, t, log, ua, ue, plant, signals, memo, out_a, out_e, out_s):
-    """:func:`_azel_start` in rig mode: (Y, Y', a_a, a_e) at t for
+    """Stage 1 of :func:`_azel_step` in rig mode: (Y, Y', a_a, a_e) at t for
     :func:`_azel_advance_plant`, the values a row logs into out if ``log``."""
     ja, je, _ = inertia_sc(trig[2], trig[3], plant.gimbal)
     y = (X[0], X[1], ja * X[2] + plant.az.mu * plant.az.sigma1 * X[4],
@@ -363,9 +387,9 @@ def _azel_start_plant(X, trig, t, log, ua, ue, plant, signals, memo, out_a, out_
 
 @njit(cache=True, inline="always")
 def _azel_advance_plant(X, t, h, start, ua, ue, plant, signals, memo):
-    """:func:`_azel_advance` in rig mode from ``start`` (:func:`_azel_start_plant`): the
-    new state into X, the stage-4 signals into ``memo``. Returns :func:`_azel_trig` of the
-    new angles."""
+    """Stages 2–4 of :func:`_azel_step` in rig mode from ``start``
+    (:func:`_azel_start_plant`): the new state into X, the stage-4 signals into ``memo``.
+    Returns :func:`_azel_trig` of the new angles."""
     y, f, aa, ae = start
     e, e2, p1, fu, fab, fc = _weights(0.0, h)
     ea, e2a, p1a, fua, faba, fca = _weights(aa, h)
@@ -457,20 +481,19 @@ def _azel_ideal_loop(X, plant, cps, signals, steps, logs, W, xa, xe, dxc, rlc, o
     h, n_steps, log_every = steps.h, steps.count, steps.log_every
     row = 0
     trig = _azel_trig(X[0], X[1])
+    t_sig, at = math.nan, _NO_SIGNALS  # the signals of the last stage (none yet)
     for k in range(n_steps + 1):
         t = k * h
         logging = k % log_every == 0 and row < logs.shape[1]
-        if logging or k < n_steps:
-            _azel_start(X, trig, t, logging, plant, cps, signals, W, xa, xe, dxc, rlc, out_a,
-                        out_e, out_s)
+        if k == n_steps and not logging:
+            break
+        trig, t_sig, at = _azel_step(X, trig, t, h, 1 if k == n_steps else 4, logging, row,
+                                     logs, plant, cps, signals, W, xa, xe, dxc, rlc, out_a,
+                                     out_e, out_s, meas, t_sig, at)
         if logging:
-            meas[0], meas[1], meas[2], meas[3] = X[6], out_a[8], X[7], out_e[8]
-            _azel_log(logs, row, t, X, trig, xa, xe, out_a, out_e, out_s, meas)
             row += 1
         if k == n_steps:
             break
-        trig = _azel_advance(X, t, h, plant, cps, signals, W, xa, xe, dxc, rlc, out_a, out_e,
-                             out_s)
         _azel_clamp(cps, X, xa, xe)
         status = _azel_check(X, steps.max_rate)
         if status != OK:
