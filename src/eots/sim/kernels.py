@@ -29,13 +29,18 @@ _DEF = re.compile(r"^def (\w+)", re.M)
 PLACEHOLDER = "LAW: Any = None  # <bound per controller kind by eots.sim.kernels>"
 
 
-def _engine_source() -> str:
+def _engine_source(src: Path | None = None) -> str:
     """eots/sim/engine.py, then eots/sim/engine_azel.py without the imports it takes from
-    the engine (one module: the two-axis loops call the same bound law)."""
+    the engine (one module: the two-axis loops call the same bound law); this package's,
+    or those under another ``src`` folder (a benchmark's baseline)."""
     from eots.sim import engine, engine_azel
 
-    text = Path(inspect.getfile(engine)).read_text()
-    azel = Path(inspect.getfile(engine_azel)).read_text()
+    if src is None:
+        text = Path(inspect.getfile(engine)).read_text()
+        azel = Path(inspect.getfile(engine_azel)).read_text()
+    else:
+        text = (src / "eots/sim/engine.py").read_text()
+        azel = (src / "eots/sim/engine_azel.py").read_text()
     if PLACEHOLDER not in text:
         raise RuntimeError("eots.sim.engine lost its LAW placeholder line")
     clash = set(_DEF.findall(text)) & set(_DEF.findall(azel))
@@ -77,11 +82,13 @@ def _write_once(path: Path, text: str) -> None:
     os.replace(tmp, path)
 
 
-def _cached_module(kind: ControllerKind, law: tuple[str, str]) -> ModuleType:
-    """The engine's source with ``LAW`` imported from the law's module, as a file."""
+def _cached_module(kind: ControllerKind, law: tuple[str, str], src: Path | None = None
+                   ) -> ModuleType:
+    """The engine's source (``src``'s, see :func:`_engine_source`) with ``LAW`` imported
+    from the law's module, as a file."""
     header = (f"# The eots engine for controller kind {kind.name!r}, written by "
               "eots.sim.kernels from eots/sim/engine.py: do not edit.\n")
-    text = header + _engine_source().replace(
+    text = header + _engine_source(src).replace(
         PLACEHOLDER, f"from {law[0]} import {law[1]} as LAW  # noqa: E402")
     name = f"eots_kernels_{kind.name.replace('-', '_')}_{_source_hash(text, kind.law)}"
     folder = Path(os.environ.get("NUMBA_CACHE_DIR", tempfile.gettempdir())) / "eots_kernels"
