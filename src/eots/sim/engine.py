@@ -156,6 +156,21 @@ def sample_update(cp, x, theta, omega, yd, yd1, yd2, ts, dx, relax):
 
 
 @njit(cache=True, inline="always")
+def _law(W, offset, cp, theta, omega, sig, xc, dxc, rlc):
+    """The controller in ideal mode at a stage: its states from W[_XS] at ``offset`` (a
+    copy into ``xc`` for the law to read), their rates into W[_F], W[_RL]; ``sig`` = (yd,
+    yd', yd'', Δ). Returns (U saturated, s, F̂). The two-axis engine calls it per axis."""
+    yd, yd1, yd2, _ = sig
+    for i in range(xc.size):
+        xc[i] = W[_XS, offset + i]
+    u, _, s, f_hat = _evaluate(cp.params, xc, theta, omega, yd, yd1, yd2, dxc, rlc)
+    for i in range(xc.size):
+        W[_F, offset + i] = dxc[i]
+        W[_RL, offset + i] = rlc[i]
+    return u, s, f_hat
+
+
+@njit(cache=True, inline="always")
 def _rates(W, P, cp, sig, xc, dxc, rlc, out):
     """W[_F] = Y', W[_RL] = relaxation rates at Y = W[_XS] (ideal mode: the law at the
     stage); out = [U, F_f, Δ, s, F̂, yd, …].
@@ -166,12 +181,7 @@ def _rates(W, P, cp, sig, xc, dxc, rlc, out):
     yd, yd1, yd2, delta = sig
     theta, z = W[_XS, 0], W[_XS, 2]
     omega = rate_from_momentum(W[_XS, 1], z, P)
-    for i in range(xc.size):
-        xc[i] = W[_XS, N_PLANT + i]
-    u, _, s, f_hat = _evaluate(cp.params, xc, theta, omega, yd, yd1, yd2, dxc, rlc)
-    for i in range(xc.size):
-        W[_F, N_PLANT + i] = dxc[i]
-        W[_RL, N_PLANT + i] = rlc[i]
+    u, s, f_hat = _law(W, N_PLANT, cp, theta, omega, sig, xc, dxc, rlc)
     out[3], out[4] = s, f_hat
     dp, dz, ff, a = momentum_rates(z, omega, u, delta, P)
     W[_F, 0], W[_F, 1], W[_F, 2] = omega, dp, dz

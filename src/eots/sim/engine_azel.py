@@ -53,7 +53,7 @@ from eots.sim.engine import (
     STOP_EVERY_SAMPLES,
     STOP_EVERY_STEPS,
     TOO_FAST,
-    _evaluate,
+    _law,
     _weights,
     etd_first_stage,
     etd_stage,
@@ -153,20 +153,6 @@ def _azel_signals_at(ideal, signals, base, t):
     """Both axes' (yd, yd', yd'', Δ) and the base motion at t."""
     return (_axis_signals(ideal, signals.az, t), _axis_signals(ideal, signals.el, t),
             _base_at(base, t))
-
-
-@njit(cache=True, inline="always")
-def _law(W, offset, cp, theta, omega, sig, xc, dxc, rlc):
-    """One axis's controller in ideal mode: its states from W at ``offset``, their rates
-    into W. Returns (U, s, F̂)."""
-    yd, yd1, yd2, _ = sig
-    for i in range(xc.size):
-        xc[i] = W[_XS, offset + i]
-    u, _, s, f_hat = _evaluate(cp.params, xc, theta, omega, yd, yd1, yd2, dxc, rlc)
-    for i in range(xc.size):
-        W[_F, offset + i] = dxc[i]
-        W[_RL, offset + i] = rlc[i]
-    return u, s, f_hat
 
 
 @njit(cache=True, inline="always")
