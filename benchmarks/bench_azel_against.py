@@ -41,6 +41,19 @@ def baseline_kernel(src: Path, double):
         bench_azel.kernels_for = own
 
 
+def alternated(runs: dict, rounds: int) -> tuple[dict, dict]:
+    """CPU seconds of each of ``runs`` (name: callable) over ``rounds`` rounds, the order
+    reversed every other round: (minimum, 10th percentile) by name."""
+    cpu: dict[str, list[float]] = {name: [] for name in runs}
+    for i in range(rounds):
+        for name, run in (runs.items() if i % 2 == 0 else reversed(runs.items())):
+            c0 = time.process_time()
+            run()
+            cpu[name].append(time.process_time() - c0)
+    return ({name: min(v) for name, v in cpu.items()},
+            {name: statistics.quantiles(v, n=10, method="inclusive")[0] for name, v in cpu.items()})
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("src", type=Path, help="another commit's src folder")
@@ -57,14 +70,7 @@ def main() -> None:
     print(f"load average at start {os.getloadavg()[0]:.2f}; compiling or loading 3 kernels")
     for run in runs.values():
         run()
-    cpu: dict[str, list[float]] = {name: [] for name in runs}
-    for i in range(args.rounds):
-        for name, run in (runs.items() if i % 2 == 0 else reversed(runs.items())):
-            c0 = time.process_time()
-            run()
-            cpu[name].append(time.process_time() - c0)
-    low = {name: min(v) for name, v in cpu.items()}
-    p10 = {name: statistics.quantiles(v, n=10)[0] for name, v in cpu.items()}
+    low, p10 = alternated(runs, args.rounds)
     one, here, there = runs
     print(f"\n60 s rig runs, NFTSM, kernels alone, CPU ms over {args.rounds} rounds:")
     print(f"{'':28s} {'min':>8s} {'p10':>8s} {'min / 1 axis':>13s}")

@@ -14,12 +14,11 @@ from __future__ import annotations
 
 import argparse
 import os
-import statistics
-import time
 import warnings
 from pathlib import Path
 
 import numpy as np
+from bench_azel_against import alternated
 
 from eots import load_scenario
 from eots.config.plant import StribeckWarning
@@ -65,14 +64,7 @@ def main() -> None:
     print(f"load average at start {os.getloadavg()[0]:.2f}; compiling or loading 2 kernels")
     ends = [run() for run in runs.values()]
     print(f"same final state: {np.array_equal(*ends)}")
-    cpu: dict[str, list[float]] = {name: [] for name in runs}
-    for i in range(args.rounds):
-        for name, run in (runs.items() if i % 2 == 0 else reversed(runs.items())):
-            c0 = time.process_time()
-            run()
-            cpu[name].append(time.process_time() - c0)
-    low = {name: min(v) for name, v in cpu.items()}
-    p10 = {name: statistics.quantiles(v, n=10)[0] for name, v in cpu.items()}
+    low, p10 = alternated(runs, args.rounds)
     here, other = runs
     print(f"sim-sine ideal {args.controller} 60 s, h = {sc.solver.step:g} s, CPU ms over "
           f"{args.rounds} rounds: here {low[here] * 1e3:.1f} (p10 {p10[here] * 1e3:.1f}), "
