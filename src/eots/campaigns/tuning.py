@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import json
 import math
+import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -51,6 +52,8 @@ def __getattr__(name: str):
     raise AttributeError(name)
 
 
+# how long check_resumable waits for the plan of a study another process has just created
+PLAN_WAIT_S = 10.0
 PLAN_KEYS = ("scenario", "duration", "error_measure", "chatter_weight", "trials", "seed",
              "projection", "boundary_layer")
 CHECK_KEYS = ("rig_max_late_saturation", "rig_max_late_rms_error",
@@ -152,6 +155,14 @@ def check_resumable(plan: Plan, controller: str, storage: optuna.storages.BaseSt
         return 0
     study = optuna.load_study(study_name=name, storage=storage)
     stored = study.user_attrs.get("plan")
+    waited = 0.0
+    while stored is None and not study.trials and waited < PLAN_WAIT_S:
+        # made a moment ago by another process sharing the storage, which records its plan
+        # right after creating it (tune): wait for that rather than call it another plan
+        time.sleep(0.1)
+        waited += 0.1
+        study = optuna.load_study(study_name=name, storage=storage)
+        stored = study.user_attrs.get("plan")
     wanted = json.loads(json.dumps(plan_record(plan, controller)))
     if stored != wanted:
         what = ("it records no plan" if stored is None else "differs in " + ", ".join(
