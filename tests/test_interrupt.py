@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import gc
 import signal
 import threading
 import time
@@ -33,6 +34,9 @@ def _interrupt_after(seconds: float) -> dict[str, float]:
 @pytest.mark.parametrize("throw", [False, True])
 def test_ctrl_c_returns_the_partial_run_quickly(throw: bool) -> None:
     simulate(_scenario("1 s"))  # compiled (or loaded) before the clock starts
+    # a full garbage collection of what the tests before this one left in the process
+    # (seconds, late in a whole suite) would otherwise fall inside the timed second
+    gc.collect()
     long = _scenario("3000 s")  # about a minute of engine time: far longer than the wait
     long = long.with_(solver={"step": long.solver.step, "log_period": 0.1})
     sent = _interrupt_after(0.5)
