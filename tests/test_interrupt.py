@@ -39,7 +39,7 @@ def test_ctrl_c_returns_the_partial_run_quickly(throw: bool) -> None:
     gc.collect()
     long = _scenario("3000 s")  # about a minute of engine time: far longer than the wait
     long = long.with_(solver={"step": long.solver.step, "log_period": 0.1})
-    sent = _interrupt_after(0.5)
+    sent = _interrupt_after(2.0)  # the 3000 s run is packed and its kernel running by then
     if throw:
         with pytest.raises(SimulationInterrupted) as e:
             simulate(long, throw=True)
