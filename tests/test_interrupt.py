@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import gc
 import signal
 import threading
 import time
@@ -34,11 +33,18 @@ def _interrupt_after(seconds: float) -> dict[str, float]:
 @pytest.mark.parametrize("throw", [False, True])
 def test_ctrl_c_returns_the_partial_run_quickly(throw: bool) -> None:
     simulate(_scenario("1 s"))  # compiled (or loaded) before the clock starts
-    # a full garbage collection of what the tests before this one left in the process
-    # (seconds, late in a whole suite) would otherwise fall inside the timed second
-    gc.collect()
     long = _scenario("3000 s")  # about a minute of engine time: far longer than the wait
     long = long.with_(solver={"step": long.solver.step, "log_period": 0.1})
+    # Python's own Ctrl-C handler: a library an earlier test in this process started (Dask)
+    # may have replaced it, and the run then never hears the Ctrl-C
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        _interrupted_run(long, throw)
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
+def _interrupted_run(long, throw: bool) -> None:
     sent = _interrupt_after(2.0)  # the 3000 s run is packed and its kernel running by then
     if throw:
         with pytest.raises(SimulationInterrupted) as e:
