@@ -1,11 +1,14 @@
 """Two-axis engine benchmark (issue 8 item 7), run by ``make bench``.
 
-A 60 s two-axis rig run (``stab-ship``, NFTSM on both axes: 1 kHz sampling, 10 plant
-substeps per sample, gyros, ship motion) against a 60 s single-axis rig run (``sine``,
-NFTSM, the same rig), both through the public ``simulate``. Compilation is excluded: one
-short run of each first loads or compiles the kernels. Printed: the median wall time
-and CPU time of ``--runs`` warm runs each, the time of the compiled kernel alone
-(``simulate`` minus packing and building the Result), their ratios, and the load average.
+A 60 s two-axis rig run (``stab-ship``, NFTSM on both axes: 1 kHz sampling, gyros, ship
+motion) against a 60 s single-axis rig run (``sine``, NFTSM, the same rig), both through
+the public ``simulate``, each at its preset's plant step (``sine`` 1e-4 s, ``stab-ship``
+2e-4 s, chosen by the step-convergence study of docs/numerics.md). A third row runs
+``stab-ship`` at ``sine``'s step: the engine's cost per plant step, two axes against
+one. Compilation is excluded: one short run of each first loads or compiles the kernels.
+Printed: the median wall time and CPU time of ``--runs`` warm runs each, the time of the
+compiled kernel alone (``simulate`` minus packing and building the Result), their
+ratios, and the load average.
 The two runs alternate, and the verdict takes the median of each round's CPU-time ratio:
 on a shared machine the load drifts between rounds, and a ratio of two medians taken one
 after the other carries that drift. The issue's target is a ratio of at most 2.5.
@@ -36,13 +39,16 @@ TARGET_RATIO = 2.5
 
 
 def scenarios(duration: float):
-    """(single-axis sine, two-axis stab-ship), NFTSM, rig mode, ``duration`` seconds."""
+    """(single-axis sine, two-axis stab-ship, stab-ship at sine's step), NFTSM, rig mode,
+    ``duration`` seconds."""
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", StribeckWarning)
-        single = load_scenario("sine", "nftsm")
+        single = load_scenario("sine", "nftsm").with_(duration=duration)
         double = load_scenario("stab-ship", "nftsm")
-    return (single.with_(duration=duration),
-            double.model_copy(update={"duration": duration}))
+    double = double.model_copy(update={"duration": duration})
+    equal = double.model_copy(update={"solver": double.solver.model_copy(
+        update={"step": single.solver.step})})
+    return single, double, equal
 
 
 def timed(fn) -> tuple[float, float]:
@@ -122,14 +128,17 @@ def main() -> None:
         simulate(sc)
     print(f"first call (compile or load the numba cache): {time.perf_counter() - t0:.1f} s")
 
-    single, double = scenarios(args.duration)
+    single, double, equal = scenarios(args.duration)
     rows = []
     for what, one, two in (
             ("simulate", lambda: simulate(single), lambda: simulate(double)),
-            ("kernel alone", single_kernel(single), double_kernel(double))):
+            ("kernel alone", single_kernel(single), double_kernel(double)),
+            ("equal steps", lambda: simulate(single), lambda: simulate(equal))):
         rows.append((what, *alternated(one, two, args.runs)))
 
-    print(f"\n{args.duration:g} s rig runs, NFTSM, medians of {args.runs} warm runs:")
+    print(f"\n{args.duration:g} s rig runs, NFTSM, medians of {args.runs} warm runs; plant "
+          f"steps {single.solver.step:g} s (sine) and {double.solver.step:g} s (stab-ship), "
+          f"'equal steps': stab-ship at {equal.solver.step:g} s:")
     print(f"{'':14s} {'sine (1 axis)':>22s} {'stab-ship (2 axes)':>22s} {'ratio':>14s}")
     print(f"{'':14s} {'wall ms':>10s} {'cpu ms':>11s} {'wall ms':>10s} {'cpu ms':>11s} "
           f"{'wall':>6s} {'cpu':>7s} {'rounds':>7s}")
@@ -138,8 +147,9 @@ def main() -> None:
               f"{w2 / w1:6.2f} {c2 / c1:7.2f} {ratio:7.2f}")
     ratio = rows[0][-1]
     verdict = "met" if ratio <= TARGET_RATIO else "NOT met"
-    print(f"\ntwo-axis / single-axis (simulate, median of the rounds' CPU-time ratios): "
-          f"{ratio:.2f}x; target ≤ {TARGET_RATIO:g}x: {verdict}")
+    print(f"\ntwo-axis / single-axis (simulate, preset steps, median of the rounds' CPU-time "
+          f"ratios): {ratio:.2f}x; target ≤ {TARGET_RATIO:g}x: {verdict}")
+    print(f"per plant step (equal steps): {rows[2][-1]:.2f}x")
     print(f"load average at end: {os.getloadavg()[0]:.2f}")
 
 

@@ -8,7 +8,8 @@ engines are compiled into this process by the same numba from their own sources 
 separate process per engine puts the compiled code elsewhere in memory, which moved
 timings here by up to ±10 %), and the single-axis ``sine`` kernel is timed with them
 as the yardstick. Each round runs the three kernels (60 s, NFTSM, inputs packed once,
-as ``bench_azel.py``'s "kernel alone"), in alternating order; printed: the minimum and
+as ``bench_azel.py``'s "kernel alone", ``stab-ship`` at ``sine``'s plant step of 1e-4 s,
+so that the ratio to one axis is per plant step), in alternating order; printed: the minimum and
 10th-percentile CPU time of each, their ratios, and the load average.
 """
 
@@ -64,7 +65,7 @@ def main() -> None:
     if not (args.src / "eots/sim/engine_azel.py").is_file():
         parser.error(f"{args.src} holds no eots/sim/engine_azel.py")
     warnings.simplefilter("ignore", CoarseEncoderWarning)
-    single, double = scenarios(60.0)
+    single, _, double = scenarios(60.0)  # stab-ship at sine's step
     runs = {"sine (1 axis)": single_kernel(single), "stab-ship here": double_kernel(double),
             f"stab-ship {args.src}": baseline_kernel(args.src, double)}
     print(f"load average at start {os.getloadavg()[0]:.2f}; compiling or loading 3 kernels")
