@@ -225,7 +225,9 @@ def test_sliding_time_is_positive_monotone_additive_and_matches_quadrature(p, e,
     total = bounds.sliding_time(k1, k2, phi1, phi2, e)
     part = bounds.sliding_time(k1, k2, phi1, phi2, e, frac * e)
     rest = bounds.sliding_time(k1, k2, phi1, phi2, frac * e)
-    assert total > 0 and 0 <= part <= total * (1 + 1e-9)
+    # part is a difference of two primitives: at frac → 1 it is exact only to a few ulps
+    # of them (a run gave -4.4e-16 s), hence the absolute slack of 1e-12 of the total
+    assert total > 0 and -1e-12 * total <= part <= total * (1 + 1e-9)
     assert part + rest == pytest.approx(total, rel=1e-9)
     assert bounds.sliding_time(k1, k2, phi1, phi2, -e) == total
     assert bounds.sliding_time_quadrature(k1, k2, phi1, phi2, e) == pytest.approx(total, rel=1e-6)

@@ -10,7 +10,6 @@ when every identified parameter is reliable, or when the caller accepts unreliab
 from __future__ import annotations
 
 import contextlib
-import json
 import math
 import warnings
 from collections.abc import Iterator
@@ -56,6 +55,7 @@ from eots.identify.outputs import (
 from eots.identify.presliding import MAX_SAMPLES, PreslidingFit
 from eots.identify.static import FRICTION_FIELDS, StaticFrictionFit
 from eots.identify.validation import Where
+from eots.io.jsonout import dumps_finite
 
 
 @dataclass
@@ -103,7 +103,8 @@ def _collecting(messages: list[str]) -> Iterator[None]:
 
 
 def _json(data: dict[str, Any]) -> bytes:
-    return (json.dumps(data, indent=2, allow_nan=False) + "\n").encode()
+    """``data`` as indented JSON; a NaN or infinity is a one-line error naming its key."""
+    return (dumps_finite(data, indent=2) + "\n").encode()
 
 
 def identified_axis(base: Axis, name: str, description: str, **friction: float) -> Axis:
