@@ -2,11 +2,16 @@
 
 Issue 8 item 7: the single-axis benchmarks must not slow down by more than 5 % with the
 registry/records/two-axis engine. The older commit's ``src`` is extracted with
-``git archive`` into a temporary folder and timed in a subprocess of this same Python
-(same numba, same machine, same minute), through the public ``load_scenario`` /
-``simulate`` both commits have. Prints the median wall time of each case at both
-commits and their ratio, and the load average; a two-axis 60 s rig run is timed too,
-as a ratio to the single-axis rig run (target ≤ 2.5×).
+``git archive`` into ``build/bench-COMMIT`` (kept, so that its numba cache survives
+between runs) and timed in a subprocess of this same Python (same numba, same machine),
+through the public ``load_scenario`` / ``simulate`` both commits have; the current
+``src`` in another. On this shared machine the speed drifts by up to ±30 % within
+seconds, inside one process as much as between processes (a 30 s series of one run gave
+82-149 ms), so the two processes stay up and take turns run by run: each round times
+every case once on each commit, the order alternating between rounds, and the verdict
+is the median over the rounds of each case's ratio now / old, with its interquartile
+range. A two-axis 60 s rig run (``stab-ship`` at its preset step) is timed by the same
+rounds, as a ratio to the single-axis ``sine`` rig run (target ≤ 2.5×).
 """
 
 from __future__ import annotations
@@ -14,10 +19,10 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import statistics
 import subprocess
 import sys
 import tarfile
-import tempfile
 from io import BytesIO
 from pathlib import Path
 
@@ -26,58 +31,111 @@ CASES = {"sim-sine ideal nftsm 60 s": ("sim-sine", "nftsm"),
          "sim-sine ideal pid 60 s": ("sim-sine", "pid"),
          "sine rig nftsm 60 s": ("sine", "nftsm"),
          "multisine rig aibsm 60 s": ("multisine", "aibsm")}
-TIMER = r"""
-import json, statistics, sys, time, warnings
+SINGLE_RIG = "sine rig nftsm 60 s"
+TWO_AXIS = "stab-ship rig nftsm 60 s (two axes)"
+MAX_SLOWDOWN = 1.05
+TARGET_RATIO = 2.5
+# A timing server: loads (compiles) every case, says "ready", then answers each case
+# name read from stdin with the CPU seconds of one simulate() of it.
+SERVER = r"""
+import json, sys, time, warnings
 warnings.simplefilter("ignore")
 from eots import load_scenario, simulate
-runs, cases = int(sys.argv[1]), json.loads(sys.argv[2])
-out = {}
-for name, (scenario, controller) in cases.items():
-    sc = load_scenario(scenario, controller)
-    simulate(sc)  # compile or load from cache
-    times = []
-    for _ in range(runs):
-        t = time.perf_counter(); simulate(sc); times.append(time.perf_counter() - t)
-    out[name] = statistics.median(times)
-print(json.dumps(out))
+cases = {name: load_scenario(s, c) for name, (s, c) in json.loads(sys.argv[1]).items()}
+for sc in cases.values():
+    simulate(sc)
+print("ready", flush=True)
+for line in sys.stdin:
+    t = time.process_time(); simulate(cases[line.strip()])
+    print(time.process_time() - t, flush=True)
 """
 
 
-def timings(src: Path, runs: int, cases: dict) -> dict[str, float]:
-    env = dict(os.environ, PYTHONPATH=str(src))
-    env.pop("NUMBA_CACHE_DIR", None)
-    done = subprocess.run([sys.executable, "-c", TIMER, str(runs), json.dumps(cases)],
-                          env=env, capture_output=True, text=True, check=True)
-    return json.loads(done.stdout.strip().splitlines()[-1])
+class Timer:
+    """A timing server on ``src``'s eots."""
+
+    def __init__(self, src: Path, cases: dict) -> None:
+        env = dict(os.environ, PYTHONPATH=str(src))
+        env.pop("NUMBA_CACHE_DIR", None)
+        self.process = subprocess.Popen([sys.executable, "-c", SERVER, json.dumps(cases)],
+                                        env=env, stdin=subprocess.PIPE,
+                                        stdout=subprocess.PIPE, text=True)
+        if self.process.stdout.readline().strip() != "ready":
+            raise SystemExit(f"the timing server on {src} failed to start")
+
+    def time(self, case: str) -> float:
+        """CPU seconds of one run of ``case``."""
+        self.process.stdin.write(case + "\n")
+        self.process.stdin.flush()
+        return float(self.process.stdout.readline())
+
+    def close(self) -> None:
+        self.process.stdin.close()
+        self.process.wait()
 
 
-def extract(commit: str, folder: Path) -> Path:
-    blob = subprocess.run(["git", "-C", str(ROOT), "archive", commit, "src"],
-                          capture_output=True, check=True).stdout
-    with tarfile.open(fileobj=BytesIO(blob)) as tar:
-        tar.extractall(folder, filter="data")
+def extract(commit: str) -> Path:
+    """``commit``'s ``src`` under ``build/bench-COMMIT`` (extracted once)."""
+    folder = ROOT / "build" / f"bench-{commit}"
+    if not (folder / "src").is_dir():
+        blob = subprocess.run(["git", "-C", str(ROOT), "archive", commit, "src"],
+                              capture_output=True, check=True).stdout
+        with tarfile.open(fileobj=BytesIO(blob)) as tar:
+            tar.extractall(folder, filter="data")
     return folder / "src"
+
+
+def rounds(old: Timer, new: Timer, count: int) -> list[dict[str, tuple[float, float]]]:
+    """``count`` rounds of (old, new) CPU seconds per case, the order alternating."""
+    out = []
+    for k in range(count):
+        row = {}
+        for case in CASES:
+            if k % 2:
+                n = new.time(case)
+                o = old.time(case)
+            else:
+                o = old.time(case)
+                n = new.time(case)
+            row[case] = (o, n)
+        row[TWO_AXIS] = (new.time(SINGLE_RIG), new.time(TWO_AXIS))
+        out.append(row)
+    return out
+
+
+def quartiles(values: list[float]) -> tuple[float, float, float]:
+    q1, q2, q3 = statistics.quantiles(values, n=4)
+    return q1, q2, q3
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--commit", default="d96ddee", help="the older commit (default d96ddee)")
-    parser.add_argument("--runs", type=int, default=7)
+    parser.add_argument("--rounds", type=int, default=15, help="rounds (≥ 4, default 15)")
     args = parser.parse_args()
-    print(f"load average {os.getloadavg()[0]:.2f} {os.getloadavg()[1]:.2f}; "
-          f"{args.runs} warm runs per case, medians")
-    with tempfile.TemporaryDirectory() as tmp:
-        old = timings(extract(args.commit, Path(tmp)), args.runs, CASES)
-    new = timings(ROOT / "src", args.runs,
-                  {**CASES, "stab-ship rig nftsm 60 s (two axes)": ("stab-ship", "nftsm")})
-    print(f"{'case':40s} {args.commit:>10s} {'now':>10s} {'now/old':>8s}")
-    for name in CASES:
-        print(f"{name:40s} {old[name] * 1e3:8.1f}ms {new[name] * 1e3:8.1f}ms "
-              f"{new[name] / old[name]:8.3f}")
-    two = new["stab-ship rig nftsm 60 s (two axes)"]
-    print(f"two-axis stab-ship rig 60 s: {two * 1e3:.1f} ms = "
-          f"{two / new['sine rig nftsm 60 s']:.2f}x the single-axis sine rig run "
-          "(target <= 2.5x)")
+    if args.rounds < 4:
+        parser.error("--rounds must be at least 4")
+    print(f"load average {os.getloadavg()[0]:.2f} {os.getloadavg()[1]:.2f}; starting the "
+          f"timing servers ({args.commit} and now; a first start compiles)")
+    old = Timer(extract(args.commit), CASES)
+    new = Timer(ROOT / "src", {**CASES, TWO_AXIS: ("stab-ship", "nftsm")})
+    try:
+        table = rounds(old, new, args.rounds)
+    finally:
+        old.close()
+        new.close()
+    print(f"\n{args.rounds} rounds, CPU time of one run; ratio now / {args.commit}: median over "
+          f"the rounds and its quartiles (target ≤ {MAX_SLOWDOWN:g})")
+    print(f"{'case':40s} {args.commit:>10s} {'now':>10s} {'ratio':>7s} {'q1-q3':>13s}")
+    for case in CASES:
+        o = statistics.median(r[case][0] for r in table)
+        n = statistics.median(r[case][1] for r in table)
+        q1, q2, q3 = quartiles([r[case][1] / r[case][0] for r in table])
+        flag = "" if q2 <= MAX_SLOWDOWN else "  SLOWER"
+        print(f"{case:40s} {o * 1e3:8.1f}ms {n * 1e3:8.1f}ms {q2:7.3f} {q1:6.3f}-{q3:.3f}{flag}")
+    q1, q2, q3 = quartiles([r[TWO_AXIS][1] / r[TWO_AXIS][0] for r in table])
+    print(f"\ntwo-axis stab-ship rig 60 s (preset step) / single-axis sine rig 60 s, now: "
+          f"{q2:.2f}x (q1-q3 {q1:.2f}-{q3:.2f}; target ≤ {TARGET_RATIO:g}x)")
     print(f"load average {os.getloadavg()[0]:.2f} at the end")
 
 

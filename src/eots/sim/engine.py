@@ -305,7 +305,8 @@ def _stages(X, t, h, first, last, P, cp, signals, W, xc, dxc, rlc, out, t_sig, s
     RK4. In rig mode :func:`_advance_plant` does the same arithmetic in scalars.
 
     The four stages are one loop around one call of :func:`_rates`, so that the law is
-    compiled (inlined) once per kernel (docs/numerics.md "Compile time").
+    compiled (inlined) once per call site of this function (docs/numerics.md "Compile
+    time").
     """
     n = X.size
     for stage in range(first, last + 1):
@@ -454,7 +455,9 @@ def _ideal_loop(X, P, cp, signals, steps, logs, acc, W, xc, dxc, rlc, out):
     (never by default), ``steps.refine_substeps`` ETDRK4 steps of h/m, the first from the
     rates at t, counted in ``steps.refined[0]``: near e2 = 0 the NFTSM law's
     sig^(2−φ2)(e2) makes the loop stiff as 1/√|e2| (docs/numerics.md "NFTSM ideal:
-    refinement at e2 = 0"). One call site of :func:`_stages`, so one copy of the law.
+    refinement at e2 = 0"). Two call sites of :func:`_stages`, stage 1 and stages 2–4,
+    each with constant stage bounds: two copies of the law, which cost 1.6× the compile
+    time of one and save 4–5 % of the run time (docs/numerics.md "Compile time").
     """
     h, n_steps, log_every = steps.h, steps.count, steps.log_every
     row = 0
@@ -467,11 +470,10 @@ def _ideal_loop(X, P, cp, signals, steps, logs, acc, W, xc, dxc, rlc, out):
         if not (logging or measuring or k < n_steps):
             break
         j, m, hm = 0, 1, h  # substep j of m, of size hm
-        first, last = 1, 1
-        while j < m:
-            t_sig, sig = _stages(X, t + j * hm, hm, first, last, P, cp, signals, W, xc, dxc,
-                                 rlc, out, t_sig, sig)
-            if last == 1:  # the step's start, at t
+        while True:
+            t_sig, sig = _stages(X, t + j * hm, hm, 1, 1, P, cp, signals, W, xc, dxc, rlc,
+                                 out, t_sig, sig)
+            if j == 0:  # the step's start, at t
                 if logging:
                     _log(logs, row, t, X, xc, out, X[0], X[1])
                     row += 1
@@ -483,12 +485,12 @@ def _ideal_loop(X, P, cp, signals, steps, logs, acc, W, xc, dxc, rlc, out):
                     steps.refined[0] += 1
                     m = steps.refine_substeps
                     hm = h / m
-                first, last = 2, 4
-            else:
-                j += 1
-                if j < m:
-                    _clamp(cp, X, xc)
-                    first = 1
+            t_sig, sig = _stages(X, t + j * hm, hm, 2, 4, P, cp, signals, W, xc, dxc, rlc,
+                                 out, t_sig, sig)
+            j += 1
+            if j == m:
+                break
+            _clamp(cp, X, xc)
         if k == n_steps:
             break
         _clamp(cp, X, xc)
