@@ -42,7 +42,7 @@ def baseline_kernel(src: Path, double):
         bench_azel.kernels_for = own
 
 
-def alternated(runs: dict, rounds: int) -> tuple[dict, dict]:
+def alternating_rounds(runs: dict, rounds: int) -> tuple[dict, dict]:
     """CPU seconds of each of ``runs`` (name: callable) over ``rounds`` rounds, the order
     reversed every other round: (minimum, 10th percentile) by name."""
     cpu: dict[str, list[float]] = {name: [] for name in runs}
@@ -71,7 +71,7 @@ def main() -> None:
     print(f"load average at start {os.getloadavg()[0]:.2f}; compiling or loading 3 kernels")
     for run in runs.values():
         run()
-    low, p10 = alternated(runs, args.rounds)
+    low, p10 = alternating_rounds(runs, args.rounds)
     one, here, there = runs
     print(f"\n60 s rig runs, NFTSM, kernels alone, CPU ms over {args.rounds} rounds:")
     print(f"{'':28s} {'min':>8s} {'p10':>8s} {'min / 1 axis':>13s}")

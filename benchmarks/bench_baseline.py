@@ -92,11 +92,9 @@ def rounds(old: Timer, new: Timer, count: int) -> list[dict[str, tuple[float, fl
         row = {}
         for case in CASES:
             if k % 2:
-                n = new.time(case)
-                o = old.time(case)
+                n, o = new.time(case), old.time(case)
             else:
-                o = old.time(case)
-                n = new.time(case)
+                o, n = old.time(case), new.time(case)
             row[case] = (o, n)
         row[TWO_AXIS] = (new.time(SINGLE_RIG), new.time(TWO_AXIS))
         out.append(row)

@@ -18,7 +18,7 @@ import warnings
 from pathlib import Path
 
 import numpy as np
-from bench_azel_against import alternated
+from bench_azel_against import alternating_rounds
 
 from eots import load_scenario
 from eots.config.plant import StribeckWarning
@@ -64,7 +64,7 @@ def main() -> None:
     print(f"load average at start {os.getloadavg()[0]:.2f}; compiling or loading 2 kernels")
     ends = [run() for run in runs.values()]
     print(f"same final state: {np.array_equal(*ends)}")
-    low, p10 = alternated(runs, args.rounds)
+    low, p10 = alternating_rounds(runs, args.rounds)
     here, other = runs
     print(f"sim-sine ideal {args.controller} 60 s, h = {sc.solver.step:g} s, CPU ms over "
           f"{args.rounds} rounds: here {low[here] * 1e3:.1f} (p10 {p10[here] * 1e3:.1f}), "

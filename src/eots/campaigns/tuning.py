@@ -155,12 +155,11 @@ def check_resumable(plan: Plan, controller: str, storage: optuna.storages.BaseSt
         return 0
     study = optuna.load_study(study_name=name, storage=storage)
     stored = study.user_attrs.get("plan")
-    waited = 0.0
-    while stored is None and not study.trials and waited < PLAN_WAIT_S:
+    deadline = time.monotonic() + PLAN_WAIT_S
+    while stored is None and not study.trials and time.monotonic() < deadline:
         # made a moment ago by another process sharing the storage, which records its plan
         # right after creating it (tune): wait for that rather than call it another plan
         time.sleep(0.1)
-        waited += 0.1
         study = optuna.load_study(study_name=name, storage=storage)
         stored = study.user_attrs.get("plan")
     wanted = json.loads(json.dumps(plan_record(plan, controller)))

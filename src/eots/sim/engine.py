@@ -283,8 +283,8 @@ def _stage_time(stage, t, h):
 @njit(cache=True, inline="always")
 def _stages(X, t, h, first, last, P, cp, signals, W, xc, dxc, rlc, out, t_sig, sig):
     """Stages ``first``..``last`` of the ideal mode's ETDRK4 step of size h from t:
-    1..1 (the step's start: Y from X, its rates and values into ``out``), 2..4 (the rest
-    of the step, X then the new state) or 1..4 (a whole step). Returns the time and
+    1..1 (the step's start: Y from X, its rates and values into ``out``) or 2..4 (the
+    rest of the step, X then the new state); callers pass them as constants. Returns the time and
     values (yd, yd', yd'', Δ) of its last stage's signals, which it was given as
     (``t_sig``, ``sig``) from the call before: a stage at that very time takes them
     instead of evaluating them again (the same numbers): stage 3 those of stage 2, and

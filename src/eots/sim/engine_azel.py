@@ -54,6 +54,7 @@ from eots.sim.engine import (
     STOP_EVERY_STEPS,
     TOO_FAST,
     _law,
+    _stage_time,
     _weights,
     etd_first_stage,
     etd_stage,
@@ -280,7 +281,7 @@ def _azel_step(X, trig, t, h, last, log, row, logs, plant, cps, signals, W, xca,
             if stage == 2:
                 etd_first_stage(W, n, h)
             tr = _azel_trig(W[_XS, 0], W[_XS, 1])
-        ts = t if stage == 1 else (t + 0.5 * h if stage < 4 else t + h)
+        ts = _stage_time(stage, t, h)
         if ts != t_sig:  # one call site: the references are compiled once too
             t_sig, at = ts, _azel_signals_at(True, signals, plant.base, ts)
         _azel_rates(W, log and stage == 1, plant, cps, at, tr, xca, xce, dxc, rlc, out_a,
