@@ -30,10 +30,6 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from bench_engine import PID_FF, SPEC_NFTSM, rms, scenario
 
 from eots import simulate
-from eots.sim.engine import N_LOG, N_PLANT
-from eots.sim.kernels import kernels_for
-from eots.sim.packing import pack, pack_steps
-from eots.sim.running_metrics import NO_MEASURES
 
 REFERENCE_STEP = 1e-5
 TARGET_TIME, TARGET_DEVIATION = 0.5, 1e-6
@@ -57,17 +53,11 @@ def refined_scenario(gains, step: float, refine):
 
 
 def steps_taken(sc) -> int:
-    """Base steps plus the extra substeps of refined steps (one kernel run)."""
-    k = pack(sc)
-    h = sc.solver.step
-    n, every = round(sc.duration / h), round(sc.solver.log_period / h)
-    steps = pack_steps(h, n, every, sc.solver.max_rate, sc.solver.refine)
-    X = np.zeros(N_PLANT + k.state0.size)
-    X[N_PLANT:] = k.state0
-    logs = np.empty((N_LOG + k.state0.size, n // every + 1))
-    kernels_for(k.kind).run_ideal(X, k.plant, k.controller, k.signals, steps, logs, NO_MEASURES)
-    extra = 0 if sc.solver.refine is None else sc.solver.refine.substeps - 1
-    return n + int(steps.refined[0]) * extra
+    """Base steps plus the extra substeps of refined steps (one run)."""
+    n = round(sc.duration / sc.solver.step)
+    if sc.solver.refine is None:
+        return n
+    return n + simulate(sc).meta["refined_steps"] * (sc.solver.refine.substeps - 1)
 
 
 def wall(sc, runs: int) -> tuple[float, np.ndarray]:

@@ -50,20 +50,6 @@ BEFORE = {
 }
 
 
-def refined_steps(scenario) -> int:
-    """``steps.refined[0]`` after one kernel run of ``scenario``."""
-    k = pack(scenario)
-    h = scenario.solver.step
-    n, every = round(scenario.duration / h), round(scenario.solver.log_period / h)
-    steps = pack_steps(h, n, every, scenario.solver.max_rate, scenario.solver.refine)
-    X = np.zeros(N_PLANT + k.state0.size)
-    X[N_PLANT:] = k.state0
-    logs = np.empty((N_LOG + k.state0.size, n // every + 1))
-    kernels_for(k.kind).run_ideal(X, k.plant, k.controller, k.signals, steps, logs,
-                                  NO_MEASURES)
-    return int(steps.refined[0])
-
-
 @pytest.mark.parametrize(("below", "substeps"), sorted(BEFORE))
 def test_refined_run_keeps_its_bits(below: str, substeps: int) -> None:
     scenario = sim_sine(2.0, 1e-4, {"rate_error_below": below, "substeps": substeps})
@@ -71,7 +57,7 @@ def test_refined_run_keeps_its_bits(below: str, substeps: int) -> None:
     result = simulate(scenario)
     for name, expected in values.items():
         assert [float(getattr(result, name)[i]).hex() for i in ROWS] == expected, name
-    assert refined_steps(scenario) == count
+    assert result.meta["refined_steps"] == count
 
 
 def test_start_and_advance_step_as_the_ideal_loop() -> None:

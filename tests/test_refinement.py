@@ -120,3 +120,16 @@ def test_refinement_outside_the_one_axis_ideal_loop_is_refused(scenario: str,
     with pytest.raises(ConfigError, match=message) as err:
         load_with(REFINE, scenario)
     assert "\n" not in str(err.value)
+
+
+def test_the_refined_step_count_is_reported_by_simulate_and_the_batch() -> None:
+    """``Result.meta["refined_steps"]``: the steps taken as substeps, the same number from
+    ``simulate`` and from a traced batch run; absent without ``refine``."""
+    from eots.sim.batch import simulate_batch
+
+    scenario = sim_sine(2.0, 1e-4, REFINE)
+    single = simulate(scenario).meta["refined_steps"]
+    (batched,) = simulate_batch([scenario], traces=True)
+    assert single > 0
+    assert batched.result.meta["refined_steps"] == single
+    assert "refined_steps" not in simulate(sim_sine(0.1, 1e-4)).meta

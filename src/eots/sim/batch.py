@@ -144,6 +144,8 @@ def simulate_batch(scenarios: Sequence[Scenario], *, traces: bool = False,
         [(kernel, (*args, first, count)) for first in range(count)], batch.steps.stop)
     if interrupted:
         raise KeyboardInterrupt("batch interrupted (Ctrl-C); its runs are discarded")
+    for i, r in enumerate(runs):  # each run's count of refined steps, for its Result
+        r.steps.refined[0] = batch.steps.refined[i]
     return [_outcome(s, r, X[i], logs[i], int(rows[i]), int(status[i]), float(t_end[i]),
                      acc[i], traces, raised[i])
             for i, (s, r) in enumerate(zip(scenarios, runs, strict=True))]

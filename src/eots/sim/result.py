@@ -54,6 +54,9 @@ class Result:
     (s for NFTSM, e2 for AIBSM, e1 for PID), ``friction_est`` (F̂), ``zhat, muhat,
     nuhat, deltahat, integral``; ``error`` = angle − yd.
 
+    ``meta``: ``step_s``, ``mode``, ``controller``, ``status``, and in an ideal run with
+    ``[solver.refine]`` ``refined_steps``, the number of steps taken as substeps.
+
     A run that diverged under ``simulate(..., throw=False)`` has ``success = False``,
     a ``message`` with the time and state of failure, and the signals up to that time
     (python-control's ``TimeResponseData.success``/``message``).

@@ -138,10 +138,13 @@ def to_result(scenario: Scenario, run: Prepared, logs: np.ndarray, rows: int, st
     if rig.mode == "ideal":
         signals.pop("angle_meas")
         signals.pop("rate_meas")
-    result = Result(signals, scenario.model_dump(mode="json"),
-                  {"step_s": run.steps.h, "mode": rig.mode, "controller": scenario.controller_id
-                   or scenario.controller.kind, "status": STATUS_NAMES[status]},
-                  success=status == OK, message=message)
+    meta = {"step_s": run.steps.h, "mode": rig.mode,
+            "controller": scenario.controller_id or scenario.controller.kind,
+            "status": STATUS_NAMES[status]}
+    if rig.mode == "ideal" and solver.refine is not None:
+        meta["refined_steps"] = int(run.steps.refined[0])
+    result = Result(signals, scenario.model_dump(mode="json"), meta,
+                    success=status == OK, message=message)
     return finish(result, status, throw)
 
 
