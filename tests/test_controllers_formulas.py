@@ -18,7 +18,7 @@ import sympy as sp
 from eots.config.controllers import AIBSMGains, BoundaryLayer, Estimation, NFTSMGains, PIDGains
 from eots.control.registry import controller_kind
 from eots.control.states import STANDARD_STATES, S
-from eots.sim.kernels import kernels_for
+from eots.sim import engine
 
 STATE_SIZE = len(STANDARD_STATES)
 ZHAT, MUHAT, NUHAT, DELTAHAT, CHI = S
@@ -27,8 +27,8 @@ ZHAT, MUHAT, NUHAT, DELTAHAT, CHI = S
 def evaluate(gains, axis, drive_limit, x, theta, omega, yd, yd1, yd2, dx, relax):
     """The compiled law of ``gains``' kind (the engine's own ``evaluate`` entry point)."""
     kind = controller_kind(gains.kind)
-    return kernels_for(kind).evaluate(kind.inputs(gains, axis, drive_limit), x, theta, omega,
-                                      yd, yd1, yd2, dx, relax)
+    return engine.evaluate(kind.inputs(gains, axis, drive_limit), x, theta, omega, yd, yd1,
+                           yd2, dx, relax)
 
 N_STATES = 1200
 RTOL = 1e-9

@@ -16,7 +16,7 @@ from test_refinement import ROWS, sim_sine
 
 from eots import load_scenario, simulate
 from eots.sim.engine import _OUT_SIZE, _W_ROWS, N_LOG, N_PLANT
-from eots.sim.kernels import kernels_for
+from eots.sim import engine as kernels
 from eots.sim.packing import pack, pack_steps
 from eots.sim.running_metrics import NO_MEASURES
 
@@ -65,7 +65,6 @@ def test_start_and_advance_step_as_the_ideal_loop() -> None:
     end in the state ``run_ideal`` reaches, bit for bit (PID, step-ideal, h = 1e-4 s)."""
     scenario = load_scenario("step-ideal", "pid")
     k = pack(scenario)
-    kernels = kernels_for(k.kind)
     h, n = 1e-4, 50
     X0 = np.zeros(N_PLANT + k.state0.size)
     X0[N_PLANT:] = k.state0

@@ -18,7 +18,6 @@ import numpy as np
 from eots.codegen.build import CompiledController
 from eots.config.scenario import Scenario
 from eots.sim import engine
-from eots.sim.kernels import kernels_for
 from eots.sim.packing import pack, pack_rig
 from eots.sim.rate_estimators import MEMORY, estimate_rate
 from eots.sim.waveforms import reference_at
@@ -47,7 +46,6 @@ def close_loop(scenario: Scenario, ctl: CompiledController) -> LoopRun:
         raise ValueError(f"scenario {scenario.name!r} is not a sampled rig (rig.mode = "
                          f"{rig.mode!r})")
     k = pack(scenario)
-    kernels = kernels_for(k.kind)  # the engine compiled for this kind (its plant steps)
     ts = rig.sample_period
     substeps = max(1, math.ceil(ts / solver.step - 1e-9))
     n = round(scenario.duration / ts)
@@ -82,10 +80,10 @@ def close_loop(scenario: Scenario, ctl: CompiledController) -> LoopRun:
         u_log[i] = u_apply
         for j in range(substeps):
             tj = t + j * h
-            kernels._start(X, tj, False, u_apply, k.plant, k.controller, sig, W, *work, out)
-            kernels._advance(X, tj, h, False, u_apply, k.plant, k.controller, sig, W, *work,
-                             tmp)
-            if kernels._check(X, solver.max_rate) != engine.OK:
+            engine._start(X, tj, False, u_apply, k.plant, k.controller, sig, W, *work, out)
+            engine._advance(X, tj, h, False, u_apply, k.plant, k.controller, sig, W, *work,
+                            tmp)
+            if engine._check(X, solver.max_rate) != engine.OK:
                 m = i + 1
                 return LoopRun(t_log[:m], yd_log[:m], angle_log[:m], u_log[:m], tj + h)
     return LoopRun(t_log, yd_log, angle_log, u_log, None)

@@ -26,12 +26,24 @@ COMMON_FIELDS = NOMINAL_FIELDS + ESTIMATION_FIELDS
 BL_CODES = {"none": 0, "sat": 1, "tanh": 2}
 
 
-class ControllerInputs(NamedTuple):
-    """A controller's parameter record and the bounds its states are clamped into."""
+#: Index of ``umax`` in every record's float buffer (the engine saturates U with it).
+UMAX = COMMON_FIELDS.index("umax")
 
-    params: np.void
+
+class ControllerInputs(NamedTuple):
+    """What the engine knows of a controller: the address of its compiled law
+    (:mod:`eots.control.law_abi`), its parameter record as float64 values (the record's
+    fields in order) and the bounds its states are clamped into."""
+
+    law: int
+    params: np.ndarray
     lower: np.ndarray
     upper: np.ndarray
+
+
+def record_values(record: np.void) -> np.ndarray:
+    """The float64 fields of ``record`` as a contiguous array (the same bytes)."""
+    return np.array([record], dtype=record.dtype).view(np.float64).copy()
 
 
 def param_dtype(gain_fields: tuple[str, ...]) -> np.dtype:

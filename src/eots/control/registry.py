@@ -14,8 +14,9 @@ fills ``dx`` with d(states)/dt and ``relax`` with the linear decay rate of each 
 (integrated exactly by the engine, docs/model.md §3a.3; 0 if none); ``dx`` and ``relax``
 arrive zeroed. After each step the engine clamps the states into ``state_bounds(p)``
 (projection, docs/model.md §3a.2). ``p`` is the record of :mod:`eots.control.params`;
-``s`` is whatever the law calls its sliding variable. (One function argument only: numba
-cannot cache a kernel that takes two.)
+``s`` is whatever the law calls its sliding variable. The engine calls the law through a
+small adapter compiled per kind (:mod:`eots.control.law_abi`); the engine itself is
+compiled once for every kind.
 """
 
 from __future__ import annotations
@@ -29,7 +30,12 @@ from typing import Any
 import numpy as np
 
 from eots.config.controllers import register_gains, unregister_gains
-from eots.control.params import ControllerInputs, controller_params, param_dtype
+from eots.control.params import (
+    ControllerInputs,
+    controller_params,
+    param_dtype,
+    record_values,
+)
 from eots.control.search_space import SearchSpace
 from eots.control.states import (
     STANDARD_STATES,
@@ -64,6 +70,14 @@ class ControllerKind:
         """The parameter record's dtype."""
         return param_dtype(self.gain_fields)
 
+    @cached_property
+    def compiled_law(self):
+        """The law's adapter (a numba ``cfunc``), compiled or loaded from the cache on
+        first use; the engine calls its ``address``."""
+        from eots.control.law_abi import compile_adapter
+
+        return compile_adapter(self.name, self.law, self.dtype, len(self.states))
+
     def params(self, gains, nominal, drive_limit: float | None) -> np.void:
         """The parameter record of ``gains`` with the ``nominal`` axis and drive limit."""
         return controller_params(self.dtype, gains, nominal, drive_limit)
@@ -76,7 +90,7 @@ class ControllerKind:
         if lower.shape != (n,) or upper.shape != (n,):
             raise ValueError(f"controller {self.name!r}: state_bounds must give two arrays of "
                              f"{n} values")
-        return ControllerInputs(params, lower, upper)
+        return ControllerInputs(self.compiled_law.address, record_values(params), lower, upper)
 
     def initial(self, gains) -> np.ndarray:
         """The states at t = 0, checked against :attr:`states`."""

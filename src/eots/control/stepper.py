@@ -35,12 +35,12 @@ class DigitalController:
                  drive_limit: float | None = None) -> None:
         if not sample_period > 0:
             raise ValueError(f"sample_period must be > 0 s; got {sample_period}")
-        from eots.sim.kernels import kernels_for  # compiled on first use
+        from eots.sim import engine  # compiled on first use
 
         self.gains = gains
         self.sample_period = float(sample_period)
         self.kind = controller_kind(gains.kind)
-        self._kernels = kernels_for(self.kind)
+        self._engine = engine
         self._params = self.kind.inputs(gains, nominal, drive_limit)
         n = len(self.kind.states)
         self._dx = np.zeros(n)
@@ -84,7 +84,7 @@ class DigitalController:
         What the engine's ideal mode integrates; the states are not changed.
         """
         yd, yd1, yd2 = reference
-        u, _u_raw, _s, _f_hat = self._kernels.evaluate(
+        u, _u_raw, _s, _f_hat = self._engine.evaluate(
             self._params, self._state.copy(), float(angle), float(rate), float(yd),
             float(yd1), float(yd2), self._dx, self._relax)
         return float(u), self._dx.copy()
@@ -96,7 +96,7 @@ class DigitalController:
         ``t`` is accepted for logging symmetry with the DSP loop; the law is time-invariant.
         """
         yd, yd1, yd2 = reference
-        u, u_raw, s, f_hat = self._kernels.sample_update(
+        u, u_raw, s, f_hat = self._engine.sample_update(
             self._params, self._state, float(angle_meas), float(rate_meas), float(yd),
             float(yd1), float(yd2), self.sample_period, self._dx, self._relax)
         self.last_sliding, self.last_friction_estimate, self.last_unsaturated = s, f_hat, u_raw

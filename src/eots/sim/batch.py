@@ -21,6 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from eots.config.scenario import Scenario
+from eots.sim import engine
 from eots.sim.engine import N_LOG, OK, PLANT_STATES, STATUS_NAMES
 from eots.sim.inputs import (
     Batch,
@@ -31,7 +32,6 @@ from eots.sim.inputs import (
     StepsBatch,
 )
 from eots.sim.interrupt import run_all_interruptibly
-from eots.sim.kernels import kernels_for
 from eots.sim.result import Result
 from eots.sim.running_metrics import finish, new_accumulators
 from eots.sim.simulate import Prepared, divergence, prepare, to_result
@@ -65,7 +65,8 @@ def _stack(runs: Sequence[Prepared]) -> Batch:
     controllers = [p.controller for p in packed]
     return Batch(
         plants=np.array([p.plant for p in packed]),
-        controller=ControllerBatch(np.array([c.params for c in controllers]),
+        controller=ControllerBatch(np.array([c.law for c in controllers], dtype=np.int64),
+                                   np.array([c.params for c in controllers]),
                                    np.array([c.lower for c in controllers]),
                                    np.array([c.upper for c in controllers])),
         signals=SignalsBatch(np.array([s.ref_kind for s in signals], dtype=np.int64),
@@ -124,7 +125,6 @@ def simulate_batch(scenarios: Sequence[Scenario], *, traces: bool = False,
         raised.append(tuple((w.category, str(w.message)) for w in caught))
     for category, message in dict.fromkeys(w for ws in raised for w in ws):
         warnings.warn(message, category, stacklevel=2)
-    kernels = kernels_for(runs[0].packed.kind)
     X = np.array([r.state for r in runs])
     width = max(r.rows for r in runs) if traces else 0
     logs = np.empty((len(runs), N_LOG + X.shape[1] - len(PLANT_STATES), width))
@@ -135,9 +135,9 @@ def simulate_batch(scenarios: Sequence[Scenario], *, traces: bool = False,
     t_end = np.zeros(len(runs))
     batch = _stack(runs)
     if runs[0].rig is None:
-        kernel, args = kernels.run_batch_ideal, (X, batch, logs, acc, rows, status, t_end)
+        kernel, args = engine.run_batch_ideal, (X, batch, logs, acc, rows, status, t_end)
     else:
-        kernel, args = kernels.run_batch_rig, (X, batch, _stack_rig(runs), logs, acc, rows,
+        kernel, args = engine.run_batch_rig, (X, batch, _stack_rig(runs), logs, acc, rows,
                                                status, t_end)
     count = min(threads or os.cpu_count() or 1, len(runs))
     _, interrupted = run_all_interruptibly(

@@ -30,13 +30,12 @@ the controller states logged over [t_k, t_k+1) are those the held U was computed
 ``logs`` has one row per name in ``LOG_COLUMNS`` followed by one per controller state,
 and one column per logged time. Status: 0 ok, 1 non-finite state, 2 |ω| too large.
 
-Inputs are the namedtuples of :mod:`eots.sim.inputs`. The controller's compiled law is
-the module global ``LAW``: this module is a template, and :mod:`eots.sim.kernels` writes
-one copy of it per controller kind with ``LAW`` bound to that kind's law, so numba
-compiles and caches the engine once per kind with the law inlined. (numba cannot cache
-kernels that pass a law along as a function argument.) Entry points: ``run_ideal``,
+Inputs are the namedtuples of :mod:`eots.sim.inputs`. The controller's law is data: the
+address of its compiled adapter in ``ControllerInputs.law``, called through
+:func:`eots.sim.law_call.call_law`, so this module is compiled and cached once for every
+controller kind (docs/numerics.md "One engine"). Entry points: ``run_ideal``,
 ``run_rig``, ``sample_update``, ``evaluate``, and ``run_batch_ideal``/``run_batch_rig``,
-which run many scenarios of one kind in one call per thread (:mod:`eots.sim.batch`).
+which run many scenarios in one call per thread (:mod:`eots.sim.batch`).
 
 Performance: the stepping kernels run without the Numba runtime (see the note above
 :func:`_start`), work arrays are allocated once per run, the reference and disturbance
@@ -47,20 +46,20 @@ are skipped where the relaxation rate is zero.
 from __future__ import annotations
 
 import math
-from typing import Any
 
 import numpy as np
 from numba import njit
 
 from eots.control.common import saturate
 from eots.control.discrete import clamp, exponential_euler
+from eots.control.params import UMAX
 from eots.model.axis import momentum, momentum_rates, rate_from_momentum
 from eots.sim.inputs import ControllerInputs, RigInputs, Signals, Steps
+from eots.sim.law_call import call_law
 from eots.sim.rate_estimators import MEMORY, estimate_rate
 from eots.sim.running_metrics import accumulate
 from eots.sim.waveforms import disturbance_at, reference_at
 
-LAW: Any = None  # <bound per controller kind by eots.sim.kernels>
 N_PLANT = 3  # θ, ω, z
 PLANT_STATES = ("angle", "rate", "bristle")
 LOG_COLUMNS = (
@@ -123,23 +122,24 @@ def _signals_at(ideal, signals, t):
 
 
 @njit(cache=True, inline="always")
-def _evaluate(p, x, theta, omega, yd, yd1, yd2, dx, relax):
-    """(U saturated, U before saturation, sliding variable, F̂) of ``LAW``; fills dx, relax.
+def _evaluate(cp, x, theta, omega, yd, yd1, yd2, dx, relax):
+    """(U saturated, U before saturation, sliding variable, F̂) of the law at ``cp.law``;
+    fills dx, relax.
 
     ``dx`` and ``relax`` are zeroed first: a law sets only the rates of its own states.
     """
     for i in range(dx.size):
         dx[i] = 0.0
         relax[i] = 0.0
-    u_raw, s, f_hat = LAW(p, x, theta, omega, yd, yd1, yd2, dx, relax)
-    return saturate(u_raw, p.umax), u_raw, s, f_hat
+    u_raw, s, f_hat = call_law(cp.law, cp.params, x, dx, relax, theta, omega, yd, yd1, yd2)
+    return saturate(u_raw, cp.params[UMAX]), u_raw, s, f_hat
 
 
 @njit(cache=True, error_model="numpy")
 def evaluate(cp, x, theta, omega, yd, yd1, yd2, dx, relax):
     """The continuous-time law at one instant (:func:`_evaluate`); ``cp`` the
     :class:`~eots.control.params.ControllerInputs`."""
-    return _evaluate(cp.params, x, theta, omega, yd, yd1, yd2, dx, relax)
+    return _evaluate(cp, x, theta, omega, yd, yd1, yd2, dx, relax)
 
 
 @njit(cache=True, error_model="numpy")
@@ -149,7 +149,7 @@ def sample_update(cp, x, theta, omega, yd, yd1, yd2, ts, dx, relax):
 
     Returns (U saturated, U before saturation, sliding variable, friction estimate).
     """
-    u, u_raw, s, f_hat = _evaluate(cp.params, x, theta, omega, yd, yd1, yd2, dx, relax)
+    u, u_raw, s, f_hat = _evaluate(cp, x, theta, omega, yd, yd1, yd2, dx, relax)
     exponential_euler(x, dx, relax, ts)
     clamp(x, cp.lower, cp.upper)
     return u, u_raw, s, f_hat
@@ -163,7 +163,7 @@ def _law(W, offset, cp, theta, omega, sig, xc, dxc, rlc):
     yd, yd1, yd2, _ = sig
     for i in range(xc.size):
         xc[i] = W[_XS, offset + i]
-    u, _, s, f_hat = _evaluate(cp.params, xc, theta, omega, yd, yd1, yd2, dxc, rlc)
+    u, _, s, f_hat = _evaluate(cp, xc, theta, omega, yd, yd1, yd2, dxc, rlc)
     for i in range(xc.size):
         W[_F, offset + i] = dxc[i]
         W[_RL, offset + i] = rlc[i]
@@ -593,7 +593,7 @@ def _part(ragged, i):
 def _run_inputs(batch, i):
     """Run i's (ControllerInputs, Signals, Steps) of a :class:`~eots.sim.inputs.Batch`."""
     c, s, g = batch.controller, batch.signals, batch.steps
-    cp = ControllerInputs(c.params[i], c.lower[i], c.upper[i])
+    cp = ControllerInputs(c.law[i], c.params[i], c.lower[i], c.upper[i])
     signals = Signals(s.ref_kind[i], _part(s.ref_params, i), _part(s.ref_table, i),
                       _part(s.dist_params, i), _part(s.dist_table, i))
     steps = Steps(g.h[i], g.count[i], g.log_every[i], g.max_rate[i], g.stop,

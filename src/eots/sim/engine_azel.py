@@ -1,8 +1,8 @@
 """The two-axis engine: an azimuth-over-elevation gimbal on a moving base (docs/gimbal.md).
 
-Like :mod:`eots.sim.engine` (whose ETDRK4 stages it reuses) this module is a template:
-:mod:`eots.sim.kernels` appends it to the engine's copy for each controller kind, so
-``LAW`` is that kind's law, the same for both axes (each with its own gains).
+It reuses the ETDRK4 stages of :mod:`eots.sim.engine` and, like it, calls the law by
+the address in each axis's ``ControllerInputs`` (the same kind on both axes, each with
+its own gains): compiled once for every controller kind.
 
 State X = [θa, θe, θa', θe', za, ze, φa, φe, q0, q1, q2, q3, azimuth controller states…,
 elevation controller states…] (ideal mode; rig mode integrates the first 12 alone):
@@ -31,7 +31,6 @@ next step's start when its time is the same number (:func:`_rig_signals`). All o
 leaves the arithmetic, and so every result, unchanged.
 """
 
-# ruff: noqa: I001  (the template-imports block must stay one block)
 from __future__ import annotations
 
 import math
@@ -39,13 +38,21 @@ import math
 import numpy as np
 from numba import njit
 
-# <template-imports>: in the per-kind copy these names come from the engine above
+from eots.control.discrete import clamp
+from eots.model.axis import momentum_rates
+from eots.model.gimbal import (
+    attitude_rates,
+    coupling_sc,
+    gyro_rates_sc,
+    inertia_sc,
+    los_error_sc,
+    los_rates_sc,
+)
 from eots.sim.engine import (
     _F,
     _RL,
     _W_ROWS,
     _XS,
-    clamp,
     _Y,
     INTERRUPTED,
     NONFINITE,
@@ -59,17 +66,6 @@ from eots.sim.engine import (
     etd_first_stage,
     etd_stage,
     sample_update,
-)
-
-# </template-imports>
-from eots.model.axis import momentum_rates
-from eots.model.gimbal import (
-    attitude_rates,
-    coupling_sc,
-    gyro_rates_sc,
-    inertia_sc,
-    los_error_sc,
-    los_rates_sc,
 )
 from eots.sim.rate_estimators import MEMORY, estimate_rate
 from eots.sim.waveforms import disturbance_at, reference_at, table_row

@@ -91,8 +91,10 @@ class StepsBatch(NamedTuple):
 
 
 class ControllerBatch(NamedTuple):
-    """:class:`ControllerInputs` of many runs: a record array and the bounds' rows."""
+    """:class:`ControllerInputs` of many runs: law addresses, the records' values and the
+    bounds, one row per run."""
 
+    law: np.ndarray
     params: np.ndarray
     lower: np.ndarray
     upper: np.ndarray

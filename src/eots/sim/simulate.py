@@ -12,6 +12,7 @@ from eots.config.budget import check_run_size
 from eots.config.gimbal_scenario import GimbalScenario
 from eots.config.scenario import Scenario
 from eots.config.stability import check_scenario
+from eots.sim import engine
 from eots.sim.engine import (
     INTERRUPTED,
     LOG_COLUMNS,
@@ -24,7 +25,6 @@ from eots.sim.engine import (
 )
 from eots.sim.inputs import RigInputs, Steps
 from eots.sim.interrupt import SimulationInterrupted, run_interruptibly
-from eots.sim.kernels import kernels_for
 from eots.sim.packing import Packed, pack, pack_rig, pack_steps
 from eots.sim.result import Result
 from eots.sim.running_metrics import NO_MEASURES
@@ -70,14 +70,13 @@ def simulate(scenario: Scenario | GimbalScenario, *, throw: bool = True,
     run = prepare(scenario, allow_large=allow_large)
     X, k = run.state, run.packed
     logs = np.empty((N_LOG + len(k.kind.states), run.rows))
-    kernels = kernels_for(k.kind)
     if run.rig is None:
         (rows, status, t_end), _ = run_interruptibly(
-            kernels.run_ideal, (X, k.plant, k.controller, k.signals, run.steps, logs,
+            engine.run_ideal, (X, k.plant, k.controller, k.signals, run.steps, logs,
                                 NO_MEASURES), run.steps.stop)
     else:
         (rows, status, t_end), _ = run_interruptibly(
-            kernels.run_rig, (X, k.plant, k.controller, k.signals, run.steps, run.rig, logs,
+            engine.run_rig, (X, k.plant, k.controller, k.signals, run.steps, run.rig, logs,
                               NO_MEASURES), run.steps.stop)
     return to_result(scenario, run, logs, rows, status, t_end, throw)
 

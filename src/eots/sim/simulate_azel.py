@@ -8,10 +8,10 @@ import numpy as np
 
 from eots.config.budget import check_run_size
 from eots.config.gimbal_scenario import GimbalScenario
+from eots.sim import engine_azel
 from eots.sim.engine import OK, STATUS_NAMES
 from eots.sim.engine_azel import AXIS_COLUMNS, AZEL_SHARED_COLUMNS, AZEL_STATES, N_AZEL
 from eots.sim.interrupt import run_interruptibly
-from eots.sim.kernels import kernels_for
 from eots.sim.packing import pack_steps
 from eots.sim.packing_azel import pack_azel, pack_azel_rig
 from eots.sim.result import Result
@@ -37,7 +37,6 @@ def simulate_azel(scenario: GimbalScenario, steps_of, throw: bool,
     X[8] = 1.0  # base attitude: identity quaternion
     X[N_AZEL:] = k.state0
     solver, rig = scenario.solver, scenario.rig
-    kernels = kernels_for(k.kind)
     rows_total = len(AZEL_SHARED_COLUMNS) + 2 * (len(AXIS_COLUMNS) + n_c)
     check_run_size(scenario, log_columns=rows_total, allow_large=allow_large)
     if rig.mode == "ideal":
@@ -47,7 +46,7 @@ def simulate_azel(scenario: GimbalScenario, steps_of, throw: bool,
         logs = np.empty((rows_total, n // every + 1))
         steps = pack_steps(h, n, every, solver.max_rate)
         (rows, status, t_end), _ = run_interruptibly(
-            kernels.run_azel_ideal, (X, k.plant, k.controllers, k.signals, steps, logs),
+            engine_azel.run_azel_ideal, (X, k.plant, k.controllers, k.signals, steps, logs),
             steps.stop)
     else:
         ts = rig.sample_period
@@ -59,7 +58,7 @@ def simulate_azel(scenario: GimbalScenario, steps_of, throw: bool,
         rig_a, rig_e, sensors = pack_azel_rig(scenario, substeps, n)
         steps = pack_steps(h, n, every, solver.max_rate)
         (rows, status, t_end), _ = run_interruptibly(
-            kernels.run_azel_rig,
+            engine_azel.run_azel_rig,
             (X, k.plant, k.controllers, k.signals, steps, rig_a, rig_e, sensors, logs),
             steps.stop)
     message = ""

@@ -22,7 +22,7 @@ from numba import njit
 REF_SINE, REF_STEP, REF_TABLE, REF_RAMP = 0, 1, 2, 3
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy")
 def table_row(table: np.ndarray, t: float) -> int:
     """The row j with table[j, 0] <= t < table[j + 1, 0] (0 <= j < n − 1, n ≥ 2 rows,
     table[0, 0] <= t < table[n − 1, 0], column 0 nondecreasing).
@@ -37,10 +37,18 @@ def table_row(table: np.ndarray, t: float) -> int:
     for guess in (j, j - 1, j + 1):
         if 0 <= guess < n - 1 and table[guess, 0] <= t < table[guess + 1, 0]:
             return guess
+    return _search(table, t)
+
+
+@njit(cache=True, error_model="numpy")
+def _search(table: np.ndarray, t: float) -> int:
+    """:func:`table_row` by binary search; a call, not inlined: numba's inlining of
+    ``np.searchsorted`` at every table look-up was most of the engines' compile time
+    (docs/numerics.md "Compile time")."""
     return np.searchsorted(table[:, 0], t, side="right") - 1
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy")
 def table_value(table: np.ndarray, col: int, t: float) -> float:
     """Linear interpolation of column ``col`` against column 0 at t, held constant beyond
     the ends: the same numbers as ``np.interp(t, table[:, 0], table[:, col])``."""

@@ -1,0 +1,96 @@
+"""SHA-1 of every logged signal, for every preset x controller, ideal and rig:
+`python benchmarks/engine_digests.py OUT.json [--compare OTHER.json]`.
+
+The engine's bit-for-bit check (docs/numerics.md "One engine"): run it on two commits and
+compare; any signal whose digest differs is listed. Every one-axis and two-axis preset
+runs in its own mode and in the other one (``rig.mode`` switched), shortened to
+``--duration`` (3 s by default), with each built-in controller id; a refined ideal
+``sim-sine`` run (``[solver.refine]``) covers the refinement path, and a batch of the
+one-axis rig presets covers the batch kernel.
+"""
+
+from __future__ import annotations
+
+import argparse
+import hashlib
+import json
+import subprocess
+import sys
+import warnings
+
+import numpy as np
+
+from eots.config.presets import load_scenario
+
+ONE_AXIS = ("sim-sine", "step-ideal", "sine-ideal", "multisine-ideal", "step", "sine",
+            "multisine")
+TWO_AXES = ("stab-ship", "stab-vehicle", "track-ship")
+CONTROLLERS = ("nftsm", "aibsm", "pid", "nftsm-nocomp", "nftsm-fixed")
+
+
+def _digests(result) -> dict[str, str]:
+    return {name: hashlib.sha1(np.ascontiguousarray(values).tobytes(),
+                               usedforsecurity=False).hexdigest()
+            for name, values in sorted(result.signals.items())}
+
+
+def _other_mode(mode: str) -> dict:
+    if mode == "rig":  # the ideal loop measures the true state
+        return {"rig": {"mode": "ideal", "encoder_resolution": "0 deg",
+                        "angle_noise_std": "0 deg"}}
+    return {"rig": {"mode": "rig"}}
+
+
+def digests(duration: str) -> dict[str, dict[str, str]]:
+    from eots.sim.batch import simulate_batch
+    from eots.sim.simulate import simulate
+
+    out: dict[str, dict[str, str]] = {}
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        for name in (*ONE_AXIS, *TWO_AXES):
+            controllers = CONTROLLERS if name in ONE_AXIS else CONTROLLERS[:3]
+            for c in controllers:
+                base = load_scenario(name, c, overrides={"duration": duration})
+                for label, extra in (("own", {}), ("other", _other_mode(base.rig.mode))):
+                    sc = load_scenario(name, c, overrides={"duration": duration, **extra})
+                    out[f"{name}/{c}/{label}:{sc.rig.mode}"] = _digests(simulate(sc, throw=False))
+        refined = load_scenario("sim-sine", "nftsm", overrides={
+            "duration": duration, "solver": {"refine": {"rate_error_below": "1e-3 rad/s",
+                                                        "substeps": 8}}})
+        out["sim-sine/nftsm/refined"] = _digests(simulate(refined))
+        batch = [load_scenario(n, c, overrides={"duration": duration})
+                 for n in ("step", "sine", "multisine") for c in ("nftsm", "pid")]
+        for i, r in enumerate(simulate_batch(batch, traces=True)):
+            out[f"batch/{i}"] = _digests(r.result)
+    return out
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("out")
+    parser.add_argument("--duration", default="3 s")
+    parser.add_argument("--compare", help="a file an earlier run wrote")
+    args = parser.parse_args()
+    commit = subprocess.run(["git", "rev-parse", "HEAD"], capture_output=True, text=True,
+                            check=False).stdout.strip()
+    doc = {"commit": commit, "duration": args.duration, "runs": digests(args.duration)}
+    with open(args.out, "w") as fh:
+        json.dump(doc, fh, indent=1, sort_keys=True)
+    if args.compare is None:
+        return 0
+    with open(args.compare) as fh:
+        other = json.load(fh)
+    differ = [(run, sig) for run, sigs in other["runs"].items()
+              for sig, d in sigs.items() if doc["runs"].get(run, {}).get(sig) != d]
+    missing = sorted(set(other["runs"]) - set(doc["runs"]))
+    n = sum(len(s) for s in other["runs"].values())
+    print(f"{len(other['runs'])} runs, {n} signals against {other['commit'][:7]}: "
+          f"{len(differ)} differ, {len(missing)} runs missing")
+    for run, sig in differ[:40]:
+        print(f"  {run} {sig}")
+    return 1 if differ or missing else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
