@@ -1,4 +1,4 @@
-"""LOS metrics (issue 8 item 5; docs/gimbal.md §7): RMS, peak, isolation ratio."""
+"""LOS metrics (issue 8 item 5, issue 21 item 1; docs/gimbal.md §7): RMS, peak, isolation."""
 
 from __future__ import annotations
 
@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from eots.analysis.los import isolation_db, los_peak_urad, los_rms_urad
+from eots.analysis.los import EXCITED_FRACTION, isolation_db, los_peak_urad, los_rms_urad
 from eots.config.gimbal import base_motion_table, load_base_motion
 from eots.model.gimbal import los_rates
 
@@ -34,7 +34,8 @@ def sines(t, parts):
 def test_isolation_at_the_base_frequencies_by_least_squares() -> None:
     """LOS rate = base components attenuated 60 dB at 0.1 Hz and 40 dB at 0.15 Hz, phase
     shifted, plus an offset, a drift and 1 kHz noise: the fit recovers both within 0.05 dB;
-    the reported value is the worst (40 dB)."""
+    the headline is the power ratio over both, 10 log10((a1² + a2²) / (a1² 1e-6 + a2² 1e-4))
+    = 44.02 dB for base amplitudes a1 = 0.05, a2 = 0.04."""
     rng = np.random.default_rng(1)
     t = np.arange(0, 60, 1e-3)
     base = sines(t, [(0.05, 0.10, 0.0), (0.04, 0.15, 1.0)])
@@ -43,7 +44,41 @@ def test_isolation_at_the_base_frequencies_by_least_squares() -> None:
     iso = isolation_db(t, base, los, frequencies=(0.10, 0.15))
     assert iso.by_frequency[0.10] == pytest.approx(60.0, abs=0.05)
     assert iso.by_frequency[0.15] == pytest.approx(40.0, abs=0.05)
-    assert iso.db == iso.by_frequency[0.15] and iso.reason is None
+    weighted = 10 * math.log10((0.05**2 + 0.04**2) / (0.05**2 * 1e-6 + 0.04**2 * 1e-4))
+    assert iso.db == pytest.approx(weighted, abs=0.05) and iso.reason is None
+    assert iso.share == pytest.approx({0.10: 1.0, 0.15: 0.8}, rel=1e-4)
+    assert iso.not_excited == () and not iso.amplifies
+
+
+def test_a_frequency_the_base_hardly_moves_is_not_excited() -> None:
+    """The second sine moves the axis by 4 % of the first (below the 5 % threshold) and the
+    LOS keeps all of it (0 dB there): it is reported not excited and the headline is the
+    first frequency's 50 dB. At 6 % it counts, and the headline falls to
+    10 log10((1 + 0.06²) / (1e-5 + 0.06²)) = 24.4 dB."""
+    t = np.arange(0, 60, 1e-3)
+    for share, headline in ((0.04, 50.0), (0.06, 10 * math.log10(1.0036 / (1e-5 + 0.0036)))):
+        base = sines(t, [(0.05, 0.15, 0.0), (0.05 * share, 0.07, 0.5)])
+        los = sines(t, [(0.05 * 10**-2.5, 0.15, 1.0), (0.05 * share, 0.07, 0.5)])
+        iso = isolation_db(t, base, los, frequencies=(0.07, 0.15))
+        assert iso.db == pytest.approx(headline, abs=0.01)
+        assert iso.by_frequency[0.15] == pytest.approx(50.0, abs=0.01)
+        assert iso.share[0.07] == pytest.approx(share, rel=1e-6)
+        if share < EXCITED_FRACTION:
+            assert iso.not_excited == (0.07,) and iso.by_frequency[0.07] is None
+        else:
+            assert iso.not_excited == () and iso.by_frequency[0.07] == pytest.approx(0, abs=1e-6)
+    iso = isolation_db(t, base, los, frequencies=(0.07, 0.15), excited_fraction=0.1)
+    assert iso.db == pytest.approx(50.0, abs=0.01) and iso.not_excited == (0.07,)
+    with pytest.raises(ValueError, match="excited_fraction"):
+        isolation_db(t, base, los, frequencies=(0.15,), excited_fraction=1.0)
+
+
+def test_a_los_that_moves_more_than_the_locked_gimbal_is_negative() -> None:
+    """LOS rate twice the base rate at the one excited frequency: −6.02 dB, amplifies."""
+    t = np.arange(0, 60, 1e-3)
+    base = sines(t, [(0.05, 0.15, 0.0)])
+    iso = isolation_db(t, base, 2 * base, frequencies=(0.15,))
+    assert iso.db == pytest.approx(-20 * math.log10(2), abs=1e-9) and iso.amplifies
 
 
 def test_locked_gimbal_isolates_nothing() -> None:

@@ -1,20 +1,33 @@
 """Metrics of a two-axis run (docs/gimbal.md §7): LOS error in µrad, isolation in dB.
 
-``los_rms_urad`` and ``los_peak_urad`` (per LOS axis ``el``, ``xel`` and ``total``), the
+``los_rms_urad`` and ``los_peak_urad`` (per LOS axis ``el``, ``xel`` and ``total``);
+``drift_urad`` and ``jitter_urad`` (below and above the corner, and the exposure jitter
+per exposure; :mod:`eots.analysis.jitter`) and ``los_psd`` (decimated Welch PSD); the
 disturbance isolation ratio ``isolation_db`` per LOS axis (the base rate the LOS would
-see with the gimbal locked, over the LOS inertial rate; at the base-motion sine
-frequencies, or over the random motion's band), each gimbal axis's RMS error in its
-inertial angle and RMS voltage. The first ``transient`` seconds are left out (the
-start-up transient of the estimators and of the rate filters): 1 s, stated in the output.
+see with the gimbal locked, over the LOS inertial rate; excitation-weighted over the
+base-motion sine frequencies, each of them in ``isolation_by_frequency``, or over the
+random motion's band), each gimbal axis's RMS error in its inertial angle and RMS
+voltage. The first ``transient`` seconds are left out (the start-up transient of the
+estimators and of the rate filters): 1 s, stated in the output.
 """
 
 from __future__ import annotations
 
+import math
+from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
 
-from eots.analysis.los import URAD, isolation_db, los_peak_urad, los_rms_urad
+from eots.analysis import jitter
+from eots.analysis.los import (
+    EXCITED_FRACTION,
+    URAD,
+    Isolation,
+    isolation_db,
+    los_peak_urad,
+    los_rms_urad,
+)
 
 TRANSIENT_S = 1.0
 
@@ -32,8 +45,56 @@ def _isolation_args(base_motion: dict[str, Any]) -> dict[str, Any] | None:
     return None
 
 
-def gimbal_summary(result, *, transient: float = TRANSIENT_S) -> dict[str, Any]:
-    """The two-axis metrics of ``result`` (µrad, dB, V)."""
+def measured_record_s(duration: float, transient: float = TRANSIENT_S) -> float:
+    """Length of the record the metrics measure: the run less its start-up transient (at
+    most half the run is left out)."""
+    return duration - min(transient, 0.5 * duration)
+
+
+def exposure_label(exposure: float) -> str:
+    """``"10 ms"`` for 0.01 s: the key of an exposure in ``jitter_urad["exposure"]``."""
+    return f"{exposure * 1e3:g} ms"
+
+
+def _pair(values: tuple[float, float]) -> dict[str, float]:
+    return {"el": values[0], "xel": values[1], "total": math.hypot(*values)}
+
+
+def jitter_metrics(t: np.ndarray, el: np.ndarray, xel: np.ndarray, *,
+                   exposures: Sequence[float] = jitter.EXPOSURES_S,
+                   corner: float = jitter.CORNER_HZ) -> dict[str, Any]:
+    """``drift_urad``, ``jitter_urad`` (with its ``exposure`` entries) and ``los_psd`` of
+    the LOS error (el, xel): per axis and ``total`` = √(el² + xel²)."""
+    dt = float(np.median(np.diff(t)))
+    exposures = jitter.check_exposures(exposures, float(t[-1] - t[0]) + dt, dt)
+    split = [jitter.drift_jitter_urad(t, e, corner) for e in (el, xel)]
+    out: dict[str, Any] = {
+        "jitter_corner_hz": corner,
+        "drift_urad": _pair((split[0][0], split[1][0])),
+        "jitter_urad": _pair((split[0][1], split[1][1])),
+    }
+    out["jitter_urad"]["exposure"] = {
+        exposure_label(x): _pair(tuple(jitter.exposure_jitter_urad(t, e, x) for e in (el, xel)))
+        for x in exposures}
+    psd = {}
+    for name, e in (("el", el), ("xel", xel)):
+        f, p = jitter.decimate_psd(*jitter.los_psd(t, e))
+        psd["frequency_hz"] = [float(f"{x:.4g}") for x in f]
+        psd[f"{name}_urad2_per_hz"] = [float(f"{x:.4g}") for x in p]
+    out["los_psd"] = psd
+    return out
+
+
+def _by_frequency(iso: Isolation) -> list[dict[str, Any]]:
+    return [{"frequency_hz": f, "base_share": round(iso.share[f], 6), "db": db,
+             "excited": f not in iso.not_excited} for f, db in iso.by_frequency.items()]
+
+
+def gimbal_summary(result, *, transient: float = TRANSIENT_S,
+                   exposures: Sequence[float] = jitter.EXPOSURES_S,
+                   corner: float = jitter.CORNER_HZ) -> dict[str, Any]:
+    """The two-axis metrics of ``result`` (µrad, dB, V); ``exposures`` (s) and ``corner``
+    (Hz) as :func:`jitter_metrics`."""
     s = result.signals
     keep = s["t"] >= min(transient, 0.5 * s["t"][-1])
     t = s["t"][keep]
@@ -43,8 +104,10 @@ def gimbal_summary(result, *, transient: float = TRANSIENT_S) -> dict[str, Any]:
         "los_peak_urad": los_peak_urad(el, xel),
         "transient_excluded_s": float(t[0] - s["t"][0]),
     }
+    out |= jitter_metrics(t, el, xel, exposures=exposures, corner=corner)
     args = _isolation_args(result.scenario.get("base_motion", {}))
     isolation: dict[str, Any] = {}
+    by_frequency: dict[str, list[dict[str, Any]]] = {}
     reasons: dict[str, str] = {}
     for axis in ("el", "xel"):
         if args is None:
@@ -53,9 +116,14 @@ def gimbal_summary(result, *, transient: float = TRANSIENT_S) -> dict[str, Any]:
         iso = isolation_db(t, s[f"locked_rate_{axis}"][keep], s[f"los_rate_{axis}"][keep],
                            **args)
         isolation[axis] = iso.db
+        if iso.share:
+            by_frequency[axis] = _by_frequency(iso)
         if iso.reason:
             reasons[axis] = iso.reason
     out["isolation_db"] = isolation
+    if by_frequency:
+        out["isolation_by_frequency"] = by_frequency
+        out["isolation_excited_fraction"] = EXCITED_FRACTION
     if reasons:
         out["isolation_note"] = reasons
     for axis in ("az", "el"):

@@ -25,6 +25,7 @@ Definitions (also in ``docs/reproduction.md``):
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
@@ -113,17 +114,24 @@ def steady_window(t: np.ndarray, fraction: float = STEADY_FRACTION) -> np.ndarra
     return t >= t[-1] - fraction * (t[-1] - t[0])
 
 
-def summary(result: Result, *, reaching_threshold: float | None = None) -> dict[str, Any]:
+def summary(result: Result, *, reaching_threshold: float | None = None,
+            exposures: Sequence[float] | None = None) -> dict[str, Any]:
     """All metrics of ``result`` (angles in degrees): the ``SUMMARY_KEYS`` and extras.
 
     Extras: ``reference_amplitude_deg``, ``settled`` (steps), ``steady_state_oscillation_deg``
     (peak-to-peak error in the steady window, steps), ``reaching_threshold``,
     ``friction_estimate_rms_error_Nm`` (RMS of F̂ − F_f) and ``final_error_deg``.
+    A two-axis run has the LOS metrics of :func:`eots.analysis.gimbal_metrics.gimbal_summary`
+    instead, with its exposure jitter at ``exposures`` (s; default 10 and 33 ms).
     """
     if result.meta.get("axes") == 2:  # a gimbal run: LOS metrics (docs/gimbal.md §7)
         from eots.analysis.gimbal_metrics import gimbal_summary
 
-        return gimbal_summary(result)
+        return gimbal_summary(result) if exposures is None else gimbal_summary(
+            result, exposures=exposures)
+    if exposures is not None:
+        raise ValueError("exposure: the exposure jitter is a metric of two-axis runs; "
+                         "this is a one-axis run")
     t, e, yd, u = result.t, result.error, result.yd, result.voltage
     reference = result.scenario.get("reference", {})
     controller = result.scenario.get("controller", {})
