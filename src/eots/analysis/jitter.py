@@ -58,7 +58,7 @@ def check_exposures(exposures: Sequence[float], record_s: float, sample_period: 
                              f"({2 * sample_period:g} s at the {sample_period:g} s log period)")
         if x > record_s:
             raise ValueError(f"{field} = {x:g} s is longer than the measured record "
-                             f"({record_s:g} s)")
+                             f"({record_s:g} s: the run less its start-up transient)")
     return out
 
 

@@ -81,6 +81,9 @@ def run(
     as_json: Annotated[bool, typer.Option("--json", help="print metrics as JSON")] = False,
     allow_large: Annotated[bool, typer.Option(
         help="run even above 1e8 plant steps or 2 GiB of logs")] = False,
+    exposure: Annotated[str | None, typer.Option(
+        help="two-axis runs: exposure times of the exposure jitter, comma separated "
+             "[default: 10ms,33ms]")] = None,
 ) -> None:
     """Simulate one scenario with one controller and print its metrics.
 
@@ -99,6 +102,7 @@ def run(
     try:
         overrides = read_toml(config) if config else None
         sc = load_scenario(scenario, controller, gains=gains, overrides=overrides)
+        exposures = None if exposure is None else check_exposure_option(exposure, sc)
         result = simulate(sc, throw=False, allow_large=allow_large)
     except (ConfigError, ValueError) as exc:
         raise fail(str(exc)) from None
@@ -109,13 +113,31 @@ def run(
     if not result.success:  # Ctrl-C (130, as a shell reports SIGINT) or a divergence
         interrupted = result.meta.get("status") == "interrupted"
         raise fail(result.message, code=130 if interrupted else EXIT_DIVERGED)
-    metrics = summary(result)
+    metrics = summary(result, exposures=exposures)
     if as_json:
         typer.echo(json.dumps({k: _json_value(v) for k, v in metrics.items()}, indent=2,
                               allow_nan=False))
     else:
         for key, value in metrics.items():
             typer.echo(f"{key:28s} {_shown(value)}")
+
+
+def check_exposure_option(text: str, scenario) -> tuple[float, ...]:
+    """``--exposure 10ms,33ms`` as seconds, checked against the scenario before the run:
+    ValueError naming ``--exposure`` (a one-axis scenario, a bad unit, an exposure shorter
+    than two logged samples or longer than the measured record)."""
+    from eots.analysis.gimbal_metrics import measured_record_s
+    from eots.analysis.jitter import check_exposures
+    from eots.config.gimbal_scenario import GimbalScenario
+    from eots.units import to_si
+
+    if not isinstance(scenario, GimbalScenario):
+        raise ValueError("--exposure: the exposure jitter is a metric of two-axis runs; "
+                         f"{scenario.name!r} is a one-axis scenario")
+    values = [to_si(part, "s", what="--exposure") for part in text.split(",")]
+    sample = max(scenario.solver.step, scenario.solver.log_period)
+    return check_exposures(values, measured_record_s(scenario.duration), sample,
+                           field="--exposure")
 
 
 def _write(result, save: Path | None, plot: Path | None) -> None:
@@ -147,6 +169,8 @@ def _json_value(value: Any) -> Any:
 
 
 def _shown(value: Any) -> str:
+    if isinstance(value, dict) and "frequency_hz" in value:  # a spectrum: too long for a line
+        return f"{len(value['frequency_hz'])} frequencies (see --json)"
     if value is None or (isinstance(value, float) and math.isnan(value)):
         return "—"
     return f"{value:.6g}" if isinstance(value, float) else str(value)
