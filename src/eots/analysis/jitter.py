@@ -53,7 +53,7 @@ def check_exposures(exposures: Sequence[float], record_s: float, sample_period: 
     if not out:
         raise ValueError(f"{field}: give at least one exposure time")
     for x in out:
-        if not math.isfinite(x) or round(x / sample_period) < 2:
+        if not math.isfinite(x) or x < 2 * sample_period * (1 - 1e-9):
             raise ValueError(f"{field} = {x:g} s is shorter than two samples "
                              f"({2 * sample_period:g} s at the {sample_period:g} s log period)")
         if x > record_s:
