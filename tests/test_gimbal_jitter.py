@@ -71,13 +71,14 @@ def test_two_cosines_split_at_the_corner() -> None:
 
 def test_white_noise_psd_is_flat_at_its_level() -> None:
     """White noise of σ at fs: one-sided density 2σ²/fs; the decimated bands lie within
-    10 % of it above 30 Hz (at least 120 Welch bins of 6 segments each), and ∫ PSD df is σ²
+    10 % of it above 30 Hz (at least 60 Welch bins of 13 segments each), and ∫ PSD df is σ²
     within 2 %."""
     rng = np.random.default_rng(5)
     t = np.arange(0, 60, 1e-3)
     e = 10e-6 * rng.standard_normal(t.size)
     f, p = los_psd(t, e)
-    assert f[1] <= 0.1 and np.trapezoid(p, f) == pytest.approx(100.0, rel=0.02)
+    assert f[1] == pytest.approx(1000 / 8192)
+    assert np.trapezoid(p, f) == pytest.approx(100.0, rel=0.02)
     centres, mean = decimate_psd(f, p)
     assert np.all(np.diff(centres) > 0) and centres[0] >= f[1] / 1.3
     assert mean[centres > 30] == pytest.approx(np.full((centres > 30).sum(), 0.2), rel=0.1)
@@ -147,13 +148,12 @@ def test_exposure_jitter_of_the_ship_run(record, metrics) -> None:
 
 
 def test_psd_of_the_ship_run(record, metrics) -> None:
-    """∫ Welch PSD df is the mean square within 3 %, and its part above 1 Hz the jitter²
-    within 5 %; the JSON's decimated PSD are band means of that PSD."""
+    """∫ Welch PSD df above 1 Hz is the jitter² within 5 % (below 1 Hz Welch is no check:
+    its 8.2 s segments, each with its mean removed, hold about one period of the 0.15 Hz
+    drift and lose part of it); the JSON's decimated PSD are band means of that PSD."""
     psd = metrics["los_psd"]
     for axis in ("el", "xel"):
-        f, p = signal.welch(record[f"los_{axis}"] * 1e6, fs=1000.0, nperseg=16384)
-        assert np.sum(p) * f[1] == pytest.approx(np.mean(record[f"los_{axis}"] ** 2) * 1e12,
-                                                  rel=0.03)
+        f, p = signal.welch(record[f"los_{axis}"] * 1e6, fs=1000.0, nperseg=8192)
         assert np.sum(p[f >= 1]) * f[1] == pytest.approx(metrics["jitter_urad"][axis] ** 2,
                                                          rel=0.05)
         centres, values = np.array(psd["frequency_hz"]), np.array(psd[f"{axis}_urad2_per_hz"])

@@ -21,9 +21,13 @@ QUICK_S = 10.0
 PNG = b"\x89PNG\r\n\x1a\n"
 #: the page's column headers and where summary() keeps each value
 COLUMN_KEYS = {
-    "RMS el [µrad]": ("los_rms_urad", "el"), "RMS xel [µrad]": ("los_rms_urad", "xel"),
-    "RMS total [µrad]": ("los_rms_urad", "total"), "peak el [µrad]": ("los_peak_urad", "el"),
-    "peak xel [µrad]": ("los_peak_urad", "xel"), "peak total [µrad]": ("los_peak_urad", "total"),
+    "10 ms jitter el [µrad]": ("jitter_urad", "exposure", "10 ms", "el"),
+    "10 ms jitter xel [µrad]": ("jitter_urad", "exposure", "10 ms", "xel"),
+    "33 ms jitter el [µrad]": ("jitter_urad", "exposure", "33 ms", "el"),
+    "33 ms jitter xel [µrad]": ("jitter_urad", "exposure", "33 ms", "xel"),
+    "jitter >1 Hz total [µrad]": ("jitter_urad", "total"),
+    "drift <1 Hz total [µrad]": ("drift_urad", "total"),
+    "RMS total [µrad]": ("los_rms_urad", "total"), "peak total [µrad]": ("los_peak_urad", "total"),
     "isolation el [dB]": ("isolation_db", "el"), "isolation xel [dB]": ("isolation_db", "xel"),
     "axis error az RMS [µrad]": ("rms_error_urad_az",),
     "axis error el RMS [µrad]": ("rms_error_urad_el",),
@@ -82,7 +86,7 @@ def test_writes_the_page_and_a_complete_manifest(page) -> None:
     assert manifest["command"] == "eots report stabilization --quick"
     figures = sorted(p.relative_to(page).as_posix() for p in (page / "figures").iterdir())
     assert figures == sorted(f"figures/{s}-{kind}.png" for s in SCENARIOS
-                             for kind in ("los", "rate"))
+                             for kind in ("los", "psd", "rate"))
     assert set(figures) <= set(manifest["files"])
 
 
@@ -130,12 +134,38 @@ def test_isolation_defined_on_the_vehicle_explained_on_the_short_ship_runs(
 
 
 def test_findings_follow_the_numbers(page, reference_metrics) -> None:
+    """Each section leads with the 10 ms exposure jitter's ranking (issue 21 item 2)."""
     md = (page / "stabilization.md").read_text()
     for sid in SCENARIOS:
         section = md.split(f"## {sid}:", 1)[1]
+        first = min(CONTROLLERS, key=lambda c: reference_metrics[sid, CONTROLLERS[c]]
+                    ["jitter_urad"]["exposure"]["10 ms"]["total"])
         best = min(CONTROLLERS, key=lambda c: reference_metrics[sid, CONTROLLERS[c]]
                    ["los_rms_urad"]["total"])
-        assert f"Total LOS RMS error, lowest first: {best} " in section
+        findings = section.split("\n\n", 2)[1]
+        assert findings.startswith(f"10 ms exposure jitter (total), lowest first: {first} ")
+        assert f"Total LOS RMS error, lowest first: {best} " in findings
+
+
+def test_isolation_findings_name_the_quiet_frequencies_and_any_amplification() -> None:
+    """The per-frequency values stand beside the headline, the frequencies not excited are
+    named, and a negative headline is said in words (issue 21 item 1)."""
+    from eots.report.stabilization_templates import _isolation
+
+    rows = [{"frequency_hz": 0.07, "base_share": 0.001, "db": None, "excited": False},
+            {"frequency_hz": 0.1, "base_share": 0.5, "db": -2.0, "excited": True},
+            {"frequency_hz": 0.15, "base_share": 1.0, "db": -4.0, "excited": True}]
+    metrics = {"pid": {"isolation_db": {"el": -3.5, "xel": None},
+                       "isolation_by_frequency": {"el": rows},
+                       "isolation_excited_fraction": 0.05,
+                       "isolation_note": {"xel": "no periodic or random base motion"}}}
+    text = " ".join(_isolation(metrics))
+    assert ("Isolation in elevation (not excited, under 5 % of the largest base rate about "
+            "that axis, so not counted: 0.07 Hz): PID -3.5 dB (0.1 Hz -2, 0.15 Hz -4)") in text
+    assert ("PID amplifies the base motion in elevation: its LOS moves 3.5 dB more than the "
+            "locked gimbal would at the excited base frequencies.") in text
+    metrics["pid"]["isolation_db"]["el"] = 3.5
+    assert "amplifies" not in " ".join(_isolation(metrics))
 
 
 def test_assumptions_are_printed_from_the_scenarios(page) -> None:

@@ -11,8 +11,9 @@ Pure functions on one LOS error axis sampled uniformly (rad in, µrad out):
 - :func:`exposure_jitter_urad`: the image blur of an exposure of length T_exp, the RMS
   about each window's own mean over consecutive windows of round(T_exp / dt) samples from
   the record's start (the remainder is dropped): √(mean over windows of the variance).
-- :func:`los_psd`: the one-sided Welch PSD (``scipy.signal.welch``, Hann, 50 % overlap)
-  and :func:`decimate_psd`, its mean in log-spaced bands, for the JSON.
+- :func:`los_psd`: the one-sided Welch PSD (``scipy.signal.welch``, Hann, 50 % overlap,
+  segments of 2^k samples resolving 0.1 Hz, at most a quarter of the record) and
+  :func:`decimate_psd`, its mean in log-spaced bands, for the JSON.
 """
 
 from __future__ import annotations
@@ -29,7 +30,8 @@ CORNER_HZ = 1.0
 EXPOSURES_S = (0.010, 0.033)
 """Default exposures: 10 ms and 33 ms (one frame at 30 Hz)."""
 PSD_RESOLUTION_HZ = 0.1
-"""Welch segments are the shortest power of two of samples resolving this."""
+"""Welch segments are the shortest power of two of samples resolving this, and at most a
+quarter of the record (so that at least 7 half-overlapping segments are averaged)."""
 PSD_BANDS_PER_DECADE = 10
 
 
@@ -87,11 +89,13 @@ def exposure_jitter_urad(t: np.ndarray, err: np.ndarray, exposure: float) -> flo
 
 def los_psd(t: np.ndarray, err: np.ndarray, resolution: float = PSD_RESOLUTION_HZ
             ) -> tuple[np.ndarray, np.ndarray]:
-    """(f in Hz, one-sided Welch PSD in µrad²/Hz) of ``err``."""
+    """(f in Hz, one-sided Welch PSD in µrad²/Hz) of ``err``: Hann segments of
+    :data:`PSD_RESOLUTION_HZ`'s rule, 50 % overlap."""
     from scipy import signal
 
     t, e, dt = _uniform(t, err)
-    nperseg = min(e.size, 2 ** math.ceil(math.log2(1 / (dt * resolution))))
+    nperseg = min(2 ** math.ceil(math.log2(1 / (dt * resolution))),
+                  2 ** math.floor(math.log2(max(e.size / 4, 2))))
     f, p = signal.welch(e * URAD, fs=1 / dt, nperseg=nperseg)
     return f, p
 

@@ -2,12 +2,13 @@
 
 Runs each two-axis scenario (``stab-ship``, ``stab-vehicle``, ``track-ship``) with NFTSM,
 AIBSM and PID on both axes, in a process pool of at most the CPU count, and measures each
-run with :func:`eots.analysis.metrics.summary` (LOS error, isolation, voltage;
-docs/gimbal.md §7). Writes into the output folder ``stabilization.md`` (figures linked),
-``stabilization.html`` (figures embedded), ``stabilization.json`` (every run's metrics and
-each scenario's assumptions) and, per scenario, ``figures/<scenario>-los.png`` (the
-LOS error) and ``figures/<scenario>-rate.png`` (LOS rate against the locked-gimbal
-rate about the elevation LOS axis).
+run with :func:`eots.analysis.metrics.summary` (exposure jitter first, then jitter and
+drift, LOS error, isolation, voltage; docs/gimbal.md §7). Writes into the output folder
+``stabilization.md`` (figures linked), ``stabilization.html`` (figures embedded),
+``stabilization.json`` (every run's metrics and each scenario's assumptions) and, per
+scenario, ``figures/<scenario>-los.png`` (the LOS error), ``figures/<scenario>-psd.png``
+(its Welch PSD, log–log) and ``figures/<scenario>-rate.png`` (LOS rate against the
+locked-gimbal rate about the elevation LOS axis).
 """
 
 from __future__ import annotations
@@ -29,6 +30,8 @@ from typing import Any
 import numpy as np
 
 from eots.analysis.gimbal_metrics import TRANSIENT_S
+from eots.analysis.jitter import CORNER_HZ
+from eots.analysis.los import EXCITED_FRACTION
 from eots.analysis.metrics import summary
 from eots.config.gimbal_scenario import GimbalScenario
 from eots.config.presets import ConfigError, load_scenario
@@ -39,6 +42,7 @@ from eots.report.stabilization_assumptions import assumption_rows
 from eots.report.stabilization_templates import (
     HTML,
     INTRO,
+    LEAD_EXPOSURE,
     MARKDOWN,
     findings,
     label,
@@ -57,11 +61,13 @@ RATE_AXIS = "el"
 vehicle's largest base rate (docs/assumptions.md, base motion)."""
 FIGURE_SIGNALS = ("t", "los_el", "los_xel", f"los_rate_{RATE_AXIS}",
                   f"locked_rate_{RATE_AXIS}")
-#: table columns: (header, path of the value in summary())
+#: table columns: (header, path of the value in summary()); jitter first
 COLUMNS = (
-    ("RMS el [µrad]", ("los_rms_urad", "el")), ("RMS xel [µrad]", ("los_rms_urad", "xel")),
+    *((f"{x} jitter {a} [µrad]", ("jitter_urad", "exposure", x, a))
+      for x in ("10 ms", "33 ms") for a in ("el", "xel")),
+    (f"jitter >{CORNER_HZ:g} Hz total [µrad]", ("jitter_urad", "total")),
+    (f"drift <{CORNER_HZ:g} Hz total [µrad]", ("drift_urad", "total")),
     ("RMS total [µrad]", ("los_rms_urad", "total")),
-    ("peak el [µrad]", ("los_peak_urad", "el")), ("peak xel [µrad]", ("los_peak_urad", "xel")),
     ("peak total [µrad]", ("los_peak_urad", "total")),
     ("isolation el [dB]", ("isolation_db", "el")), ("isolation xel [dB]", ("isolation_db", "xel")),
     ("axis error az RMS [µrad]", ("rms_error_urad_az",)),
@@ -233,7 +239,9 @@ def build(out: Path, plan: Plan = Plan(), *, command: str = "eots report stabili
     elapsed = time.perf_counter() - start
     context = {"title": TITLE, "command": command, "version": version("eots"),
                "date": dt.date.today().isoformat(), "elapsed": elapsed,
-               "intro": INTRO.format(transient=TRANSIENT_S), "overall": overall(best),
+               "intro": INTRO.format(transient=TRANSIENT_S, corner=CORNER_HZ,
+                                     excited=EXCITED_FRACTION * 100),
+               "overall": overall(best),
                "header": HEADER, "scenarios": sections}
     files = [out / "stabilization.md", out / "stabilization.html", out / "stabilization.json"]
     files[0].write_text(render(MARKDOWN, context, html=False))
@@ -253,8 +261,10 @@ def build(out: Path, plan: Plan = Plan(), *, command: str = "eots report stabili
 
 
 def _best(cases: Sequence[Case], scenario: str) -> str | None:
+    """The controller of the lowest total exposure jitter at :data:`LEAD_EXPOSURE`."""
     ok = [c for c in cases if c.scenario == scenario and c.ok]
-    return min(ok, key=lambda c: c.metrics["los_rms_urad"]["total"]).controller if ok else None
+    return min(ok, key=lambda c: c.metrics["jitter_urad"]["exposure"][LEAD_EXPOSURE]["total"]
+               ).controller if ok else None
 
 
 def _figures(out: Path, scenario: str, cases: Sequence[Case]) -> list[dict[str, str]]:
@@ -266,6 +276,10 @@ def _figures(out: Path, scenario: str, cases: Sequence[Case]) -> list[dict[str, 
     figures.save(figures.los_error_figure(
         f"{scenario}: |LOS error| per axis (log scale){note}", traces, labels, TRANSIENT_S),
         out / los)
+    psd = f"figures/{scenario}-psd.png"
+    figures.save(figures.psd_figure(
+        f"{scenario}: LOS error PSD per axis (Welch, log–log){note}", traces, labels,
+        TRANSIENT_S, CORNER_HZ), out / psd)
     iso = {c.controller: c.metrics["isolation_db"][RATE_AXIS] for c in cases if c.ok}
     rate_labels = {c: f"{labels[c]}, isolation {v:.3g} dB" if v is not None
                    else f"{labels[c]}, isolation —" for c, v in iso.items()}
@@ -280,6 +294,11 @@ def _figures(out: Path, scenario: str, cases: Sequence[Case]) -> list[dict[str, 
         {"path": los, "caption": f"{scenario}: |LOS error| in elevation and cross-elevation "
                                  "of each controller, µrad on a log scale: its peak in "
                                  f"each {window}."},
+        {"path": psd, "caption": f"{scenario}: one-sided Welch PSD of the LOS error in "
+                                 "elevation and cross-elevation of each controller, "
+                                 f"µrad²/Hz, after the first {TRANSIENT_S:g} s; below the "
+                                 f"dashed line at {CORNER_HZ:g} Hz its power is drift, above "
+                                 "it jitter."},
         {"path": rate, "caption": f"{scenario}: top, the rate about the LOS {RATE_AXIS} axis "
                                   "the locked gimbal would see (base rate; the runs' locked "
                                   f"rates differ by at most {spread * 1e3:.2g} mrad/s); "

@@ -3,9 +3,11 @@
 Per scenario: the LOS error |err_el| and |err_xel| (G14) of each controller on a log
 scale in µrad, drawn as its peak over short windows (:func:`eots.report.plotting.envelope`,
 600 per run: the raw |e| dips to zero at every sign change and hides the level), the
-start-up second (left out of the metrics) shaded; and the LOS
-inertial rate about one LOS axis against the rate the locked gimbal would see there
-(the base rate about that axis, ``locked_rate_*``), in mrad/s.
+start-up second (left out of the metrics) shaded; the LOS error's one-sided Welch PSD
+per axis on a log–log axis (:func:`eots.analysis.jitter.los_psd`, after the start-up),
+the drift/jitter corner marked; and the LOS inertial rate about one LOS axis against the
+rate the locked gimbal would see there (the base rate about that axis, ``locked_rate_*``),
+in mrad/s.
 """
 
 from __future__ import annotations
@@ -18,6 +20,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
+from eots.analysis.jitter import los_psd
 from eots.analysis.los import URAD
 from eots.report.plotting import WINDOWS, envelope
 
@@ -25,6 +28,8 @@ DPI = 110
 LEGEND_LOC = "upper right"  # "best" is slow on 60 000-sample signals
 #: the log axis spans this fraction of the largest peak up to it
 LOG_FLOOR = 1e-3
+#: the PSD's axis spans this many decades below its largest value
+PSD_DECADES = 10
 AXIS_NAMES = {"el": "elevation", "xel": "cross-elevation"}
 Traces = Mapping[str, Mapping[str, np.ndarray]]
 """controller -> signals (``t``, ``los_el``, ``los_xel``, ``los_rate_*``, ``locked_rate_*``)."""
@@ -67,6 +72,35 @@ def los_error_figure(title: str, traces: Traces, labels: Mapping[str, str],
                      va="center", transform=axes[0].transAxes)
     axes[0].legend(fontsize=7, ncols=4, loc=LEGEND_LOC)
     axes[-1].set_xlabel("time [s]")
+    fig.suptitle(title, fontsize=9)
+    fig.tight_layout()
+    return fig
+
+
+def psd_figure(title: str, traces: Traces, labels: Mapping[str, str], transient_s: float,
+               corner_hz: float):
+    """The LOS error's Welch PSD per LOS axis (two panels, log–log, µrad²/Hz), one line
+    per controller, from ``transient_s`` on; a dashed line at ``corner_hz``."""
+    fig, axes = plt.subplots(2, 1, sharex=True, figsize=(9, 5.6))
+    for ax, axis in zip(axes, ("el", "xel"), strict=True):
+        top = 0.0
+        for i, (controller, s) in enumerate(traces.items()):
+            keep = s["t"] >= transient_s
+            f, p = los_psd(s["t"][keep], s[f"los_{axis}"][keep])
+            ax.loglog(f[1:], p[1:], lw=0.8, color=f"C{i}", label=labels[controller])
+            top = max(top, float(p[1:].max()))
+        if top > 0:
+            ax.set_ylim(top * 10.0**-PSD_DECADES, top * 10)
+        ax.axvline(corner_hz, color="k", ls="--", lw=0.8,
+                   label=f"{corner_hz:g} Hz: drift below, jitter above" if axis == "el" else None)
+        ax.set_ylabel(f"PSD of LOS error {axis} [µrad²/Hz]", fontsize=8)
+        ax.set_title(AXIS_NAMES[axis], fontsize=8)
+        ax.grid(alpha=0.3, which="both")
+    if not traces:
+        axes[0].text(0.5, 0.5, "every run of this scenario diverged", ha="center",
+                     va="center", transform=axes[0].transAxes)
+    axes[0].legend(fontsize=7, ncols=4, loc=LEGEND_LOC)
+    axes[-1].set_xlabel("frequency [Hz]")
     fig.suptitle(title, fontsize=9)
     fig.tight_layout()
     return fig

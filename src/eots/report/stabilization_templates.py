@@ -8,25 +8,32 @@ so they follow the runs; nothing in them is written in advance.
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from typing import Any
 
 import jinja2
 
 LABELS = {"nftsm": "NFTSM", "aibsm": "AIBSM", "pid": "PID"}
+LEAD_EXPOSURE = "10 ms"
+"""The exposure whose jitter ranks the controllers (a key of ``jitter_urad["exposure"]``)."""
 
 INTRO = (
     "Each scenario runs once per controller, the same law on both gimbal axes with its own "
     "gains per axis, on the rig (sampled loop, encoder, drive limit, one-sample delay) with "
     "rate gyros on the elevation gimbal (docs/gimbal.md). The LOS error is the line of sight "
     "minus the target direction (docs/gimbal.md §4, G14): elevation (el) and "
-    "cross-elevation (xel), in µrad; total is √(el² + xel²). Isolation is the base rate the "
-    "locked gimbal would put on the LOS over the LOS inertial rate, 20 log10 of their ratio "
-    "(docs/gimbal.md §7): the worst of the base-motion frequencies for sines, the band value "
-    "for random motion; higher is better. The axis errors are each gimbal axis's inertial "
-    "angle minus its reference; RMS U is the RMS drive voltage per gimbal axis. "
-    "The metrics leave out the first {transient:g} s (start-up of the estimators and rate "
-    "filters), shaded in the figures.")
+    "cross-elevation (xel), in µrad; total is √(el² + xel²). The exposure jitter is what "
+    "blurs an image: the RMS of the LOS error within windows of one exposure (10 ms, "
+    "33 ms), each window's own mean removed. Jitter and drift split the LOS error's power at "
+    "{corner:g} Hz (above and below; jitter² + drift² = RMS²). Isolation is the base rate "
+    "the locked gimbal would put on the LOS over the LOS inertial rate, in dB "
+    "(docs/gimbal.md §7): for sines, the power ratio over the base frequencies that move "
+    "that LOS axis (a frequency whose base rate about the axis is under {excited:g} % of its "
+    "largest is not excited and not counted), for random motion the band value; higher is "
+    "better, negative means the LOS moves more than the locked gimbal would. The axis "
+    "errors are each gimbal axis's inertial angle minus its reference; RMS U is the RMS "
+    "drive voltage per gimbal axis. The metrics leave out the first {transient:g} s "
+    "(start-up of the estimators and rate filters), shaded in the figures.")
 
 
 #: LOS RMS over the axes' own RMS error above which the findings say the LOS error lies
@@ -63,14 +70,10 @@ def findings(metrics: Mapping[str, dict[str, Any]], failed: Mapping[str, str],
     and the runs that diverged (controller -> message)."""
     out = []
     if metrics:
+        out += _jitter(metrics)
+        out.append("Total LOS RMS error, lowest first: "
+                   + _ranked(metrics, lambda m: m["los_rms_urad"]["total"]) + ".")
         ranked = sorted(metrics, key=lambda c: metrics[c]["los_rms_urad"]["total"])
-        best = metrics[ranked[0]]["los_rms_urad"]["total"]
-        parts = [f"{label(ranked[0])} {_urad(best)}"]
-        for c in ranked[1:]:
-            v = metrics[c]["los_rms_urad"]["total"]
-            parts.append(f"{label(c)} {_urad(v)} ({_ratio(v / best)} {label(ranked[0])}'s)"
-                         if best > 0 else f"{label(c)} {_urad(v)}")
-        out.append("Total LOS RMS error, lowest first: " + ", ".join(parts) + ".")
         peaks = sorted(metrics, key=lambda c: metrics[c]["los_peak_urad"]["total"])
         if len(peaks) > 1:
             out.append(f"Peak total error: lowest {label(peaks[0])} "
@@ -94,6 +97,34 @@ def findings(metrics: Mapping[str, dict[str, Any]], failed: Mapping[str, str],
     return out
 
 
+def _ranked(metrics: Mapping[str, dict[str, Any]], value: Callable[[dict], float]) -> str:
+    """"A 1 µrad, B 2 µrad (2.00× A's), …", lowest first."""
+    ranked = sorted(metrics, key=lambda c: value(metrics[c]))
+    best = value(metrics[ranked[0]])
+    parts = [f"{label(ranked[0])} {_urad(best)}"]
+    for c in ranked[1:]:
+        v = value(metrics[c])
+        parts.append(f"{label(c)} {_urad(v)} ({_ratio(v / best)} {label(ranked[0])}'s)"
+                     if best > 0 else f"{label(c)} {_urad(v)}")
+    return ", ".join(parts)
+
+
+def _jitter(metrics: Mapping[str, dict[str, Any]]) -> list[str]:
+    """The exposure jitter first, then the jitter/drift split of the LOS error."""
+    first = next(iter(metrics.values()))
+    exposures = list(first["jitter_urad"]["exposure"])
+    corner = first["jitter_corner_hz"]
+    out = [f"{LEAD_EXPOSURE} exposure jitter (total), lowest first: " + _ranked(
+        metrics, lambda m: m["jitter_urad"]["exposure"][LEAD_EXPOSURE]["total"]) + "."]
+    out += [f"{x} exposure jitter (total): " + ", ".join(
+        f"{label(c)} {_urad(m['jitter_urad']['exposure'][x]['total'])}"
+        for c, m in metrics.items()) + "." for x in exposures if x != LEAD_EXPOSURE]
+    out.append(f"Jitter above {corner:g} Hz / drift below it (total): " + ", ".join(
+        f"{label(c)} {sig(m['jitter_urad']['total'])} / {_urad(m['drift_urad']['total'])}"
+        for c, m in metrics.items()) + ".")
+    return out
+
+
 def _loops(metrics: Mapping[str, dict[str, Any]]) -> list[str]:
     """The LOS error against the gimbal axes' own error (inertial angle − reference)."""
     ratios = []
@@ -113,27 +144,61 @@ def _loops(metrics: Mapping[str, dict[str, Any]]) -> list[str]:
 
 
 def _isolation(metrics: Mapping[str, dict[str, Any]]) -> list[str]:
+    """Each axis's headline isolation per controller, the excited frequencies' own values
+    beside it, which frequencies are not excited, and in words any controller whose LOS
+    moves more than the locked gimbal would."""
     out, notes = [], set()
     for axis, name in (("el", "elevation"), ("xel", "cross-elevation")):
         values = {c: m["isolation_db"][axis] for c, m in metrics.items()
                   if m["isolation_db"][axis] is not None}
         notes |= {m.get("isolation_note", {}).get(axis) for m in metrics.values()
                   if m["isolation_db"][axis] is None} - {None}
-        if values:
-            top = max(values, key=values.get)
-            out.append(f"Isolation in {name}: {_range(list(values.values()), 'dB')}, highest "
-                       f"for {label(top)}.")
+        if not values:
+            continue
+        rows = {c: metrics[c].get("isolation_by_frequency", {}).get(axis, []) for c in values}
+        quiet = {c: {r["frequency_hz"] for r in rs if not r["excited"]} for c, rs in rows.items()}
+        everywhere = sorted(set.intersection(*quiet.values()))
+        fraction = next(iter(metrics.values())).get("isolation_excited_fraction", 0)
+        where = (f" (not excited, under {fraction * 100:g} % of the largest base rate about "
+                 f"that axis, so not counted: {_hz(everywhere)})" if everywhere else "")
+        parts, louder = [], []
+        for c, v in values.items():
+            excited = [r for r in rows[c] if r["excited"] and r["db"] is not None]
+            each = ([f"{r['frequency_hz']:g} Hz {sig(r['db'])}" for r in excited]
+                    if len(excited) > 1 else [])
+            if extra := sorted(quiet[c] - set(everywhere)):
+                each.append(f"{_hz(extra)} not excited")
+            parts.append(f"{label(c)} {sig(v)} dB" + (f" ({', '.join(each)})" if each else ""))
+            if v < 0:
+                over = ("at the excited base frequencies" if rows[c]
+                        else "over the base-motion band")
+                louder.append(f"{label(c)} amplifies the base motion in {name}: its LOS moves "
+                              f"{sig(-v)} dB more than the locked gimbal would {over}.")
+            elif negative := [r for r in excited if r["db"] < 0]:
+                louder.append(f"{label(c)}'s LOS moves more than the locked gimbal would in "
+                              f"{name} at {_hz([r['frequency_hz'] for r in negative])} "
+                              f"({', '.join(sig(-r['db']) for r in negative)} dB more), though "
+                              "less over the excited frequencies together.")
+        top = max(values, key=values.get)
+        out.append(f"Isolation in {name}{where}: {', '.join(parts)}; highest for "
+                   f"{label(top)}.")
+        out += louder
     if notes:
         out.append("Isolation not computed where marked —: " + "; ".join(sorted(notes)) + ".")
     return out
 
 
+def _hz(frequencies: Sequence[float]) -> str:
+    return ", ".join(f"{f:g}" for f in frequencies) + " Hz"
+
+
 def overall(best: Mapping[str, str | None]) -> str:
-    """Which controller has the lowest total LOS RMS per scenario (scenario -> id)."""
+    """Which controller has the lowest total exposure jitter at :data:`LEAD_EXPOSURE` per
+    scenario (scenario -> id)."""
     wins: dict[str, list[str]] = {}
     for scenario, c in best.items():
         wins.setdefault(label(c) if c else "no controller (all diverged)", []).append(scenario)
-    return "Lowest total LOS RMS error: " + "; ".join(
+    return f"Lowest {LEAD_EXPOSURE} exposure jitter: " + "; ".join(
         f"{who} on {', '.join(s)} ({len(s)} of {len(best)})" for who, s in wins.items()) + "."
 
 
