@@ -13,7 +13,7 @@ from scipy import signal
 from typer.testing import CliRunner
 
 import eots
-from eots.analysis.gimbal_metrics import TRANSIENT_S, gimbal_summary
+from eots.analysis.gimbal_metrics import TRANSIENT_S, gimbal_summary, jitter_metrics
 from eots.analysis.jitter import (
     check_exposures,
     decimate_psd,
@@ -92,6 +92,19 @@ def test_bad_exposures_name_the_field() -> None:
     with pytest.raises(ValueError, match="at least one"):
         check_exposures((), 10.0, 1e-3)
     assert check_exposures((0.033, 0.01, 0.01), 10.0, 1e-3) == (0.01, 0.033)
+
+
+def test_a_short_record_keeps_the_default_exposures_that_fit() -> None:
+    """A 20 ms record: the 10 ms default is measured, the 33 ms one is named in a note;
+    asked for explicitly, 33 ms is an error."""
+    t = np.arange(0, 0.02, 1e-3)
+    e = 1e-6 * np.sin(2 * math.pi * 50 * t)
+    m = jitter_metrics(t, e, e)
+    assert list(m["jitter_urad"]["exposure"]) == ["10 ms"]
+    assert m["jitter_note"] == ("no exposure jitter at 33 ms: the measured record is 0.02 s "
+                                "at 0.001 s samples")
+    with pytest.raises(ValueError, match=r"^exposure = 0.033 s is longer"):
+        jitter_metrics(t, e, e, exposures=(0.033,))
 
 
 @pytest.fixture(scope="module")

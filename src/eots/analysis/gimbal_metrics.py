@@ -61,18 +61,25 @@ def _pair(values: tuple[float, float]) -> dict[str, float]:
 
 
 def jitter_metrics(t: np.ndarray, el: np.ndarray, xel: np.ndarray, *,
-                   exposures: Sequence[float] = jitter.EXPOSURES_S,
+                   exposures: Sequence[float] | None = None,
                    corner: float = jitter.CORNER_HZ) -> dict[str, Any]:
     """``drift_urad``, ``jitter_urad`` (with its ``exposure`` entries) and ``los_psd`` of
-    the LOS error (el, xel): per axis and ``total`` = √(el² + xel²)."""
+    the LOS error (el, xel): per axis and ``total`` = √(el² + xel²). ``exposures`` (s):
+    ValueError if one does not fit the record; ``None``: the defaults
+    (:data:`~eots.analysis.jitter.EXPOSURES_S`) that fit, the others named in
+    ``jitter_note``."""
     dt = float(np.median(np.diff(t)))
-    exposures = jitter.check_exposures(exposures, float(t[-1] - t[0]) + dt, dt)
+    record = float(t[-1] - t[0]) + dt
+    out: dict[str, Any] = {"jitter_corner_hz": corner}
+    if exposures is None:
+        exposures = [x for x in jitter.EXPOSURES_S if 2 * dt <= x <= record]
+        if skipped := [x for x in jitter.EXPOSURES_S if x not in exposures]:
+            out["jitter_note"] = (f"no exposure jitter at {', '.join(map(exposure_label, skipped))}"
+                                  f": the measured record is {record:g} s at {dt:g} s samples")
+    exposures = jitter.check_exposures(exposures, record, dt) if exposures else ()
     split = [jitter.drift_jitter_urad(t, e, corner) for e in (el, xel)]
-    out: dict[str, Any] = {
-        "jitter_corner_hz": corner,
-        "drift_urad": _pair((split[0][0], split[1][0])),
-        "jitter_urad": _pair((split[0][1], split[1][1])),
-    }
+    out["drift_urad"] = _pair((split[0][0], split[1][0]))
+    out["jitter_urad"] = _pair((split[0][1], split[1][1]))
     out["jitter_urad"]["exposure"] = {
         exposure_label(x): _pair(tuple(jitter.exposure_jitter_urad(t, e, x) for e in (el, xel)))
         for x in exposures}
@@ -91,7 +98,7 @@ def _by_frequency(iso: Isolation) -> list[dict[str, Any]]:
 
 
 def gimbal_summary(result, *, transient: float = TRANSIENT_S,
-                   exposures: Sequence[float] = jitter.EXPOSURES_S,
+                   exposures: Sequence[float] | None = None,
                    corner: float = jitter.CORNER_HZ) -> dict[str, Any]:
     """The two-axis metrics of ``result`` (µrad, dB, V); ``exposures`` (s) and ``corner``
     (Hz) as :func:`jitter_metrics`."""

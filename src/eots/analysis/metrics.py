@@ -127,8 +127,7 @@ def summary(result: Result, *, reaching_threshold: float | None = None,
     if result.meta.get("axes") == 2:  # a gimbal run: LOS metrics (docs/gimbal.md §7)
         from eots.analysis.gimbal_metrics import gimbal_summary
 
-        return gimbal_summary(result) if exposures is None else gimbal_summary(
-            result, exposures=exposures)
+        return gimbal_summary(result, exposures=exposures)
     if exposures is not None:
         raise ValueError("exposure: the exposure jitter is a metric of two-axis runs; "
                          "this is a one-axis run")
