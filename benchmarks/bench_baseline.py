@@ -1,7 +1,9 @@
-"""Single-axis speed now vs an older commit, in one run: `python benchmarks/bench_baseline.py`.
+"""Speed now vs an older commit, in one run: `python benchmarks/bench_baseline.py --commit C`.
 
-Issue 8 item 7: the single-axis benchmarks must not slow down by more than 5 % with the
-registry/records/two-axis engine. The older commit's ``src`` is extracted with
+The run time of these cases must stay within 5 % of the commit before each engine
+restructuring (issue 8: d96ddee; the one-engine rework: 3d259e0, the default). The ideal
+PID run at h = 1 ms is the case most sensitive to a per-step overhead such as the law's
+indirect call. The older commit's ``src`` is extracted with
 ``git archive`` into ``build/bench-COMMIT`` (kept, so that its numba cache survives
 between runs) and timed in a subprocess of this same Python (same numba, same machine),
 through the public ``load_scenario`` / ``simulate`` both commits have; the current
@@ -27,10 +29,11 @@ from io import BytesIO
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-CASES = {"sim-sine ideal nftsm 60 s": ("sim-sine", "nftsm"),
-         "sim-sine ideal pid 60 s": ("sim-sine", "pid"),
-         "sine rig nftsm 60 s": ("sine", "nftsm"),
-         "multisine rig aibsm 60 s": ("multisine", "aibsm")}
+CASES = {"sim-sine ideal nftsm 60 s": ("sim-sine", "nftsm", {}),
+         "sim-sine ideal pid 60 s": ("sim-sine", "pid", {}),
+         "sim-sine ideal pid h = 1 ms 60 s": ("sim-sine", "pid", {"solver": {"step": "1 ms"}}),
+         "sine rig nftsm 60 s": ("sine", "nftsm", {}),
+         "multisine rig aibsm 60 s": ("multisine", "aibsm", {})}
 SINGLE_RIG = "sine rig nftsm 60 s"
 TWO_AXIS = "stab-ship rig nftsm 60 s (two axes)"
 MAX_SLOWDOWN = 1.05
@@ -41,7 +44,8 @@ SERVER = r"""
 import json, sys, time, warnings
 warnings.simplefilter("ignore")
 from eots import load_scenario, simulate
-cases = {name: load_scenario(s, c) for name, (s, c) in json.loads(sys.argv[1]).items()}
+cases = {name: load_scenario(s, c, overrides=o)
+         for name, (s, c, o) in json.loads(sys.argv[1]).items()}
 for sc in cases.values():
     simulate(sc)
 print("ready", flush=True)
@@ -108,7 +112,7 @@ def quartiles(values: list[float]) -> tuple[float, float, float]:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("--commit", default="d96ddee", help="the older commit (default d96ddee)")
+    parser.add_argument("--commit", default="3d259e0", help="the older commit (default 3d259e0)")
     parser.add_argument("--rounds", type=int, default=15, help="rounds (≥ 4, default 15)")
     args = parser.parse_args()
     if args.rounds < 4:
@@ -116,7 +120,7 @@ def main() -> None:
     print(f"load average {os.getloadavg()[0]:.2f} {os.getloadavg()[1]:.2f}; starting the "
           f"timing servers ({args.commit} and now; a first start compiles)")
     old = Timer(extract(args.commit), CASES)
-    new = Timer(ROOT / "src", {**CASES, TWO_AXIS: ("stab-ship", "nftsm")})
+    new = Timer(ROOT / "src", {**CASES, TWO_AXIS: ("stab-ship", "nftsm", {})})
     try:
         table = rounds(old, new, args.rounds)
     finally:

@@ -15,8 +15,8 @@ import pytest
 from test_refinement import ROWS, sim_sine
 
 from eots import load_scenario, simulate
-from eots.sim.engine import _OUT_SIZE, _W_ROWS, N_LOG, N_PLANT
 from eots.sim import engine as kernels
+from eots.sim.engine import _OUT_SIZE, _W_ROWS, N_LOG, N_PLANT
 from eots.sim.packing import pack, pack_steps
 from eots.sim.running_metrics import NO_MEASURES
 

@@ -58,7 +58,7 @@ from eots.sim.inputs import ControllerInputs, RigInputs, Signals, Steps
 from eots.sim.law_call import call_law
 from eots.sim.rate_estimators import MEMORY, estimate_rate
 from eots.sim.running_metrics import accumulate
-from eots.sim.waveforms import disturbance_at, reference_at
+from eots.sim.waveforms import disturbance_at, reference_at, reference_sample
 
 N_PLANT = 3  # θ, ω, z
 PLANT_STATES = ("angle", "rate", "bristle")
@@ -344,27 +344,31 @@ def _advance_plant(X, t, h, u, P, signals, W):
     """
     y0, y1, y2 = W[_Y, 0], W[_Y, 1], W[_Y, 2]
     f0, f1, f2, lz = W[_F, 0], W[_F, 1], W[_F, 2], W[_RL, 2]
-    delta = _signals_at(False, signals, t + 0.5 * h)[3]
     e, e2, p1, fu, fab, fc = _weights(0.0, h)  # θ and p
     ez, e2z, p1z, fuz, fabz, fcz = _weights(lz, h)  # z
     # stage 1: N(Y) and a
     k10, k11, k12 = f0 + 0.0 * y0, f1 + 0.0 * y1, f2 + lz * y2
     a0, a1, a2 = e2 * y0 + p1 * k10, e2 * y1 + p1 * k11, e2z * y2 + p1z * k12
-    # stage 2: N(a) and b
-    g0, g1, g2, _ = _plant_rates(a0, a1, a2, u, delta, P)
-    k20, k21, k22 = g0 + 0.0 * a0, g1 + 0.0 * a1, g2 + lz * a2
-    b0, b1, b2 = e2 * y0 + p1 * k20, e2 * y1 + p1 * k21, e2z * y2 + p1z * k22
-    # stage 3: N(b) and c
-    g0, g1, g2, _ = _plant_rates(b0, b1, b2, u, delta, P)
-    k30, k31, k32 = g0 + 0.0 * b0, g1 + 0.0 * b1, g2 + lz * b2
-    c0 = e2 * a0 + p1 * (2.0 * k30 - k10)
-    c1 = e2 * a1 + p1 * (2.0 * k31 - k11)
-    c2 = e2z * a2 + p1z * (2.0 * k32 - k12)
-    # stage 4: N(c) and the new state; Δ(t + h) kept for the next step's _start_plant
-    delta = _signals_at(False, signals, t + h)[3]
-    W[_DELTA, 0], W[_DELTA, 1], W[_DELTA, 2] = t + h, delta, 1.0
-    g0, g1, g2, _ = _plant_rates(c0, c1, c2, u, delta, P)
-    k40, k41, k42 = g0 + 0.0 * c0, g1 + 0.0 * c1, g2 + lz * c2
+    s0, s1, s2 = a0, a1, a2  # the stage's state: a, b, c
+    k20 = k21 = k22 = k30 = k31 = k32 = k40 = k41 = k42 = 0.0
+    delta = 0.0
+    for stage in range(2, 5):  # one call site of the plant rates: compiled once
+        if stage != 3:  # stages 2 and 3 share t + h/2
+            delta = _signals_at(False, signals, t + 0.5 * h if stage == 2 else t + h)[3]
+        if stage == 4:  # Δ(t + h) kept for the next step's _start_plant
+            W[_DELTA, 0], W[_DELTA, 1], W[_DELTA, 2] = t + h, delta, 1.0
+        g0, g1, g2, _ = _plant_rates(s0, s1, s2, u, delta, P)
+        n0, n1, n2 = g0 + 0.0 * s0, g1 + 0.0 * s1, g2 + lz * s2
+        if stage == 2:  # N(a) and b
+            k20, k21, k22 = n0, n1, n2
+            s0, s1, s2 = e2 * y0 + p1 * n0, e2 * y1 + p1 * n1, e2z * y2 + p1z * n2
+        elif stage == 3:  # N(b) and c
+            k30, k31, k32 = n0, n1, n2
+            s0 = e2 * a0 + p1 * (2.0 * n0 - k10)
+            s1 = e2 * a1 + p1 * (2.0 * n1 - k11)
+            s2 = e2z * a2 + p1z * (2.0 * n2 - k12)
+        else:  # N(c)
+            k40, k41, k42 = n0, n1, n2
     X[0] = e * y0 + fu * k10 + fab * (k20 + k30) + fc * k40
     X[1] = e * y1 + fu * k11 + fab * (k21 + k31) + fc * k41
     X[2] = ez * y2 + fuz * k12 + fabz * (k22 + k32) + fcz * k42
@@ -540,7 +544,7 @@ def _rig_loop(X, P, cp, signals, steps, rig, logs, acc, W, Xp, xc, xlog, dxc, rl
         if resolution > 0.0:
             angle = resolution * math.floor(angle / resolution + 0.5)
         rate = estimate_rate(rig.est_kind, rig.est_params, est, k, angle, ts, u_apply)
-        yd, yd1, yd2 = reference_at(rkind, rp, rtab, t)
+        yd, yd1, yd2 = reference_sample(rkind, rp, rtab, t)
         for i in range(xc.size):
             xlog[i] = xc[i]
         u_new, _u_raw, s, f_hat = sample_update(cp, xc, angle, rate, yd, yd1, yd2, ts, dxc,
@@ -559,7 +563,7 @@ def _rig_loop(X, P, cp, signals, steps, rig, logs, acc, W, Xp, xc, xlog, dxc, rl
                 if j == 0:  # tj is t: the sample's reference
                     out[5], out[6], out[7] = yd, yd1, yd2
                 else:
-                    out[5], out[6], out[7] = reference_at(rkind, rp, rtab, tj)
+                    out[5], out[6], out[7] = reference_sample(rkind, rp, rtab, tj)
                 if acc.size > 0:
                     accumulate(acc[0], tj, Xp[0] - out[5], out[0])
             if logging:

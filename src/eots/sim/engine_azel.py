@@ -68,7 +68,7 @@ from eots.sim.engine import (
     sample_update,
 )
 from eots.sim.rate_estimators import MEMORY, estimate_rate
-from eots.sim.waveforms import disturbance_at, reference_at, table_row
+from eots.sim.waveforms import disturbance_at, reference_at, reference_sample, table_row
 
 N_AZEL = 12
 AZEL_STATES = ("angle_az", "angle_el", "rate_az", "rate_el", "bristle_az", "bristle_el",
@@ -123,7 +123,7 @@ def _gyros(plant, trig, rate_a, rate_e, wx, wy, wz):
     return r_a, q_e
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy")
 def _tracked_angles(q0, q1, q2, q3, trig, yd_a, yd_e):
     """The angles a video tracker gives (``plant.tracker``): each reference plus the LOS
     pointing error about that axis, err_xel / cos θe for azimuth and err_el for elevation
@@ -136,19 +136,24 @@ def _tracked_angles(q0, q1, q2, q3, trig, yd_a, yd_e):
 
 
 @njit(cache=True, inline="always")
-def _axis_signals(ideal, sig, t):
+def _axis_signals(sig, t):
     """(yd, yd', yd'', Δ) of one axis at t."""
-    if ideal:
-        yd, yd1, yd2 = reference_at(sig.ref_kind, sig.ref_params, sig.ref_table, t)
-    else:
-        yd = yd1 = yd2 = 0.0
+    yd, yd1, yd2 = reference_at(sig.ref_kind, sig.ref_params, sig.ref_table, t)
     return yd, yd1, yd2, disturbance_at(sig.dist_params, sig.dist_table, t)
 
 
 @njit(cache=True, inline="always")
-def _azel_signals_at(ideal, signals, base, t):
-    """Both axes' (yd, yd', yd'', Δ) and the base motion at t."""
-    return (_axis_signals(ideal, signals.az, t), _axis_signals(ideal, signals.el, t),
+def _azel_signals_at(signals, base, t):
+    """Both axes' (yd, yd', yd'', Δ) and the base motion at t (ideal mode)."""
+    return _axis_signals(signals.az, t), _axis_signals(signals.el, t), _base_at(base, t)
+
+
+@njit(cache=True, inline="always")
+def _plant_signals(signals, base, t):
+    """:func:`_azel_signals_at` for the plant alone (rig mode): Δ and the base motion,
+    the references left at 0 (the sample loop evaluates them)."""
+    return ((0.0, 0.0, 0.0, disturbance_at(signals.az.dist_params, signals.az.dist_table, t)),
+            (0.0, 0.0, 0.0, disturbance_at(signals.el.dist_params, signals.el.dist_table, t)),
             _base_at(base, t))
 
 
@@ -181,7 +186,7 @@ def _azel_dynamics(plant, trig, y, kin, ua, ue, delta_a, delta_e, base):
     return dy, aa, ae, ffa, ffe
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy")
 def _log_values(out_a, out_e, out_s, at, u, ff, g, s, f_hat):
     """The values a logged row takes from a stage-1 evaluation: per axis (a pair for each
     argument) into out_a, out_e, the base motion into out_s."""
@@ -279,7 +284,7 @@ def _azel_step(X, trig, t, h, last, log, row, logs, plant, cps, signals, W, xca,
             tr = _azel_trig(W[_XS, 0], W[_XS, 1])
         ts = _stage_time(stage, t, h)
         if ts != t_sig:  # one call site: the references are compiled once too
-            t_sig, at = ts, _azel_signals_at(True, signals, plant.base, ts)
+            t_sig, at = ts, _azel_signals_at(signals, plant.base, ts)
         _azel_rates(W, log and stage == 1, plant, cps, at, tr, xca, xce, dxc, rlc, out_a,
                     out_e, out_s)
         if stage == 1 and log:
@@ -325,13 +330,13 @@ def _spread(v, v_a, v_e):
 
 @njit(cache=True, inline="always")
 def _rig_signals(memo, signals, base, t):
-    """:func:`_azel_signals_at` in rig mode (Δ and the base motion; no reference), taken
+    """:func:`_plant_signals` (Δ and the base motion; no reference), taken
     from ``memo`` = [t, 1.0 once set, Δa, Δe, base…] when the step before ended at this
     very t (the same numbers)."""
     if memo[1] == 1.0 and memo[0] == t:
         return ((0.0, 0.0, 0.0, memo[2]), (0.0, 0.0, 0.0, memo[3]),
                 (memo[4], memo[5], memo[6], memo[7], memo[8], memo[9]))
-    return _azel_signals_at(False, signals, base, t)
+    return _plant_signals(signals, base, t)
 
 
 @njit(cache=True, inline="always")
@@ -380,14 +385,22 @@ def _azel_advance_plant(X, t, h, start, ua, ue, plant, signals, memo):
     one, E2, P1 = _spread(1.0, 1.0, 1.0), _spread(e2, e2a, e2e), _spread(p1, p1a, p1e)
     k1 = _slope(f, aa, ae, y)
     a = _lin(E2, y, P1, k1)
-    at = _azel_signals_at(False, signals, plant.base, t + 0.5 * h)
-    k2 = _slope(_azel_plant_rates(plant, a, _azel_trig(a[0], a[1]), ua, ue, at)[0], aa, ae, a)
-    b = _lin(E2, y, P1, k2)
-    k3 = _slope(_azel_plant_rates(plant, b, _azel_trig(b[0], b[1]), ua, ue, at)[0], aa, ae, b)
-    c = _lin(E2, a, P1, _lin(_spread(2.0, 2.0, 2.0), k3, _spread(-1.0, -1.0, -1.0), k1))
-    at = _azel_signals_at(False, signals, plant.base, t + h)
-    _keep_signals(memo, t + h, at)
-    k4 = _slope(_azel_plant_rates(plant, c, _azel_trig(c[0], c[1]), ua, ue, at)[0], aa, ae, c)
+    stage_y, k2, k3, k4 = a, k1, k1, k1
+    at = _NO_SIGNALS
+    for stage in range(2, 5):  # one call site of the plant: compiled once (see _stages)
+        if stage != 3:  # stages 2 and 3 share t + h/2
+            at = _plant_signals(signals, plant.base, t + 0.5 * h if stage == 2 else t + h)
+        if stage == 4:
+            _keep_signals(memo, t + h, at)
+        k = _slope(_azel_plant_rates(plant, stage_y, _azel_trig(stage_y[0], stage_y[1]), ua,
+                                     ue, at)[0], aa, ae, stage_y)
+        if stage == 2:
+            k2, stage_y = k, _lin(E2, y, P1, k)  # b
+        elif stage == 3:  # c
+            k3, stage_y = k, _lin(E2, a, P1, _lin(_spread(2.0, 2.0, 2.0), k,
+                                                 _spread(-1.0, -1.0, -1.0), k1))
+        else:
+            k4 = k
     x = _lin(_spread(e, ea, ee), y, _spread(fu, fua, fue), k1)
     x = _lin(one, x, _spread(fab, faba, fabe), _lin(one, k2, one, k3))
     x = _lin(one, x, _spread(fc, fca, fce), k4)
@@ -486,7 +499,7 @@ def _azel_ideal_loop(X, plant, cps, signals, steps, logs, W, xa, xe, dxc, rlc, o
     return row, OK, n_steps * h
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy")
 def _measure(k, axis, sensors, rig, est, angle_true, inertial_angle, tracked, inertial_rate,
              gyro_state, u_prev, ts, tracker):
     """(angle, rate) the controller of ``axis`` (0 az, 1 el) reads at sample k (rig mode):
@@ -552,8 +565,8 @@ def _azel_rig_loop(X, plant, cps, signals, steps, rig_a, rig_e, sensors, logs, m
         t = k * ts
         wx, wy, wz, _, _, _ = _base_at(plant.base, t)
         g_a, g_e = _gyros(plant, trig, Xp[2], Xp[3], wx, wy, wz)
-        yda, yda1, yda2 = reference_at(sa.ref_kind, sa.ref_params, sa.ref_table, t)
-        yde, yde1, yde2 = reference_at(se.ref_kind, se.ref_params, se.ref_table, t)
+        yda, yda1, yda2 = reference_sample(sa.ref_kind, sa.ref_params, sa.ref_table, t)
+        yde, yde1, yde2 = reference_sample(se.ref_kind, se.ref_params, se.ref_table, t)
         tr_a = tr_e = 0.0
         if tracker:
             tr_a, tr_e = _tracked_angles(Xp[8], Xp[9], Xp[10], Xp[11], trig, yda, yde)
@@ -584,9 +597,9 @@ def _azel_rig_loop(X, plant, cps, signals, steps, rig_a, rig_e, sensors, logs, m
                     out_a[5], out_a[6], out_a[7] = yda, yda1, yda2
                     out_e[5], out_e[6], out_e[7] = yde, yde1, yde2
                 else:
-                    out_a[5], out_a[6], out_a[7] = reference_at(sa.ref_kind, sa.ref_params,
+                    out_a[5], out_a[6], out_a[7] = reference_sample(sa.ref_kind, sa.ref_params,
                                                                 sa.ref_table, tj)
-                    out_e[5], out_e[6], out_e[7] = reference_at(se.ref_kind, se.ref_params,
+                    out_e[5], out_e[6], out_e[7] = reference_sample(se.ref_kind, se.ref_params,
                                                                 se.ref_table, tj)
                 _azel_log(logs, row, tj, Xp, trig, la, le, out_a, out_e, out_s, meas)
                 row += 1

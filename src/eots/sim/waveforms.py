@@ -22,33 +22,43 @@ from numba import njit
 REF_SINE, REF_STEP, REF_TABLE, REF_RAMP = 0, 1, 2, 3
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, inline="always")
 def table_row(table: np.ndarray, t: float) -> int:
     """The row j with table[j, 0] <= t < table[j + 1, 0] (0 <= j < n − 1, n ≥ 2 rows,
     table[0, 0] <= t < table[n − 1, 0], column 0 nondecreasing).
 
-    That j is unique, so this is ``np.searchsorted(table[:, 0], t, side="right") − 1``;
-    on an evenly spaced column (the disturbance noise, docs/numerics.md "Cost of a plant
-    step") the linear guess and its neighbours find it without the binary search.
+    That j is unique, so this is ``np.searchsorted(table[:, 0], t, side="right") − 1``.
+    On an evenly spaced column (the disturbance noise, docs/numerics.md "Cost of a plant
+    step") the linear guess is it, inlined; elsewhere :func:`_search_row` looks further,
+    a call: numba's inlining of a search at every look-up made most of the engines'
+    compile time (docs/numerics.md "Compile time").
     """
     n = table.shape[0]
-    t0, span = table[0, 0], table[n - 1, 0] - table[0, 0]
-    j = min(n - 2, int((t - t0) / span * (n - 1)))
-    for guess in (j, j - 1, j + 1):
-        if 0 <= guess < n - 1 and table[guess, 0] <= t < table[guess + 1, 0]:
-            return guess
-    return _search(table, t)
+    j = min(n - 2, int((t - table[0, 0]) / (table[n - 1, 0] - table[0, 0]) * (n - 1)))
+    if j >= 0 and table[j, 0] <= t < table[j + 1, 0]:
+        return j
+    return _search_row(table, t, j)
 
 
 @njit(cache=True, error_model="numpy")
-def _search(table: np.ndarray, t: float) -> int:
-    """:func:`table_row` by binary search; a call, not inlined: numba's inlining of
-    ``np.searchsorted`` at every table look-up was most of the engines' compile time
-    (docs/numerics.md "Compile time")."""
-    return np.searchsorted(table[:, 0], t, side="right") - 1
+def _search_row(table: np.ndarray, t: float, j: int) -> int:
+    """:func:`table_row` beyond its guess j: the guess's neighbours, then a bisection."""
+    n = table.shape[0]
+    if j >= 1 and table[j - 1, 0] <= t < table[j, 0]:
+        return j - 1
+    if 0 <= j + 1 < n - 1 and table[j + 1, 0] <= t < table[j + 2, 0]:
+        return j + 1
+    lo, hi = 0, n - 1  # table[lo, 0] <= t < table[hi, 0]
+    while hi - lo > 1:
+        mid = (lo + hi) // 2
+        if table[mid, 0] <= t:
+            lo = mid
+        else:
+            hi = mid
+    return lo
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, inline="always")
 def table_value(table: np.ndarray, col: int, t: float) -> float:
     """Linear interpolation of column ``col`` against column 0 at t, held constant beyond
     the ends: the same numbers as ``np.interp(t, table[:, 0], table[:, col])``."""
@@ -94,6 +104,14 @@ def reference_at(kind: int, rp: np.ndarray, table: np.ndarray, t: float):
             return init, 0.0, 0.0
         return init + rate * (t - t0), rate, 0.0
     return table_value(table, 1, t), table_value(table, 2, t), table_value(table, 3, t)
+
+
+@njit(cache=True, error_model="numpy")
+def reference_sample(kind: int, rp: np.ndarray, table: np.ndarray, t: float):
+    """:func:`reference_at` as a call, for the rig loops, which evaluate the reference
+    once per sample and per logged row: inlined at each of those sites it cost compile
+    time and no run time (docs/numerics.md "Compile time")."""
+    return reference_at(kind, rp, table, t)
 
 
 @njit(cache=True, inline="always")

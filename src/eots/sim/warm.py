@@ -1,0 +1,90 @@
+"""Compile, or load from the cache, every kernel the built-in scenarios need
+(``eots warm``; docs/numerics.md "One engine").
+
+The engine is compiled once for every controller, so warming it is a short run of each
+of its entry points (one-axis ideal and rig loops, their batch drivers, the two-axis
+loops, the step-by-step controller, the SIL harness's plant step) with any one kind,
+plus each registered kind's law adapter. A warm cache makes each of these a load.
+"""
+
+from __future__ import annotations
+
+import time
+import warnings
+from collections.abc import Callable, Iterator
+
+import numpy as np
+
+SHORT = {"duration": "0.01 s"}
+IDEAL = {"rig": {"mode": "ideal", "encoder_resolution": "0 deg", "angle_noise_std": "0 deg"}}
+
+
+def _scenario(name: str, controller: str = "pid", extra: dict | None = None):
+    from eots.config.presets import load_scenario
+
+    return load_scenario(name, controller, overrides={**SHORT, **(extra or {})})
+
+
+def _run(name: str, extra: dict | None = None) -> None:
+    from eots.sim.simulate import simulate
+
+    simulate(_scenario(name, extra=extra), throw=False)
+
+
+def _batch(*names: str) -> None:
+    from eots.sim.batch import simulate_batch
+
+    simulate_batch([_scenario(n) for n in names], traces=True, threads=1)
+
+
+def _laws() -> None:
+    from eots.control.registry import kinds
+
+    for kind in kinds():
+        kind.compiled_law  # noqa: B018  (compiles or loads the adapter)
+
+
+def _stepper() -> None:
+    from eots.control.stepper import DigitalController, Reference
+
+    sc = _scenario("sine")
+    ctl = DigitalController(sc.controller, sc.controller_model, sample_period=1e-3)
+    ctl.update(0.0, 0.0, 0.0, Reference(0.0))
+    ctl.derivatives(0.0, 0.0, Reference(0.0))
+
+
+def _plant_step() -> None:
+    """The one-axis plant step the SIL harness (eots.codegen.closed_loop) calls."""
+    from eots.sim import engine
+    from eots.sim.packing import pack
+
+    k = pack(_scenario("sine"))
+    X, W = np.zeros(engine.N_PLANT), np.zeros((engine._W_ROWS, engine.N_PLANT))
+    work = [np.zeros(len(k.kind.states)) for _ in range(3)]
+    out = np.zeros(engine._OUT_SIZE)
+    engine._start(X, 0.0, False, 0.0, k.plant, k.controller, k.signals, W, *work, out)
+    engine._advance(X, 0.0, 1e-4, False, 0.0, k.plant, k.controller, k.signals, W, *work, out)
+    engine._check(X, 1.0)
+
+
+#: (what, how): each compiles one part of the engine
+PARTS: tuple[tuple[str, Callable[[], None]], ...] = (
+    ("controller laws (one adapter per kind)", _laws),
+    ("one-axis ideal loop", lambda: _run("sim-sine")),
+    ("one-axis rig loop", lambda: _run("sine")),
+    ("one-axis batch (ideal and rig)", lambda: (_batch("sim-sine"), _batch("sine"))),
+    ("two-axis ideal loop", lambda: _run("stab-ship", IDEAL)),
+    ("two-axis rig loop", lambda: _run("stab-ship")),
+    ("step-by-step controller", _stepper),
+    ("plant step of the SIL harness", _plant_step),
+)
+
+
+def warm() -> Iterator[tuple[str, float]]:
+    """Compile or load each of :data:`PARTS`, yielding (what, seconds) as each is done."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        for what, how in PARTS:
+            start = time.perf_counter()
+            how()
+            yield what, time.perf_counter() - start
