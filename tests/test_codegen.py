@@ -144,7 +144,7 @@ def test_cli_writes_both_files_and_checks_they_compile(tmp_path) -> None:
     out = tmp_path / "gen"
     result = _codegen("--controller", "nftsm-nocomp", "--out", str(out), "--scenario", "step")
     assert result.exit_code == 0, result.output
-    assert sorted(p.name for p in out.iterdir()) == ["eots_nftsm_nocomp.c",
+    assert sorted(p.name for p in out.iterdir()) == ["eots-manifest.json", "eots_nftsm_nocomp.c",
                                                      "eots_nftsm_nocomp.h"]
     header = (out / "eots_nftsm_nocomp.h").read_text()
     assert "gains family 'step'" in header and "--scenario step" in header
@@ -180,7 +180,7 @@ def test_cli_refuses_a_non_empty_folder_without_force(tmp_path, monkeypatch) -> 
     monkeypatch.setenv("CC", "no-such-compiler-eots")  # no compile needed here
     (tmp_path / "notes.txt").write_text("keep me")
     _one_line_error(_codegen("--controller", "pid", "--out", str(tmp_path)),
-                    "not empty", "--force")
+                    "non-empty folder that eots did not create", "--force")
     result = _codegen("--controller", "pid", "--out", str(tmp_path), "--force")
     assert result.exit_code == 0, result.output
     assert "not test-compiled" in result.output

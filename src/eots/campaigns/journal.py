@@ -5,7 +5,9 @@ while it runs: a header line (the key of the cases, so a resume with other cases
 refused) and one JSON line per finished run, flushed to disk at once. The CSV itself
 is written (atomically) only when every case has run, and the journal is then deleted:
 a file named ``runs.csv`` is always a complete campaign; a journal is never mistaken
-for one. A line cut short by a kill is ignored (that run is redone).
+for one. A last line cut short by a kill is ignored (that run is redone); a journal that
+is not a regular file, not UTF-8 JSON lines, has no header, or a malformed line before
+the last is refused with the line number (``--force`` starts over).
 """
 
 from __future__ import annotations
@@ -19,6 +21,7 @@ from typing import Any
 
 from eots.campaigns.cases import Case
 from eots.io.outputs import OutputError
+from eots.io.paths import check_regular_file
 
 
 def journal_path(out: Path) -> Path:
@@ -51,8 +54,12 @@ class Journal:
         discarded); with ``resume`` its cases must be the same.
         """
         finished: dict[int, dict[str, Any]] = {}
-        if self.path.exists():
-            header, finished = self._read()
+        if self.path.exists() or self.path.is_symlink():
+            check_regular_file(self.path, "campaign journal", "a campaign journal", OutputError)
+            if force and not resume:
+                header = {}
+            else:
+                header, finished = self._read()
             if not resume and not force:
                 raise OutputError(
                     f"an unfinished campaign is in {self.path} ({len(finished)} of "
@@ -88,24 +95,43 @@ class Journal:
 
     def _line(self, record: dict[str, Any]) -> None:
         assert self._file is not None
-        self._file.write(json.dumps(record, default=_plain) + "\n")
-        self._file.flush()
-        os.fsync(self._file.fileno())
+        try:
+            self._file.write(json.dumps(record, default=_plain) + "\n")
+            self._file.flush()
+            os.fsync(self._file.fileno())
+        except OSError as exc:
+            raise OutputError(f"cannot write {self.path}: {exc.strerror or exc}; the runs "
+                              "recorded before are kept, add --resume to finish") from None
 
     def _read(self) -> tuple[dict[str, Any], dict[int, dict[str, Any]]]:
-        header: dict[str, Any] = {}
+        """(header, finished runs); :class:`OutputError` naming the line for a journal
+        that is not one (a cut-short last line is a killed write, and ignored)."""
+        try:
+            lines = self.path.read_bytes().decode("utf-8").splitlines()
+        except UnicodeDecodeError:
+            raise self._corrupt("not UTF-8 text") from None
+        except OSError as exc:
+            raise OutputError(f"cannot read {self.path}: {exc.strerror or exc}") from None
+        records = []
+        for number, line in enumerate(lines, start=1):
+            try:
+                records.append(json.loads(line))
+            except ValueError:
+                if number < len(lines) or number == 1:
+                    raise self._corrupt(f"line {number} is not JSON") from None
+        if not records or not isinstance(records[0], dict) or "key" not in records[0]:
+            raise self._corrupt("line 1 is not a campaign header")
         finished: dict[int, dict[str, Any]] = {}
-        with self.path.open(encoding="utf-8") as fh:
-            for number, line in enumerate(fh):
-                try:
-                    record = json.loads(line)
-                except ValueError:
-                    continue  # a line cut short by a kill: that run is redone
-                if number == 0:
-                    header = record
-                elif isinstance(record, dict) and "case" in record:
-                    finished[int(record["case"])] = record["run"]
-        return header, {i: r for i, r in finished.items() if 0 <= i < self.total}
+        for number, record in enumerate(records[1:], start=2):
+            if not (isinstance(record, dict) and isinstance(record.get("case"), int)
+                    and isinstance(record.get("run"), dict)):
+                raise self._corrupt(f"line {number} is not a finished run")
+            finished[record["case"]] = record["run"]
+        return records[0], {i: r for i, r in finished.items() if 0 <= i < self.total}
+
+    def _corrupt(self, why: str) -> OutputError:
+        return OutputError(f"campaign journal {self.path}: {why}; it is not a journal eots "
+                           "wrote (left unchanged): --force starts the campaign over")
 
 
 def _plain(value: Any) -> Any:

@@ -1,4 +1,9 @@
-"""``eots codegen``: embedded C for one controller's sample step (docs/codegen.md)."""
+"""``eots codegen``: embedded C for one controller's sample step (docs/codegen.md).
+
+The two files go into ``--out`` as every command's outputs do (:class:`eots.io.outputs.
+OutputFolder`): staged, moved into place with a manifest, a foreign non-empty folder
+refused without ``--force``, a symlink in the folder replaced, never written through.
+"""
 
 from __future__ import annotations
 
@@ -12,14 +17,6 @@ import typer
 from eots.cli.commands import check_controller, fail
 
 RATE_CHOICES = ("scenario", "none", "backward-difference", "tracking-observer")
-
-
-def _check_out(out: Path, force: bool) -> None:
-    if out.exists() and not out.is_dir():
-        raise fail(f"--out {out}: exists and is not a folder")
-    if out.is_dir() and any(out.iterdir()) and not force:
-        raise fail(f"--out {out}: folder exists and is not empty; pass --force to write "
-                   "the two files into it anyway")
 
 
 def _rate_estimator(choice: str):
@@ -48,7 +45,8 @@ def codegen(
     study: Annotated[bool, typer.Option(
         help="float: run the precision study (replay + closed loop on the rig plant) and "
              "write its result, with a warning past 10 % RMS change, into the header")] = True,
-    force: Annotated[bool, typer.Option(help="write into a non-empty --out folder")] = False,
+    force: Annotated[bool, typer.Option(
+        help="write into a non-empty --out folder that eots did not create")] = False,
 ) -> None:
     """Write C99 code of one controller's sample step, its constants from the configuration."""
     from eots.codegen import (
@@ -63,23 +61,29 @@ def codegen(
     from eots.codegen.build import STRICT_FLAGS
     from eots.codegen.provenance import load_with_provenance
     from eots.config.presets import ConfigError
+    from eots.io.outputs import OutputError, OutputFolder
 
     check_controller(controller)
     if precision not in PRECISIONS:
         raise fail(f"unknown --precision {precision!r}; valid: {', '.join(PRECISIONS)}")
     estimator = _rate_estimator(rate_estimator)
-    _check_out(out, force)
     options = {"--controller": controller, "--scenario": scenario, "--gains": gains,
                "--config": config, "--precision": precision,
                "--rate-estimator": rate_estimator, "--out": out}
     command = "eots codegen " + " ".join(f"{k} {shlex.quote(str(v))}"
                                          for k, v in options.items() if v is not None)
+    folder = OutputFolder(out, command, force=force)
+    try:
+        folder.check()
+    except OutputError as exc:
+        raise fail(str(exc)) from None
     try:
         sc, prov = load_with_provenance(scenario, controller, gains=gains, config=config,
                                         rate_estimator=estimator, command=command)
         spec = spec_from_scenario(sc, controller, provenance=prov,
                                   rate_estimator=None if rate_estimator == "none"
                                   else "scenario")
+        render(spec, precision)  # a constant outside the precision's range: before the study
     except (ConfigError, CodegenError, ValueError) as exc:
         raise fail(str(exc)) from None
     compiler = find_compiler()
@@ -96,8 +100,13 @@ def codegen(
                 notes = result.header_notes()
                 for line in notes:
                     typer.echo(line)
-        code = render(spec, precision, notes=notes)
-        header, source = write(code, out)
+        try:
+            code = render(spec, precision, notes=notes)
+            with folder.staging() as staging:
+                write(code, staging)
+        except (CodegenError, OutputError) as exc:
+            raise fail(str(exc)) from None
+        header, source = out / code.header_name, out / code.source_name
         if compiler is None:
             typer.echo("warning: no C compiler found: the files were not test-compiled", err=True)
         else:

@@ -126,9 +126,17 @@ def _groups(spec: ControllerSpec, precision: str) -> list[dict]:
         ("rate estimator (source: rate estimator)", _rate_constants(spec)),
     ]
     return [{"title": title,
-             "constants": [{"macro": prefix + name, "literal": c_literal(value, precision),
-                            "unit": unit} for name, value, unit in consts]}
+             "constants": [{"macro": prefix + name, "literal": _named_literal(
+                 prefix + name, value, precision), "unit": unit} for name, value, unit in consts]}
             for title, consts in raw if consts]
+
+
+def _named_literal(macro: str, value: float, precision: str) -> str:
+    """:func:`c_literal`, its error naming the constant (``EOTS_PID_KP: ...``)."""
+    try:
+        return c_literal(value, precision)
+    except CodegenError as exc:
+        raise CodegenError(f"{macro}: {exc}") from None
 
 
 def render(spec: ControllerSpec, precision: str = "double", *,

@@ -19,12 +19,11 @@ from eots.config._base import first_error_line
 from eots.config.gimbal_presets import gimbal_scenario_data, is_gimbal_data
 from eots.config.plant import Axis
 from eots.config.scenario import Scenario
+from eots.io.paths import check_regular_file, not_regular
 
 
 class ConfigError(ValueError):
     """A configuration file or preset that cannot be used, in one line."""
-
-
 
 
 def axis_names() -> list[str]:
@@ -41,14 +40,10 @@ def gains_families() -> list[str]:
 
 def read_toml(path: Path | str) -> dict[str, Any]:
     """The TOML document at ``path``; one-line errors for a missing, unreadable or bad file."""
-    path = Path(path)
+    path = check_regular_file(path, kind="a TOML file", error=ConfigError)
     try:
         with path.open("rb") as fh:
             return tomllib.load(fh)
-    except FileNotFoundError:
-        raise ConfigError(f"{path}: no such file") from None
-    except IsADirectoryError:
-        raise ConfigError(f"{path}: is a folder, not a TOML file") from None
     except OSError as exc:
         raise ConfigError(f"{path}: cannot read ({exc.strerror or exc})") from None
     except UnicodeDecodeError:
@@ -84,8 +79,9 @@ def resolve_preset(kind: str, name_or_path: str | Path) -> Path:
     what = KIND_NAMES[kind]
     if is_path(name_or_path):
         path = Path(name_or_path)
-        if not path.is_file():
-            reason = "no such file" if not path.exists() else "not a file"
+        reason = not_regular(path)
+        if reason is not None:
+            reason += "" if reason == "no such file" else ", not a file"
             raise ConfigError(f"{path}: {reason} (read as a path, not as {what} preset name, "
                               "because it contains a path separator or ends in .toml)")
         return path

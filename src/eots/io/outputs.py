@@ -4,12 +4,15 @@
   written (a directory, a missing or read-only folder).
 - :func:`atomic_write` yields a temporary path in the target's folder and renames it
   onto the target only when the block succeeds, so a failed or killed command never
-  leaves a half-written file under the name the user gave.
+  leaves a half-written file under the name the user gave; :func:`atomic_write_all`
+  does it for files that belong together (a trace and its sidecar): all are renamed
+  only once all are written. A rename replaces a symlink; it never writes through one.
 - :class:`OutputFolder` stages a command's files in a hidden folder inside the output
   folder, then moves them into place and writes ``eots-manifest.json`` (what was
   written, by which command and version, complete or not). It refuses a non-empty
   folder that has no eots manifest unless ``force``, and removes the files of an
-  earlier eots run in the same folder that the new run does not write again.
+  earlier eots run in the same folder that the new run does not write again. A file
+  whose folder inside the output folder is a symlink leading out of it is refused.
 
 Every failure is an :class:`OutputError` with a one-line message.
 """
@@ -25,6 +28,8 @@ from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
+
+from eots.io.paths import check_replaceable
 
 MANIFEST = "eots-manifest.json"
 STAGING_PREFIX = ".eots-staging-"
@@ -74,6 +79,7 @@ def check_file_target(path: Path, option: str) -> None:
     reason = unwritable(folder)
     if reason:
         raise OutputError(f"{option} {path}: cannot write in folder {folder} ({reason})")
+    check_replaceable(path, option, OutputError)
     if path.exists() and not os.access(path, os.W_OK):  # replacing it would bypass that
         raise OutputError(f"{option} {path}: the file exists and is read-only")
 
@@ -91,15 +97,27 @@ def atomic_write(path: str | Path) -> Iterator[Path]:
     On an exception the temporary file is removed and ``path`` is left as it was. An
     ``OSError`` (read-only folder, disk full) becomes an :class:`OutputError`.
     """
-    path = Path(path)
-    tmp = temporary_name(path)
-    try:
+    with atomic_write_all([path]) as (tmp,):
         yield tmp
-        os.replace(tmp, path)
+
+
+@contextmanager
+def atomic_write_all(paths: list[str | Path]) -> Iterator[list[Path]]:
+    """:func:`atomic_write` for several files: yield one temporary path each; rename
+    them onto ``paths`` (in order) only when the block has written every one of them."""
+    targets = [Path(p) for p in paths]
+    for path in targets:
+        check_replaceable(path, "cannot write", OutputError)
+    temps = [temporary_name(path) for path in targets]
+    try:
+        yield temps
+        for tmp, path in zip(temps, targets, strict=True):
+            os.replace(tmp, path)
     except OSError as exc:
-        raise OutputError(f"cannot write {path}: {_reason(exc)}") from None
+        raise OutputError(f"cannot write {targets[0]}: {_reason(exc)}") from None
     finally:
-        tmp.unlink(missing_ok=True)
+        for tmp in temps:
+            tmp.unlink(missing_ok=True)
 
 
 def read_manifest(folder: Path) -> dict[str, Any] | None:
@@ -182,6 +200,11 @@ class OutputFolder:
     def _commit(self, tmp: Path) -> None:
         previous = read_manifest(self.path)
         new = sorted(p.relative_to(tmp).as_posix() for p in tmp.rglob("*") if p.is_file())
+        for name in new:
+            if not _inside(self.path, str(Path(name).parent)):
+                raise OutputError(f"{self.option} {self.path}: {Path(name).parent} is a symlink "
+                                  "leading out of the folder; remove it (eots writes only "
+                                  "inside the output folder)")
         manifest = {"eots_manifest": 1, "command": self.command, "version": _version(),
                     "started": _now(), "finished": None, "complete": False, "files": new}
         try:

@@ -7,6 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
+from eots.io.paths import check_regular_file
 from eots.units import UnitError, unit_scale
 
 COVERAGE_TOLERANCE = 1e-9  # relative to the run's duration
@@ -32,12 +33,9 @@ def read_columns(path: Path | str, units: dict[str, str], si_units: dict[str, st
             scales[col] = unit_scale(unit, si_units[col], what=f"{path}: column {col!r}")
         except UnitError as exc:
             raise TableError(str(exc)) from None
+    check_regular_file(path, kind="a CSV file", error=TableError)
     try:
         frame = pd.read_csv(path)
-    except FileNotFoundError:
-        raise TableError(f"{path}: no such file") from None
-    except IsADirectoryError:
-        raise TableError(f"{path}: is a folder, not a CSV file") from None
     except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError,
             OSError) as exc:
         detail = " ".join(str(exc).split())

@@ -94,18 +94,19 @@ class Result:
         """Write CSV or Parquet, chosen by the extension; the scenario goes in a sidecar
         named after the file (``trace.csv`` → ``trace.csv.json``) for CSV and in the
         file's metadata for Parquet. Each file is written under a temporary name and
-        renamed when complete (:func:`eots.io.outputs.atomic_write`)."""
-        from eots.io.outputs import atomic_write
+        renamed when complete; a CSV and its sidecar are renamed together once both are
+        written (:func:`eots.io.outputs.atomic_write_all`), so a failed save never leaves
+        a trace beside the sidecar of another run."""
+        from eots.io.outputs import atomic_write, atomic_write_all
 
         path = Path(path)
         frame = self.to_frame()
         meta = json.dumps({"scenario": self.scenario, "meta": self.meta,
                            "success": self.success, "message": self.message}, default=str)
         if path.suffix == ".csv":
-            with atomic_write(sidecar(path)) as tmp:
-                tmp.write_text(meta)
-            with atomic_write(path) as tmp:
-                frame.to_csv(tmp, index=False, float_format="%.17g")
+            with atomic_write_all([path, sidecar(path)]) as (trace, side):
+                frame.to_csv(trace, index=False, float_format="%.17g")
+                side.write_text(meta)
         elif path.suffix in (".parquet", ".pq"):
             import pyarrow as pa
             import pyarrow.parquet as pq
