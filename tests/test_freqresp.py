@@ -83,7 +83,7 @@ def test_first_harmonic_phasor_drift_and_distortion() -> None:
 
 def test_bad_inputs_are_one_line_errors(loops) -> None:
     ideal, rig = loops
-    with pytest.raises(FrequencyResponseError, match="Nyquist frequency 500 Hz"):
+    with pytest.raises(FrequencyResponseError, match="Nyquist rate 500 Hz"):
         frequency_response(rig, frequencies=[10, 500], amplitudes=[0.1])
     with pytest.raises(FrequencyResponseError, match="amplitudes must be > 0"):
         frequency_response(ideal, frequencies=[10], amplitudes=[0.0])

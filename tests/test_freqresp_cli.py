@@ -48,7 +48,8 @@ def test_json_schema_and_plot(linear_args, tmp_path) -> None:
 
 
 @pytest.mark.parametrize(("extra", "message"), [
-    (["sine", "--frequencies", "10,600"], "at or above the rig's Nyquist frequency 500 Hz"),
+    (["sine", "--frequencies", "10,600"],
+     "test sine: 600 Hz is at or above the Nyquist rate 500 Hz"),
     (["sine", "--amplitude", "-1 N*m"], "amplitudes must be > 0"),
     (["sine", "--amplitude", "0.1 V"], "wrong dimension"),
     (["sine", "--fmin", "0.001", "--fmax", "1"], "needs a run of at least 8000 s"),

@@ -20,7 +20,7 @@ from pathlib import Path
 from typing import Any
 
 from eots.campaigns.cases import Case
-from eots.io.outputs import OutputError
+from eots.io.outputs import OutputError, atomic_write
 from eots.io.paths import check_regular_file
 
 
@@ -54,30 +54,35 @@ class Journal:
         discarded); with ``resume`` its cases must be the same.
         """
         finished: dict[int, dict[str, Any]] = {}
-        if self.path.exists() or self.path.is_symlink():
+        if self.path.is_symlink():
+            raise OutputError(f"campaign journal {self.path}: is a symlink; eots keeps its "
+                              "journal as a regular file beside --out (remove the link)")
+        if self.path.exists():
             check_regular_file(self.path, "campaign journal", "a campaign journal", OutputError)
-            if force and not resume:
-                header = {}
-            else:
+            try:
                 header, finished = self._read()
+            except OutputError:
+                if not force:
+                    raise
+                header = {}  # --force: a journal that is not one is started over
             if not resume and not force:
                 raise OutputError(
                     f"an unfinished campaign is in {self.path} ({len(finished)} of "
                     f"{header.get('total', '?')} runs done); add --resume to finish it or "
                     "--force to start over")
-            if resume and header.get("key") != self.key:
+            if resume and header and header.get("key") != self.key:
                 raise OutputError(
                     f"{self.path} holds a campaign with other cases (started by "
                     f"{header.get('command', '?')!r}); rerun that command with --resume, or "
                     "--force to start over")
-            if not resume:
+            if not resume or not header:
                 finished = {}
         try:
-            if finished:
-                self._file = self.path.open("a", encoding="utf-8")
-            else:
-                self._file = self.path.open("w", encoding="utf-8")
-                self._line({"key": self.key, "total": self.total, "command": self.command})
+            if not finished:  # a new journal: its header written whole, then appended to
+                head = {"key": self.key, "total": self.total, "command": self.command}
+                with atomic_write(self.path) as tmp:
+                    tmp.write_text(json.dumps(head) + "\n", encoding="utf-8")
+            self._file = self.path.open("a", encoding="utf-8")
         except OSError as exc:
             raise OutputError(f"cannot write {self.path}: {exc.strerror or exc}") from None
         return finished

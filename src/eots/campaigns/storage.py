@@ -16,6 +16,7 @@ from pathlib import Path
 import optuna
 
 from eots.io.outputs import existing_parent, unwritable
+from eots.io.paths import check_regular_file
 
 SQLITE_MAGIC = b"SQLite format 3\x00"
 HEARTBEAT_S = 30
@@ -35,6 +36,7 @@ def check_storage_file(path: Path) -> None:
     if path.is_dir():
         raise StorageError(f"{where} is a directory; give an SQLite file name, e.g. tuning.db")
     if path.exists():
+        check_regular_file(path, "--storage", "an SQLite file", StorageError)
         with path.open("rb") as fh:
             head = fh.read(len(SQLITE_MAGIC))
         if head and head != SQLITE_MAGIC:

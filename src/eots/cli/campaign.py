@@ -14,7 +14,7 @@ from typing import Annotated, get_type_hints
 
 import typer
 
-from eots.cli.commands import check_controller, fail, number_or_quantity
+from eots.cli.commands import check_controller, fail, number_or_quantity, one_axis_only
 from eots.cli.messages import announce_compiles, capped_workers, show_recorded
 
 campaign = typer.Typer(no_args_is_help=True, help="Many runs of one scenario: Monte Carlo, grid.")
@@ -39,6 +39,8 @@ Resume = Annotated[bool, typer.Option(
     "--resume", help="skip the runs an interrupted campaign into the same --out finished")]
 Force = Annotated[bool, typer.Option(
     "--force", help="discard an unfinished campaign's runs in OUT.incomplete.jsonl")]
+AllowLarge = Annotated[bool, typer.Option(
+    help="run even above 1e8 plant steps per run or 1e10 in all")]
 CONTROL_SUMMARY = ("rms_control_V", "control_variation_V_per_s")
 TRACKING_SUMMARY = ("rms_error_deg", "max_error_deg", *CONTROL_SUMMARY)
 CONNECT_TIMEOUT_S = 5
@@ -57,6 +59,7 @@ class Where:
     out: Out = None
     resume: Resume = False
     force: Force = False
+    allow_large: AllowLarge = False
 
 
 def _where_options(command: Callable[..., None]) -> Callable[..., None]:
@@ -144,10 +147,12 @@ def _scenario(scenario: str, controller: str, duration: str | None):
 
     check_controller(controller)
     try:
-        return load_scenario(scenario, controller,
+        base = load_scenario(scenario, controller,
                              overrides={"duration": duration} if duration else None)
     except ConfigError as exc:
         raise fail(str(exc)) from None
+    one_axis_only(base, "eots campaign")
+    return base
 
 
 def _pair(text: str | None, name: str) -> tuple[float, float] | None:
@@ -216,6 +221,7 @@ def _run(cases, where: Where, command: str, *, per_point: bool) -> None:
             check_file_target(where.out, "--out")
         except OutputError as exc:
             raise fail(str(exc)) from None
+    _check_work(cases, where.allow_large)
     processes = capped_workers(where.processes, "--processes")
     announce_compiles()  # the batch kernel compiles in this process, once per kind
     columns = _columns(cases[0].scenario)
@@ -260,6 +266,21 @@ def _run(cases, where: Where, command: str, *, per_point: bool) -> None:
     tables = [_points_table(frame, cases, columns)] if per_point else []
     for table in [*tables, _stats_table(summarize(frame, columns))]:
         _print_whole(table)
+
+
+def _check_work(cases, allow_large: bool) -> None:
+    """Refuse, before any run, a run or a campaign above the limits of
+    :mod:`eots.config.budget`, with the estimate."""
+    from eots.config.budget import check_run_size, check_total_work
+
+    try:
+        sizes = [check_run_size(c.scenario, allow_large=allow_large) for c in cases]
+        check_total_work("campaign", len(cases), sum(s.steps for s in sizes),
+                         allow_large=allow_large,
+                         hint="use fewer runs or grid values, a shorter --duration, or "
+                              "--allow-large")
+    except ValueError as exc:
+        raise fail(f"{exc}") from None
 
 
 def _columns(scenario) -> tuple[str, ...]:

@@ -17,7 +17,7 @@ import typer
 from eots.catalog import BUILTIN_CONTROLLER_IDS, names
 from eots.cli.messages import EXIT_DIVERGED, announce_compiles, fail
 
-__all__ = ["check_controller", "fail", "number_or_quantity", "register"]
+__all__ = ["check_controller", "fail", "number_or_quantity", "one_axis_only", "register"]
 
 TRACE_SUFFIXES = (".csv", ".parquet", ".pq")
 FIGURE_SUFFIXES = (".png", ".pdf", ".svg")
@@ -37,6 +37,14 @@ def check_controller(controller: str) -> None:
 
     if controller not in controller_ids():
         raise fail(f"unknown controller {controller!r}; valid: {', '.join(controller_ids())}")
+
+
+def one_axis_only(scenario, command: str) -> None:
+    """Refuse a two-axis scenario for a command that measures one axis."""
+    if hasattr(scenario, "axes"):
+        raise fail(f"{command} supports one-axis scenarios only; {scenario.name!r} is a "
+                   "two-axis scenario ([[axes]]): run it with `eots run` or `eots report "
+                   "stabilization`")
 
 
 def check_output(path: Path | None, suffixes: tuple[str, ...], option: str) -> None:
@@ -80,7 +88,7 @@ def run(
     plot: Annotated[Path | None, typer.Option(help="figure file, .png, .pdf or .svg")] = None,
     as_json: Annotated[bool, typer.Option("--json", help="print metrics as JSON")] = False,
     allow_large: Annotated[bool, typer.Option(
-        help="run even above 1e8 plant steps or 2 GiB of logs")] = False,
+        help="run even above 1e8 plant steps, 2 GiB of logs or 1 GiB of input tables")] = False,
 ) -> None:
     """Simulate one scenario with one controller and print its metrics.
 
@@ -92,6 +100,7 @@ def run(
     check_output(plot, FIGURE_SUFFIXES, "--plot")
     announce_compiles()
     from eots.analysis.metrics import summary
+    from eots.config.budget import check_run_size
     from eots.config.presets import ConfigError, load_scenario, read_toml
     from eots.io.outputs import OutputError
     from eots.sim.simulate import simulate
@@ -99,6 +108,7 @@ def run(
     try:
         overrides = read_toml(config) if config else None
         sc = load_scenario(scenario, controller, gains=gains, overrides=overrides)
+        check_run_size(sc, allow_large=allow_large)  # before the input tables are sampled
         result = simulate(sc, throw=False, allow_large=allow_large)
     except (ConfigError, ValueError) as exc:
         raise fail(str(exc)) from None

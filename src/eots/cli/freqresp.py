@@ -10,7 +10,7 @@ from typing import Annotated
 
 import typer
 
-from eots.cli.commands import check_controller, fail
+from eots.cli.commands import check_controller, fail, one_axis_only
 
 DEFAULT_AMPLITUDE = {"reference": "0.1 deg", "disturbance": "0.1 N*m"}
 
@@ -94,6 +94,7 @@ def freqresp(
         log_frequencies,
     )
     from eots.analysis.freqresp.excitation import INPUTS
+    from eots.analysis.freqresp.sweep import check_sweep, sweep_work
     from eots.cli.commands import FIGURE_SUFFIXES, check_output
     from eots.config.presets import ConfigError, load_axis, load_scenario, read_toml
 
@@ -103,15 +104,21 @@ def freqresp(
     if background not in ("quiet", "scenario"):
         raise fail(f"--background {background!r}: valid: quiet, scenario")
     check_output(plot, FIGURE_SUFFIXES, "--plot")
-    amplitudes = parse_amplitudes(amplitude or DEFAULT_AMPLITUDE[input], input)
+    amplitudes = parse_amplitudes(amplitude if amplitude is not None
+                                  else DEFAULT_AMPLITUDE[input], input)
     try:
-        freqs = parse_frequencies(frequencies) if frequencies else \
+        freqs = parse_frequencies(frequencies) if frequencies is not None else \
             list(log_frequencies(fmin, fmax, points))
         rule = SettleRule(max_duration=max_duration)
         overrides = read_toml(config) if config else None
         sc = load_scenario(scenario, controller, gains=gains, overrides=overrides)
+        one_axis_only(sc, "eots freqresp")
         if axis:
             sc = sc.with_(axis=load_axis(axis), nominal=None)
+        check_sweep(sc, input, output, freqs, amplitudes, rule)
+        work = sweep_work(sc, freqs, amplitudes, rule)
+        typer.echo(f"sweep: {len(freqs) * len(amplitudes)} runs, at least {work:.3g} plant "
+                   f"steps (more where a run must settle longer)", err=True)
         responses = frequency_response(sc, input=input, output=output, frequencies=freqs,
                                        amplitudes=amplitudes, rule=rule,
                                        background=background, jobs=jobs)
@@ -132,8 +139,13 @@ def freqresp(
                        f"{', '.join(unsettled)} Hz (amplitude {r.amplitude:g})", err=True)
     if plot:
         from eots.analysis.freqresp.plot import bode
+        from eots.io.outputs import OutputError, atomic_write
 
-        bode(responses).savefig(plot, dpi=120)
+        try:
+            with atomic_write(plot) as tmp:
+                bode(responses).savefig(tmp, dpi=120)
+        except OutputError as exc:
+            raise fail(str(exc)) from None
     if as_json:
         docs = [r.to_dict() for r in responses]
         typer.echo(json.dumps(docs[0] if len(docs) == 1 else docs, indent=1))

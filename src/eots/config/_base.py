@@ -15,11 +15,11 @@ class Model(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
 
-def _converter(si_unit: str):
+def _converter(si_unit: str, *, bare_is_si: bool = False):
     def convert(value: Any, info: ValidationInfo) -> Any:
         wanted = (info.context or {}).get("require_units", False)
-        require = wanted is True or (isinstance(wanted, set | frozenset)
-                                     and info.field_name in wanted)
+        require = not bare_is_si and (wanted is True or (isinstance(wanted, set | frozenset)
+                                                         and info.field_name in wanted))
         if isinstance(value, bool):
             raise ValueError(f"expected a quantity such as \"1 {si_unit}\", got the boolean "
                              f"{str(value).lower()}")
@@ -38,6 +38,12 @@ def _converter(si_unit: str):
 def Dimensional(si_unit: str) -> Any:
     """A float stored in ``si_unit``; accepts ``"<number> <unit>"`` strings (pint)."""
     return Annotated[float, _converter(si_unit)]
+
+
+def Gain(si_unit: str) -> Any:
+    """A controller gain stored in ``si_unit``: ``"2500 1/s**2"`` is converted, and a bare
+    number is SI in files too (docs/configuration.md)."""
+    return Annotated[float, _converter(si_unit, bare_is_si=True)]
 
 
 def _unit_checker(si_unit: str):

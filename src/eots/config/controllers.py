@@ -1,8 +1,9 @@
 """Controller gains, validated against the theory's ranges (docs/model.md §2–3, docs/baselines.md).
 
-Gains are in SI (radians). A gain outside the range the stability proof needs is an
-error, not a warning. Defaults are *not* the paper's (it gives none): presets state
-where each value comes from.
+Gains are in SI (radians): a bare number is SI, and a gain with a fixed unit may carry
+it (``kp = "2500 1/s**2"``, ``coulomb_ff = "0.5 N*m"``; docs/configuration.md). A gain
+outside the range the stability proof needs is an error, not a warning. Defaults are
+*not* the paper's (it gives none): presets state where each value comes from.
 """
 
 from __future__ import annotations
@@ -11,7 +12,7 @@ from typing import Literal
 
 from pydantic import Field, model_validator
 
-from eots.config._base import Model
+from eots.config._base import Gain, Model
 
 
 class BoundaryLayer(Model):
@@ -43,7 +44,7 @@ class Estimation(Model):
     compensation: bool = True
     adaptation: bool = True
     projection: bool = False
-    delta_bound: float = Field(default=2.0, gt=0, description="δ, N m")
+    delta_bound: Gain("N*m") = Field(default=2.0, gt=0, description="δ, N m")
     mu0: float = Field(default=1.0, ge=0)
     nu0: float = Field(default=1.0, ge=0)
     delta0: float = 0.0
@@ -91,12 +92,12 @@ class PIDGains(Model):
     """
 
     kind: Literal["pid"] = "pid"
-    kp: float = Field(ge=0, description="1/s²")
-    ki: float = Field(ge=0, description="1/s³")
-    kd: float = Field(ge=0, description="1/s")
-    coulomb_ff: float = Field(default=0.0, ge=0)
-    viscous_ff: float = Field(default=0.0, ge=0)
-    ff_width: float = Field(default=1e-3, gt=0)
+    kp: Gain("1/s**2") = Field(ge=0, description="1/s²")
+    ki: Gain("1/s**3") = Field(ge=0, description="1/s³")
+    kd: Gain("1/s") = Field(ge=0, description="1/s")
+    coulomb_ff: Gain("N*m") = Field(default=0.0, ge=0)
+    viscous_ff: Gain("N*m*s/rad") = Field(default=0.0, ge=0)
+    ff_width: Gain("rad/s") = Field(default=1e-3, gt=0)
 
     @model_validator(mode="after")
     def _routh(self) -> PIDGains:

@@ -17,6 +17,7 @@ import numpy as np
 from pydantic import BeforeValidator, Discriminator, Field, Tag, model_validator
 
 from eots.config._base import Dimensional, Model
+from eots.config.sampling import check_below_nyquist
 from eots.io.tables import TableError, read_columns
 
 AXES = ("roll", "pitch", "yaw")  # base rates ω_x, ω_y, ω_z (docs/gimbal.md §1)
@@ -322,12 +323,9 @@ class Gyro(Model):
 
 
 def check_gyro(gyro: Gyro, sample_period: float, field: str = "gyro") -> None:
-    """Raise a one-line ValueError when the gyro bandwidth is at or above Nyquist, 1/(2 Ts)."""
-    nyquist = 0.5 / sample_period
-    if gyro.bandwidth >= nyquist:
-        raise ValueError(f"{field}.bandwidth: {gyro.bandwidth:g} Hz is at or above the Nyquist "
-                         f"rate {nyquist:g} Hz of the {sample_period * 1e3:g} ms sample period; "
-                         f"use a bandwidth below {nyquist:g} Hz")
+    """Raise a one-line ValueError when the gyro bandwidth is at or above Nyquist, 1/(2 Ts)
+    (:func:`eots.config.sampling.check_below_nyquist`)."""
+    check_below_nyquist(f"{field}.bandwidth", gyro.bandwidth, sample_period, "sample period")
 
 
 # --- presets ----------------------------------------------------------------------------

@@ -18,6 +18,7 @@ from eots.config._base import Dimensional, Model
 from eots.config.gimbal import BaseMotion, ConstantBaseMotion, Gimbal, Gyro, check_gyro
 from eots.config.plant import Axis
 from eots.config.rig import Rig, Solver
+from eots.config.sampling import check_scenario_sampling
 from eots.config.scenario import GainsField, ReferenceField
 from eots.config.signals import Disturbance
 
@@ -97,6 +98,7 @@ class GimbalScenario(Model):
         if self.solver.refine is not None:
             raise ValueError("solver.refine: the two-axis engine takes fixed steps only; "
                              "remove it")
+        check_scenario_sampling(self)
         return self
 
     @property

@@ -178,7 +178,7 @@ def load_scenario(name_or_path: str | Path, controller: str = "nftsm", *,
     configuration); ``overrides`` is merged table by table (e.g.
     ``{"rig": {"drive_limit": "24 V"}}``).
     """
-    data = _merge(scenario_data(name_or_path, controller, gains), overrides or {})
+    data = preset_names(_merge(scenario_data(name_or_path, controller, gains), overrides or {}))
     if is_gimbal_data(data):  # two axes (docs/gimbal.md): a GimbalScenario
         from eots.config.gimbal_scenario import GimbalScenario
 
@@ -186,6 +186,33 @@ def load_scenario(name_or_path: str | Path, controller: str = "nftsm", *,
     scenario = validate(Scenario, data, f"scenario {name_or_path!s}")
     scenario.axis.friction.warn_if_no_stribeck_dip(f"scenario {scenario.name!r}")
     return scenario
+
+
+def preset_names(data: dict[str, Any]) -> dict[str, Any]:
+    """Scenario data with a preset name in place of a preset's table replaced by that
+    table, wherever one is accepted (``axis``, ``nominal``, ``gimbal``, ``base_motion``,
+    ``axes[i].axis``), so ``axis = "frictionless"`` in ``--config`` reads as in a file."""
+    from eots.config.gimbal import _preset, base_motion_data
+
+    def expanded(field: str, name: str, load) -> dict[str, Any]:
+        try:
+            return load(name)
+        except ConfigError as exc:
+            raise ConfigError(f"{field}: {exc}") from None
+
+    data = dict(data)
+    for field in ("axis", "nominal"):
+        if isinstance(data.get(field), str):
+            data[field] = expanded(field, data[field], axis_data)
+    if isinstance(data.get("gimbal"), str):
+        data["gimbal"] = expanded("gimbal", data["gimbal"], lambda n: _preset("gimbal", n)[1])
+    if isinstance(data.get("base_motion"), str):
+        data["base_motion"] = expanded("base_motion", data["base_motion"], base_motion_data)
+    if isinstance(data.get("axes"), list):
+        data["axes"] = [dict(a, axis=expanded(f"axes[{i}].axis", a["axis"], axis_data))
+                        if isinstance(a, dict) and isinstance(a.get("axis"), str) else a
+                        for i, a in enumerate(data["axes"])]
+    return data
 
 
 def _merge(a: dict[str, Any], b: dict[str, Any]) -> dict[str, Any]:

@@ -10,6 +10,7 @@ from eots.config._base import Dimensional, Model
 from eots.config.controllers import gains_models
 from eots.config.plant import Axis
 from eots.config.rig import Rig, Solver
+from eots.config.sampling import check_scenario_sampling
 from eots.config.signals import (
     Disturbance,
     RampReference,
@@ -64,6 +65,7 @@ class Scenario(Model):
             raise ValueError("solver.refine applies to rig.mode = 'ideal' only (the rig's "
                              "controller is sampled); remove it")
         self._tables_cover_the_run()
+        check_scenario_sampling(self)
         message = start_limit_error(self)
         if message is not None:
             raise ValueError(message)

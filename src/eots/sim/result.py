@@ -123,7 +123,9 @@ class Result:
     @classmethod
     def load(cls, path: str | Path) -> Result:
         """Read a file written by :meth:`save`."""
-        path = Path(path)
+        from eots.io.paths import check_regular_file
+
+        path = check_regular_file(path, kind="a trace file")
         info: dict[str, Any] = {}
         if path.suffix == ".csv":
             frame = pd.read_csv(path)

@@ -32,7 +32,12 @@ from eots.analysis.freqresp.excitation import (
     SettleRule,
 )
 from eots.analysis.freqresp.point import Point, measure_all
+from eots.config.budget import RunTooLarge, check_total_work
+from eots.config.sampling import check_below_nyquist, plant_step
 from eots.config.scenario import Scenario
+
+#: frequencies × amplitudes of one sweep (each is a run of its own)
+MAX_RUNS = 1000
 
 
 @dataclass(frozen=True)
@@ -135,6 +140,14 @@ def log_frequencies(fmin: float, fmax: float, points: int) -> np.ndarray:
     return np.geomspace(fmin, fmax, points)
 
 
+def sweep_work(scenario: Scenario, frequencies: Sequence[float], amplitudes: Sequence[float],
+               rule: SettleRule) -> float:
+    """Plant steps of every first run (S + 2 W periods, :meth:`SettleRule.shortest_run`):
+    the least the sweep costs; a run that does not settle doubles S, up to max_duration."""
+    step = plant_step(scenario.solver, scenario.rig)
+    return len(amplitudes) * sum(rule.shortest_run(f) for f in frequencies) / step
+
+
 def check_sweep(scenario: Scenario, input: str, output: str, frequencies: Sequence[float],
                 amplitudes: Sequence[float], rule: SettleRule) -> None:
     """One-line errors for a sweep that cannot be run (docs/frequency.md §4)."""
@@ -142,6 +155,10 @@ def check_sweep(scenario: Scenario, input: str, output: str, frequencies: Sequen
         raise FrequencyResponseError(f"unknown input {input!r}; valid: {', '.join(INPUTS)}")
     if output not in OUTPUTS:
         raise FrequencyResponseError(f"unknown output {output!r}; valid: {', '.join(OUTPUTS)}")
+    if not isinstance(scenario, Scenario):
+        raise FrequencyResponseError(
+            f"the frequency response is measured on one-axis scenarios only; "
+            f"{getattr(scenario, 'name', '?')!r} is a two-axis scenario")
     if len(frequencies) == 0 or len(amplitudes) == 0:
         raise FrequencyResponseError("need at least one frequency and one amplitude")
     for f in frequencies:
@@ -152,12 +169,21 @@ def check_sweep(scenario: Scenario, input: str, output: str, frequencies: Sequen
             raise FrequencyResponseError(
                 f"amplitudes must be > 0 {INPUT_UNITS[input]}; got {a:g}")
     if scenario.rig.mode == "rig":
-        nyquist = 0.5 / scenario.rig.sample_period
-        high = max(frequencies)
-        if high >= nyquist:
-            raise FrequencyResponseError(
-                f"{high:g} Hz is at or above the rig's Nyquist frequency {nyquist:g} Hz "
-                f"(sample period {scenario.rig.sample_period:g} s); use frequencies below it")
+        step, sampler = scenario.rig.sample_period, "controller sample period (rig.sample_period)"
+    else:
+        step, sampler = scenario.solver.step, "plant step (solver.step)"
+    check_below_nyquist("test sine", max(frequencies), step, sampler, FrequencyResponseError)
+    runs = len(frequencies) * len(amplitudes)
+    work = sweep_work(scenario, frequencies, amplitudes, rule)
+    if runs > MAX_RUNS:
+        raise FrequencyResponseError(
+            f"{len(frequencies)} frequencies × {len(amplitudes)} amplitudes are {runs} runs "
+            f"(limit {MAX_RUNS}) of at least {work:.3g} plant steps in all; give fewer "
+            "frequencies")
+    try:
+        check_total_work("sweep", runs, work, hint="give fewer or higher frequencies")
+    except RunTooLarge as exc:
+        raise FrequencyResponseError(str(exc)) from None
     low = min(frequencies)
     need = rule.shortest_run(low)
     if need > rule.max_duration:
