@@ -106,6 +106,8 @@ def codegen(
                 write(code, staging)
         except (CodegenError, OutputError) as exc:
             raise fail(str(exc)) from None
+        except OSError as exc:  # full disk while staging: nothing was moved into --out
+            raise fail(f"--out {out}: cannot write ({exc.strerror or exc})") from None
         header, source = out / code.header_name, out / code.source_name
         if compiler is None:
             typer.echo("warning: no C compiler found: the files were not test-compiled", err=True)

@@ -64,6 +64,8 @@ def frequency(
                   progress=lambda what: typer.echo(what, err=True))
     except (ConfigError, FrequencyResponseError, ValueError) as exc:  # OutputError included
         raise fail(str(exc)) from None
+    except OSError as exc:  # full disk while staging: nothing was moved into --out
+        raise fail(f"--out {out}: cannot write ({exc.strerror or exc})") from None
     typer.echo(f"wrote {out / 'frequency.html'} and {len(folder.files)} files (listed in "
                f"{out / 'eots-manifest.json'})")
 

@@ -216,8 +216,13 @@ def preset_names(data: dict[str, Any]) -> dict[str, Any]:
 
 
 def _merge(a: dict[str, Any], b: dict[str, Any]) -> dict[str, Any]:
+    """``b`` merged into ``a`` table by table; a table of another ``kind`` (a table base
+    motion over sines) replaces the old one instead of mixing their keys."""
     out = dict(a)
     for k, v in b.items():
-        out[k] = _merge(out[k], v) if isinstance(v, dict) and isinstance(out.get(k), dict) else v
+        old = out.get(k)
+        same = isinstance(v, dict) and isinstance(old, dict) and v.get("kind", old.get("kind")) \
+            == old.get("kind")
+        out[k] = _merge(old, v) if same else v
     return out
 
