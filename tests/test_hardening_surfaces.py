@@ -539,3 +539,20 @@ def test_unknown_preset_names_in_a_config(tmp_path, scenario, config, pattern) -
 def test_base_motion_preset_name_in_a_two_axis_config() -> None:
     sc = load("stab-ship", base_motion="vehicle")
     assert sc.base_motion == load("stab-vehicle").base_motion
+
+
+@pytest.mark.parametrize("args,pattern", [
+    (["campaign", "grid", "step", "--set", "rig.drive_limit=24"],
+     r"rig\.drive_limit: needs a unit, e\.g\. \"24\.0 V\""),
+    (["freqresp", "sine", "--amplitude", "0.1"],
+     r"--amplitude: needs a unit, e\.g\. \"0\.1 N\*m\""),
+])
+def test_a_dimensional_flag_value_needs_its_unit(args, pattern) -> None:
+    assert_error(invoke(*args), 2, pattern)
+
+
+def test_a_bare_gain_in_a_grid_is_si(tmp_path) -> None:
+    done = invoke("campaign", "grid", "step", "--controller", "pid", "--duration", "0.05 s",
+                  "--set", "controller.kp=2500,3000", "--out", tmp_path / "g.csv")
+    assert done.exit_code == 0, done.output
+    assert list(pd.read_csv(tmp_path / "g.csv")["controller.kp"]) == [2500.0, 3000.0]

@@ -128,7 +128,8 @@ def grid(
     *,
     where: Where,
 ) -> None:
-    """Every combination of the values given (numbers are SI; '24 V' carries a unit).
+    """Every combination of the values given ('24 V': a dimensional value carries its unit;
+    gains and dimensionless values are plain numbers, SI).
 
     Prints one row per grid point, then the statistics over the points.
     """
@@ -136,7 +137,9 @@ def grid(
 
     base = _scenario(scenario, controller, duration)
     try:
-        cases = make_grid(base, dict(_assignment(p) for p in param))
+        assignments = dict(_assignment(p) for p in param)
+        _as_typed(base, assignments)
+        cases = make_grid(base, assignments)
     except ValueError as exc:
         raise fail(str(exc)) from None
     _run(cases, where, f"eots campaign grid {scenario}", per_point=True)
@@ -153,6 +156,18 @@ def _scenario(scenario: str, controller: str, duration: str | None):
         raise fail(str(exc)) from None
     one_axis_only(base, "eots campaign")
     return base
+
+
+def _as_typed(base, assignments: dict[str, list[float | str]]) -> None:
+    """Each bare number validated as the text it was typed as: a dimensional value
+    given without its unit is refused as in a file (``needs a unit``); gains and
+    dimensionless values are plain numbers (docs/configuration.md)."""
+    from eots.campaigns.cases import with_values
+
+    for path, values in assignments.items():
+        for value in values:
+            if isinstance(value, float):
+                with_values(base, {path: repr(value)})
 
 
 def _pair(text: str | None, name: str) -> tuple[float, float] | None:

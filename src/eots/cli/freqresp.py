@@ -24,14 +24,15 @@ def parse_list(text: str, option: str) -> list[str]:
 
 
 def parse_amplitudes(text: str, input: str) -> list[float]:
-    """``0.01deg,0.1deg`` → SI floats (rad or N m); bare numbers are SI."""
+    """``0.01deg,0.1deg`` → SI floats (rad or N m); a bare number is an error (text
+    carries its unit, docs/configuration.md)."""
     from eots.analysis.freqresp.excitation import INPUT_UNITS
     from eots.units import UnitError, to_si
 
     out = []
     for item in parse_list(text, "--amplitude"):
         try:
-            value = to_si(_number_or_text(item), INPUT_UNITS[input], what="--amplitude")
+            value = to_si(item, INPUT_UNITS[input], what="--amplitude")
         except UnitError as exc:
             raise fail(str(exc)) from None
         if not (math.isfinite(value) and value > 0):
@@ -49,13 +50,6 @@ def parse_frequencies(text: str) -> list[float]:
         except ValueError:
             raise fail(f"--frequencies: {item!r} is not a number (Hz)") from None
     return out
-
-
-def _number_or_text(item: str) -> float | str:
-    try:
-        return float(item)
-    except ValueError:
-        return item
 
 
 def freqresp(

@@ -24,6 +24,8 @@ def _converter(si_unit: str, *, bare_is_si: bool = False):
             raise ValueError(f"expected a quantity such as \"1 {si_unit}\", got the boolean "
                              f"{str(value).lower()}")
         if isinstance(value, str):
+            if bare_is_si and _plain_number(value) is not None:
+                return _plain_number(value)
             try:
                 return to_si(value, si_unit, what=info.field_name or "value")
             except UnitError as exc:
@@ -33,6 +35,14 @@ def _converter(si_unit: str, *, bare_is_si: bool = False):
         return value
 
     return BeforeValidator(convert)
+
+
+def _plain_number(text: str) -> float | None:
+    """``float(text)`` for text that is a number alone (``"2500"``), else ``None``."""
+    try:
+        return float(text)
+    except ValueError:
+        return None
 
 
 def Dimensional(si_unit: str) -> Any:
