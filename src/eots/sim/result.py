@@ -125,7 +125,10 @@ class Result:
         """Read a file written by :meth:`save`."""
         from eots.io.paths import check_regular_file
 
-        path = check_regular_file(path, kind="a trace file")
+        path = Path(path)
+        if path.suffix not in (".csv", ".parquet", ".pq"):
+            raise ValueError(f"{path}: unknown extension {path.suffix!r}; use .csv or .parquet")
+        check_regular_file(path, kind="a trace file")
         info: dict[str, Any] = {}
         if path.suffix == ".csv":
             frame = pd.read_csv(path)
@@ -140,8 +143,6 @@ class Result:
             raw = (table.schema.metadata or {}).get(b"eots")
             info = json.loads(raw) if raw else {}
             frame = table.to_pandas()
-        else:
-            raise ValueError(f"{path}: unknown extension {path.suffix!r}; use .csv or .parquet")
         signals = {_name(c): frame[c].to_numpy(dtype=float) for c in frame.columns}
         return cls(signals, info.get("scenario", {}), info.get("meta", {}),
                    success=info.get("success", True), message=info.get("message", ""))
