@@ -15,15 +15,17 @@ class Model(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
 
-def _converter(si_unit: str):
+def _converter(si_unit: str, *, bare_is_si: bool = False):
     def convert(value: Any, info: ValidationInfo) -> Any:
         wanted = (info.context or {}).get("require_units", False)
-        require = wanted is True or (isinstance(wanted, set | frozenset)
-                                     and info.field_name in wanted)
+        require = not bare_is_si and (wanted is True or (isinstance(wanted, set | frozenset)
+                                                         and info.field_name in wanted))
         if isinstance(value, bool):
             raise ValueError(f"expected a quantity such as \"1 {si_unit}\", got the boolean "
                              f"{str(value).lower()}")
         if isinstance(value, str):
+            if bare_is_si and _plain_number(value) is not None:
+                return _plain_number(value)
             try:
                 return to_si(value, si_unit, what=info.field_name or "value")
             except UnitError as exc:
@@ -35,9 +37,23 @@ def _converter(si_unit: str):
     return BeforeValidator(convert)
 
 
+def _plain_number(text: str) -> float | None:
+    """``float(text)`` for text that is a number alone (``"2500"``), else ``None``."""
+    try:
+        return float(text)
+    except ValueError:
+        return None
+
+
 def Dimensional(si_unit: str) -> Any:
     """A float stored in ``si_unit``; accepts ``"<number> <unit>"`` strings (pint)."""
     return Annotated[float, _converter(si_unit)]
+
+
+def Gain(si_unit: str) -> Any:
+    """A controller gain stored in ``si_unit``: ``"2500 1/s**2"`` is converted, and a bare
+    number is SI in files too (docs/configuration.md)."""
+    return Annotated[float, _converter(si_unit, bare_is_si=True)]
 
 
 def _unit_checker(si_unit: str):

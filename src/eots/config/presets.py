@@ -19,12 +19,11 @@ from eots.config._base import first_error_line
 from eots.config.gimbal_presets import gimbal_scenario_data, is_gimbal_data
 from eots.config.plant import Axis
 from eots.config.scenario import Scenario
+from eots.io.paths import check_regular_file, not_regular
 
 
 class ConfigError(ValueError):
     """A configuration file or preset that cannot be used, in one line."""
-
-
 
 
 def axis_names() -> list[str]:
@@ -41,14 +40,10 @@ def gains_families() -> list[str]:
 
 def read_toml(path: Path | str) -> dict[str, Any]:
     """The TOML document at ``path``; one-line errors for a missing, unreadable or bad file."""
-    path = Path(path)
+    path = check_regular_file(path, kind="a TOML file", error=ConfigError)
     try:
         with path.open("rb") as fh:
             return tomllib.load(fh)
-    except FileNotFoundError:
-        raise ConfigError(f"{path}: no such file") from None
-    except IsADirectoryError:
-        raise ConfigError(f"{path}: is a folder, not a TOML file") from None
     except OSError as exc:
         raise ConfigError(f"{path}: cannot read ({exc.strerror or exc})") from None
     except UnicodeDecodeError:
@@ -84,8 +79,9 @@ def resolve_preset(kind: str, name_or_path: str | Path) -> Path:
     what = KIND_NAMES[kind]
     if is_path(name_or_path):
         path = Path(name_or_path)
-        if not path.is_file():
-            reason = "no such file" if not path.exists() else "not a file"
+        reason = not_regular(path)
+        if reason is not None:
+            reason += "" if reason == "no such file" else ", not a file"
             raise ConfigError(f"{path}: {reason} (read as a path, not as {what} preset name, "
                               "because it contains a path separator or ends in .toml)")
         return path
@@ -182,7 +178,7 @@ def load_scenario(name_or_path: str | Path, controller: str = "nftsm", *,
     configuration); ``overrides`` is merged table by table (e.g.
     ``{"rig": {"drive_limit": "24 V"}}``).
     """
-    data = _merge(scenario_data(name_or_path, controller, gains), overrides or {})
+    data = preset_names(_merge(scenario_data(name_or_path, controller, gains), overrides or {}))
     if is_gimbal_data(data):  # two axes (docs/gimbal.md): a GimbalScenario
         from eots.config.gimbal_scenario import GimbalScenario
 
@@ -192,9 +188,41 @@ def load_scenario(name_or_path: str | Path, controller: str = "nftsm", *,
     return scenario
 
 
+def preset_names(data: dict[str, Any]) -> dict[str, Any]:
+    """Scenario data with a preset name in place of a preset's table replaced by that
+    table, wherever one is accepted (``axis``, ``nominal``, ``gimbal``, ``base_motion``,
+    ``axes[i].axis``), so ``axis = "frictionless"`` in ``--config`` reads as in a file."""
+    from eots.config.gimbal import _preset, base_motion_data
+
+    def expanded(field: str, name: str, load) -> dict[str, Any]:
+        try:
+            return load(name)
+        except ConfigError as exc:
+            raise ConfigError(f"{field}: {exc}") from None
+
+    data = dict(data)
+    for field in ("axis", "nominal"):
+        if isinstance(data.get(field), str):
+            data[field] = expanded(field, data[field], axis_data)
+    if isinstance(data.get("gimbal"), str):
+        data["gimbal"] = expanded("gimbal", data["gimbal"], lambda n: _preset("gimbal", n)[1])
+    if isinstance(data.get("base_motion"), str):
+        data["base_motion"] = expanded("base_motion", data["base_motion"], base_motion_data)
+    if isinstance(data.get("axes"), list):
+        data["axes"] = [dict(a, axis=expanded(f"axes[{i}].axis", a["axis"], axis_data))
+                        if isinstance(a, dict) and isinstance(a.get("axis"), str) else a
+                        for i, a in enumerate(data["axes"])]
+    return data
+
+
 def _merge(a: dict[str, Any], b: dict[str, Any]) -> dict[str, Any]:
+    """``b`` merged into ``a`` table by table; a table of another ``kind`` (a table base
+    motion over sines) replaces the old one instead of mixing their keys."""
     out = dict(a)
     for k, v in b.items():
-        out[k] = _merge(out[k], v) if isinstance(v, dict) and isinstance(out.get(k), dict) else v
+        old = out.get(k)
+        same = isinstance(v, dict) and isinstance(old, dict) and v.get("kind", old.get("kind")) \
+            == old.get("kind")
+        out[k] = _merge(old, v) if same else v
     return out
 
