@@ -27,9 +27,9 @@ import numpy as np
 
 from eots import load_scenario, simulate
 from eots.config.plant import StribeckWarning
+from eots.sim import engine, engine_azel
 from eots.sim.engine import N_LOG, N_PLANT
 from eots.sim.engine_azel import AXIS_COLUMNS, AZEL_SHARED_COLUMNS, N_AZEL
-from eots.sim.kernels import kernels_for
 from eots.sim.packing import pack, pack_rig, pack_steps
 from eots.sim.packing_azel import pack_azel, pack_azel_rig
 from eots.sim.running_metrics import NO_MEASURES
@@ -77,12 +77,10 @@ def single_kernel(sc):
     steps = pack_steps(h, n, every, sc.solver.max_rate)
     rig = pack_rig(sc.rig, sc.controller_model, substeps, n)
     logs = np.empty((N_LOG + len(k.kind.states), n * substeps // every + 1))
-    kernels = kernels_for(k.kind)
-
     def run():
         X = np.zeros(N_PLANT + len(k.kind.states))
         X[N_PLANT:] = k.state0
-        kernels.run_rig(X, k.plant, k.controller, k.signals, steps, rig, logs, NO_MEASURES)
+        engine.run_rig(X, k.plant, k.controller, k.signals, steps, rig, logs, NO_MEASURES)
 
     return run
 
@@ -100,14 +98,12 @@ def double_kernel(sc):
     rig_a, rig_e, sensors = pack_azel_rig(sc, substeps, n)
     rows = len(AZEL_SHARED_COLUMNS) + 2 * (len(AXIS_COLUMNS) + n_c)
     logs = np.empty((rows, n * substeps // every + 1))
-    kernels = kernels_for(k.kind)
-
     def run():
         X = np.zeros(N_AZEL + 2 * n_c)
         X[8] = 1.0
         X[N_AZEL:] = k.state0
-        kernels.run_azel_rig(X, k.plant, k.controllers, k.signals, steps, rig_a, rig_e,
-                             sensors, logs)
+        engine_azel.run_azel_rig(X, k.plant, k.controllers, k.signals, steps, rig_a, rig_e,
+                                 sensors, logs)
 
     return run
 

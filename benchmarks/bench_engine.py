@@ -41,8 +41,8 @@ from plain_model import PlainLoop, rk4
 from eots import load_scenario, simulate
 from eots.config.controllers import NFTSMGains, PIDGains
 from eots.config.plant import StribeckWarning
+from eots.sim import engine
 from eots.sim.engine import N_LOG, N_PLANT
-from eots.sim.kernels import kernels_for
 from eots.sim.packing import pack, pack_steps
 from eots.sim.running_metrics import NO_MEASURES
 
@@ -93,7 +93,7 @@ def kernel_only(sc):
     every = round(sc.solver.log_period / sc.solver.step)
     logs = np.empty((N_LOG + k.state0.size, n // every + 1))
     steps = pack_steps(sc.solver.step, n, every, sc.solver.max_rate)
-    run_ideal = kernels_for(k.kind).run_ideal
+    run_ideal = engine.run_ideal
 
     def run():
         X = np.zeros(N_PLANT + k.state0.size)

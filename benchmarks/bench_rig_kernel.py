@@ -1,6 +1,6 @@
 """Rig kernel alone, for quick iterations: `python benchmarks/bench_rig_kernel.py`.
 
-Times ``kernels_for(kind).run_rig`` on a preset (default ``sine`` with NFTSM: 60 s,
+Times ``eots.sim.engine.run_rig`` on a preset (default ``sine`` with NFTSM: 60 s,
 1 kHz sampling, 10 plant steps per sample, 600 000 plant steps) without ``simulate``'s
 packing and Result, and prints the median wall and CPU (thread) time, CPU ns per plant
 step, the load average, and a digest of the logs and final state (equal digests:
@@ -29,7 +29,7 @@ import numpy as np
 warnings.simplefilter("ignore")
 from eots import load_scenario
 from eots.sim.engine import N_LOG, N_PLANT
-from eots.sim.kernels import kernels_for
+from eots.sim import engine, engine_azel
 from eots.sim.packing import pack, pack_rig, pack_steps
 try:  # the running measures' argument (engines since the batch kernel)
     from eots.sim.running_metrics import NO_MEASURES
@@ -47,8 +47,7 @@ every = max(1, round(sc.solver.log_period / h))
 logs = np.empty((N_LOG + k.state0.size, n * substeps // every + 1))
 steps = pack_steps(h, n, every, sc.solver.max_rate)
 rig = pack_rig(sc.rig, sc.controller_model, substeps, n)
-mod = kernels_for(k.kind)
-run_rig = mod.run_rig
+run_rig = engine.run_rig
 def run():
     X = np.zeros(N_PLANT + k.state0.size)
     X[0], X[1] = sc.initial_angle, sc.initial_rate
