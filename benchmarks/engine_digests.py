@@ -89,7 +89,31 @@ def main() -> int:
           f"{len(differ)} differ, {len(missing)} runs missing")
     for run, sig in differ[:40]:
         print(f"  {run} {sig}")
+    print(table(doc["runs"], other["runs"]))
     return 1 if differ or missing else 0
+
+
+def table(now: dict, before: dict) -> str:
+    """Markdown: per preset and controller, the signals equal to ``before``'s, per mode."""
+    cells: dict[str, dict[str, list[str]]] = {}
+    for run, sigs in before.items():
+        parts = run.split("/")
+        if len(parts) < 3 or parts[0] == "batch":
+            continue
+        same = sum(now.get(run, {}).get(k) == d for k, d in sigs.items())
+        mode = parts[2].split(":")[-1]
+        cells.setdefault(parts[0], {}).setdefault(parts[1], []).append(
+            f"{mode} {same}/{len(sigs)}")
+    controllers = list(CONTROLLERS)
+    lines = ["| preset | " + " | ".join(controllers) + " |",
+             "|---" * (len(controllers) + 1) + "|"]
+    for preset, row in cells.items():
+        lines.append(f"| {preset} | " + " | ".join(", ".join(row.get(c, ["-"]))
+                                                  for c in controllers) + " |")
+    batch = [r for r in before if r.startswith("batch/")]
+    same = sum(now.get(r) == before[r] for r in batch)
+    lines.append(f"\nbatch kernel: {same} of {len(batch)} runs with every signal equal")
+    return "\n".join(lines)
 
 
 if __name__ == "__main__":

@@ -37,8 +37,8 @@ COMMANDS = {
                                   "response, two-axis LOS stabilization."),
     "codegen": ("eots.cli.codegen", "Write C99 code of one controller's sample step, its "
                                     "constants from the configuration."),
-    "warm": ("eots.cli.warm", "Compile every kernel once (a later command then never waits "
-                              "for a compile)."),
+    "warm": ("eots.cli.warm", "Compile every kernel once, so that no later command waits "
+                              "for a compile."),
 }
 
 

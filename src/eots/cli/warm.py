@@ -8,8 +8,8 @@ import typer
 
 
 def warm() -> None:
-    """Compile every kernel once (about a minute on 2 cores from an empty cache; a few
-    seconds when cached), so that no later command waits for a compile."""
+    """Compile every kernel once, so that no later command waits for a compile. About a
+    minute and a half on 2 cores from an empty cache, a few seconds when cached."""
     from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
     from eots._numba_cache import cache_folder

@@ -2,10 +2,11 @@
 
 The same sample loop as the engine's rig mode (``eots.sim.engine``): quantised, noisy
 angle at each sample, rate estimate, reference, controller, optional one-sample delay,
-then the plant advanced over the sample by the engine's own ETDRK4 substeps with the
-voltage held. Only the controller (and, when generated, the rate estimator) is the C
-code. With the double-precision C code this reproduces ``eots.simulate`` (tested), so
-a float run differs from the engine's by the precision alone.
+then the plant advanced over the sample by the engine's own plant step
+(``eots.sim.engine.advance_sample``) with the voltage held. Only the controller (and,
+when generated, the rate estimator) is the C code. With the double-precision C code
+this reproduces ``eots.simulate`` (tested), so a float run differs from the engine's
+by the precision alone.
 """
 
 from __future__ import annotations
@@ -20,7 +21,7 @@ from eots.config.scenario import Scenario
 from eots.sim import engine
 from eots.sim.packing import pack, pack_rig
 from eots.sim.rate_estimators import MEMORY, estimate_rate
-from eots.sim.waveforms import reference_at
+from eots.sim.waveforms import reference_sample
 
 
 @dataclass(frozen=True)
@@ -53,9 +54,7 @@ def close_loop(scenario: Scenario, ctl: CompiledController) -> LoopRun:
     r = pack_rig(scenario.rig, scenario.controller_model, substeps, n)
     memory = np.zeros(MEMORY)
     sig = k.signals
-    W = np.zeros((engine._W_ROWS, engine.N_PLANT))
-    work = [np.zeros(len(k.kind.states)) for _ in range(3)]
-    out, tmp = np.zeros(engine._OUT_SIZE), np.zeros(engine._OUT_SIZE)
+    W, out = np.zeros((engine._W_ROWS, engine.N_PLANT)), np.zeros(engine._OUT_SIZE)
     X = np.array([scenario.initial_angle, scenario.initial_rate, 0.0])
     t_log, yd_log, angle_log, u_log = (np.empty(n) for _ in range(4))
     ctl.reset()
@@ -70,7 +69,7 @@ def close_loop(scenario: Scenario, ctl: CompiledController) -> LoopRun:
             rate = ctl.rate_step(angle, u_apply)
         else:
             rate = estimate_rate(r.est_kind, r.est_params, memory, i, angle, ts, u_apply)
-        yd, yd1, yd2 = reference_at(sig.ref_kind, sig.ref_params, sig.ref_table, t)
+        yd, yd1, yd2 = reference_sample(sig.ref_kind, sig.ref_params, sig.ref_table, t)
         yd_log[i] = yd
         u_new = ctl.step(t, angle, rate, yd, yd1, yd2)
         if r.delay:
@@ -78,12 +77,9 @@ def close_loop(scenario: Scenario, ctl: CompiledController) -> LoopRun:
         else:
             u_apply = u_new
         u_log[i] = u_apply
-        for j in range(substeps):
-            tj = t + j * h
-            engine._start(X, tj, False, u_apply, k.plant, k.controller, sig, W, *work, out)
-            engine._advance(X, tj, h, False, u_apply, k.plant, k.controller, sig, W, *work,
-                            tmp)
-            if engine._check(X, solver.max_rate) != engine.OK:
-                m = i + 1
-                return LoopRun(t_log[:m], yd_log[:m], angle_log[:m], u_log[:m], tj + h)
+        status, t_end = engine.advance_sample(X, t, h, substeps, u_apply, k.plant, sig, W, out,
+                                              solver.max_rate)
+        if status != engine.OK:
+            m = i + 1
+            return LoopRun(t_log[:m], yd_log[:m], angle_log[:m], u_log[:m], t_end)
     return LoopRun(t_log, yd_log, angle_log, u_log, None)

@@ -200,7 +200,8 @@ def _start(X, t, ideal, u_hold, P, cp, signals, W, xc, dxc, rlc, out):
     """Stage 1 of a step: Y = X with p for ω into W[_Y], rates at (t, Y), start-of-step
     values into ``out``. X is the whole state (ideal, :func:`_stages`) or the plant's
     alone (rig, :func:`_start_plant`). The engine's loops call those two directly; this
-    and :func:`_advance` are the step for callers from outside (eots.codegen)."""
+    and :func:`_advance` are one step for callers from outside (a rig sample loop
+    outside the engine calls :func:`advance_sample`)."""
     if ideal:
         _stages(X, t, 0.0, 1, 1, P, cp, signals, W, xc, dxc, rlc, out, math.nan, _NO_SIG)
     else:
@@ -434,6 +435,24 @@ def _clamp(cp, X, xc):
     clamp(xc, cp.lower, cp.upper)
     for i in range(xc.size):
         X[N_PLANT + i] = xc[i]
+
+
+@njit(cache=True, error_model="numpy")
+def advance_sample(X, t, h, substeps, u, P, signals, W, out, max_rate):
+    """The rig's plant (θ, ω, z) in X over one sample from t: ``substeps`` plant steps
+    of h with U = u held, the same steps as :func:`run_rig`'s (``_start_plant``,
+    ``_advance_plant``, then the divergence check). ``W`` and ``out`` are the caller's
+    work arrays, kept from sample to sample (W holds the last Δ for the next step).
+    Returns (status, the time reached): for a sample loop outside the engine, such as
+    the SIL harness of eots.codegen."""
+    for j in range(substeps):
+        tj = t + j * h
+        _start_plant(X, tj, u, P, signals, W, out)
+        _advance_plant(X, tj, h, u, P, signals, W)
+        status = _check(X, max_rate)
+        if status != OK:
+            return status, tj + h
+    return OK, t + substeps * h
 
 
 @njit(cache=True, nogil=True, error_model="numpy")

@@ -12,6 +12,7 @@ from eots.config.budget import check_run_size
 from eots.config.gimbal_scenario import GimbalScenario
 from eots.config.scenario import Scenario
 from eots.config.stability import check_scenario
+from eots.control.registry import controller_kind
 from eots.sim import engine
 from eots.sim.engine import (
     INTERRUPTED,
@@ -96,10 +97,11 @@ class Prepared:
 
 def prepare(scenario: Scenario, *, allow_large: bool = False, traces: bool = True) -> Prepared:
     """Check and pack ``scenario`` for the engine (run size only if ``traces``)."""
+    if traces:  # before the input tables are sampled
+        states = controller_kind(scenario.controller.kind).states
+        check_run_size(scenario, log_columns=N_LOG + len(states), allow_large=allow_large)
     k = pack(scenario)
     states = k.kind.states
-    if traces:
-        check_run_size(scenario, log_columns=N_LOG + len(states), allow_large=allow_large)
     check_scenario(scenario)
     X = np.zeros(N_PLANT + len(states))
     X[0], X[1] = scenario.initial_angle, scenario.initial_rate

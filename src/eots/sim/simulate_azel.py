@@ -8,6 +8,7 @@ import numpy as np
 
 from eots.config.budget import check_run_size
 from eots.config.gimbal_scenario import GimbalScenario
+from eots.control.registry import controller_kind
 from eots.sim import engine_azel
 from eots.sim.engine import OK, STATUS_NAMES
 from eots.sim.engine_azel import AXIS_COLUMNS, AZEL_SHARED_COLUMNS, AZEL_STATES, N_AZEL
@@ -30,15 +31,15 @@ def simulate_azel(scenario: GimbalScenario, steps_of, throw: bool,
     """Run the two-axis engine (``steps_of(span, step, what)`` checks whole multiples)."""
     from eots.sim.simulate import divergence, finish
 
-    k = pack_azel(scenario)
-    states = k.kind.states
+    states = controller_kind(scenario.azimuth.controller.kind).states
     n_c = len(states)
+    rows_total = len(AZEL_SHARED_COLUMNS) + 2 * (len(AXIS_COLUMNS) + n_c)
+    check_run_size(scenario, log_columns=rows_total, allow_large=allow_large)  # before packing
+    k = pack_azel(scenario)
     X = np.zeros(N_AZEL + 2 * n_c)
     X[8] = 1.0  # base attitude: identity quaternion
     X[N_AZEL:] = k.state0
     solver, rig = scenario.solver, scenario.rig
-    rows_total = len(AZEL_SHARED_COLUMNS) + 2 * (len(AXIS_COLUMNS) + n_c)
-    check_run_size(scenario, log_columns=rows_total, allow_large=allow_large)
     if rig.mode == "ideal":
         h = solver.step
         n = steps_of(scenario.duration, h, "duration / solver.step")

@@ -3,7 +3,7 @@
 
 The engine is compiled once for every controller, so warming it is a short run of each
 of its entry points (one-axis ideal and rig loops, their batch drivers, the two-axis
-loops, the step-by-step controller, the SIL harness's plant step) with any one kind,
+loops, the step-by-step controller, the plant over one sample) with any one kind,
 plus each registered kind's law adapter. A warm cache makes each of these a load.
 """
 
@@ -54,17 +54,14 @@ def _stepper() -> None:
 
 
 def _plant_step() -> None:
-    """The one-axis plant step the SIL harness (eots.codegen.closed_loop) calls."""
+    """The one-axis plant over a sample, which the SIL harness (eots.codegen) calls."""
     from eots.sim import engine
     from eots.sim.packing import pack
 
     k = pack(_scenario("sine"))
     X, W = np.zeros(engine.N_PLANT), np.zeros((engine._W_ROWS, engine.N_PLANT))
-    work = [np.zeros(len(k.kind.states)) for _ in range(3)]
-    out = np.zeros(engine._OUT_SIZE)
-    engine._start(X, 0.0, False, 0.0, k.plant, k.controller, k.signals, W, *work, out)
-    engine._advance(X, 0.0, 1e-4, False, 0.0, k.plant, k.controller, k.signals, W, *work, out)
-    engine._check(X, 1.0)
+    engine.advance_sample(X, 0.0, 1e-4, 10, 0.0, k.plant, k.signals, W,
+                          np.zeros(engine._OUT_SIZE), 1.0)
 
 
 #: (what, how): each compiles one part of the engine
@@ -76,7 +73,7 @@ PARTS: tuple[tuple[str, Callable[[], None]], ...] = (
     ("two-axis ideal loop", lambda: _run("stab-ship", IDEAL)),
     ("two-axis rig loop", lambda: _run("stab-ship")),
     ("step-by-step controller", _stepper),
-    ("plant step of the SIL harness", _plant_step),
+    ("plant over a sample (the SIL harness)", _plant_step),
 )
 
 
