@@ -150,14 +150,17 @@ def test_drift_and_jitter_of_the_ship_run(record, metrics) -> None:
 
 def test_exposure_jitter_of_the_ship_run(record, metrics) -> None:
     """Each exposure and axis equals the window loop; the issue's numbers (28.9 / 19.6 µrad
-    at 10 ms, 50.9 / 30.8 at 33 ms) to their last digit."""
+    at 10 ms, 50.9 / 30.8 at 33 ms, measured on 3d259e0's trace) within 1 %: the base
+    motion's interpolation has rounded as ``waveforms.table_value`` since, which moves the
+    quantised rig's trajectory by a few tenths of a percent (docs/numerics.md "One
+    engine")."""
     expected = {"10 ms": (28.9, 19.6), "33 ms": (50.9, 30.8)}
     for label, n in (("10 ms", 10), ("33 ms", 33)):
         got = metrics["jitter_urad"]["exposure"][label]
         for axis, issue in zip(("el", "xel"), expected[label], strict=True):
             assert got[axis] == pytest.approx(windows_by_loop(record[f"los_{axis}"], n),
                                               rel=1e-9)
-            assert got[axis] == pytest.approx(issue, abs=0.05)
+            assert got[axis] == pytest.approx(issue, rel=0.01)
 
 
 def test_psd_of_the_ship_run(record, metrics) -> None:

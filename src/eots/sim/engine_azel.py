@@ -68,7 +68,13 @@ from eots.sim.engine import (
     sample_update,
 )
 from eots.sim.rate_estimators import MEMORY, estimate_rate
-from eots.sim.waveforms import disturbance_at, reference_at, reference_sample, table_row
+from eots.sim.waveforms import (
+    disturbance_at,
+    reference_at,
+    reference_sample,
+    table_at,
+    table_lerp,
+)
 
 N_AZEL = 12
 AZEL_STATES = ("angle_az", "angle_el", "rate_az", "rate_el", "bristle_az", "bristle_el",
@@ -87,23 +93,13 @@ _MEMO_SIZE = 10  # [t, 1.0 once set, Δa, Δe, base ω, ω'] (:func:`_rig_signal
 
 @njit(cache=True, inline="always")
 def _base_at(table, t):
-    """(ωx, ωy, ωz, ωx', ωy', ωz') of the base at t: the table's rows interpolated
-    linearly, held beyond its ends (as ``table_value``, with one search for six columns)."""
-    n = table.shape[0]
-    if n < 2 or t < table[0, 0]:
-        j, f = 0, 0.0
-    elif not t < table[n - 1, 0]:
-        j, f = n - 1, 0.0
-    else:
-        j = table_row(table, t)
-        f = (t - table[j, 0]) / (table[j + 1, 0] - table[j, 0])
-    k = min(j + 1, n - 1)
-    return (table[j, 1] + f * (table[k, 1] - table[j, 1]),
-            table[j, 2] + f * (table[k, 2] - table[j, 2]),
-            table[j, 3] + f * (table[k, 3] - table[j, 3]),
-            table[j, 4] + f * (table[k, 4] - table[j, 4]),
-            table[j, 5] + f * (table[k, 5] - table[j, 5]),
-            table[j, 6] + f * (table[k, 6] - table[j, 6]))
+    """(ωx, ωy, ωz, ωx', ωy', ωz') of the base at t: ``waveforms.table_value`` of the
+    table's six columns, with one search."""
+    j, between = table_at(table, t)
+    if not between:
+        return table[j, 1], table[j, 2], table[j, 3], table[j, 4], table[j, 5], table[j, 6]
+    return (table_lerp(table, j, 1, t), table_lerp(table, j, 2, t), table_lerp(table, j, 3, t),
+            table_lerp(table, j, 4, t), table_lerp(table, j, 5, t), table_lerp(table, j, 6, t))
 
 
 @njit(cache=True, inline="always")

@@ -59,19 +59,33 @@ def _search_row(table: np.ndarray, t: float, j: int) -> int:
 
 
 @njit(cache=True, inline="always")
-def table_value(table: np.ndarray, col: int, t: float) -> float:
-    """Linear interpolation of column ``col`` against column 0 at t, held constant beyond
-    the ends: the same numbers as ``np.interp(t, table[:, 0], table[:, col])``."""
+def table_at(table: np.ndarray, t: float) -> tuple[int, bool]:
+    """(j, between): t is row j's time, or held at row j beyond an end (between False),
+    or inside [table[j, 0], table[j + 1, 0]) (between True, :func:`table_row`'s j)."""
     n = table.shape[0]
     if t < table[0, 0]:
-        return table[0, col]
+        return 0, False
     if not t < table[n - 1, 0]:  # beyond the end, or t = NaN (searchsorted puts it last)
-        return table[n - 1, col]
+        return n - 1, False
     j = table_row(table, t)
-    if table[j, 0] == t:
-        return table[j, col]
+    return j, table[j, 0] != t
+
+
+@njit(cache=True, inline="always")
+def table_lerp(table: np.ndarray, j: int, col: int, t: float) -> float:
+    """Column ``col`` interpolated linearly at t in [table[j, 0], table[j + 1, 0])."""
     slope = (table[j + 1, col] - table[j, col]) / (table[j + 1, 0] - table[j, 0])
     return slope * (t - table[j, 0]) + table[j, col]
+
+
+@njit(cache=True, inline="always")
+def table_value(table: np.ndarray, col: int, t: float) -> float:
+    """Linear interpolation of column ``col`` against column 0 at t, held constant beyond
+    the ends: the same numbers as ``np.interp(t, table[:, 0], table[:, col])``. The one
+    table interpolation of the engines (the two-axis base motion reads six columns with
+    one :func:`table_at`)."""
+    j, between = table_at(table, t)
+    return table_lerp(table, j, col, t) if between else table[j, col]
 
 
 @njit(cache=True, inline="always")
