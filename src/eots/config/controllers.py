@@ -8,11 +8,12 @@ outside the range the stability proof needs is an error, not a warning. Defaults
 
 from __future__ import annotations
 
+import math
 from typing import Literal
 
 from pydantic import Field, model_validator
 
-from eots.config._base import Gain, Model
+from eots.config._base import Dimensional, Gain, Model
 
 
 class BoundaryLayer(Model):
@@ -110,7 +111,112 @@ class PIDGains(Model):
         return self
 
 
-Gains = NFTSMGains | AIBSMGains | PIDGains
+class LeadLag(Model):
+    """(s/ωz + 1)/(s/ωp + 1) on the rate loop's output (docs/rate_loop.md §1, eq. R4):
+    a lead for ``pole`` > ``zero``, a lag for ``pole`` < ``zero``; both in Hz, > 0."""
+
+    zero: Dimensional("Hz") = Field(gt=0)
+    pole: Dimensional("Hz") = Field(gt=0)
+
+    @model_validator(mode="after")
+    def _distinct(self) -> LeadLag:
+        if math.isclose(self.pole, self.zero, rel_tol=1e-9):
+            raise ValueError(f"lead.pole must differ from lead.zero = {self.zero:g} Hz "
+                             "(equal, the filter is 1: remove the table)")
+        return self
+
+
+class Notch(Model):
+    """(s² + 2ζz ωn s + ωn²)/(s² + 2ζp ωn s + ωn²), ωn = 2π·``frequency`` (eq. R5):
+    ``damping`` is ζp (the width, in (0, 1]), ``depth`` = ζz/ζp the gain at ωn, in [0, 1)."""
+
+    frequency: Dimensional("Hz") = Field(gt=0)
+    damping: float = Field(gt=0, le=1)
+    depth: float = Field(default=0.0, ge=0, lt=1)
+
+
+#: a notch runs on the rig if ωn·Ts ≤ NOTCH_STEP_FRACTION · 2ζp: half the forward-Euler
+#: stability limit ωn·Ts < 2ζp of its state pair (docs/rate_loop.md §2)
+NOTCH_STEP_FRACTION = 0.5
+
+
+class RateLoopGains(Model):
+    """Rate-loop stabilizer (docs/rate_loop.md): outer angle loop K_θ, K_iθ around an inner
+    PI rate loop K_p, K_i, with optional ``lead`` and ``notch`` filters and the nominal
+    friction feed-forward (``friction_ff``; ε = ``ff_width``, rad/s)."""
+
+    kind: Literal["rate-loop"] = "rate-loop"
+    k_theta: Gain("1/s") = Field(gt=0, description="outer-loop gain K_θ, 1/s")
+    ki_theta: Gain("1/s**2") = Field(default=0.0, ge=0, description="outer integral, 1/s²")
+    kp_rate: Gain("1/s") = Field(gt=0, description="rate-loop gain K_p, 1/s")
+    ki_rate: Gain("1/s**2") = Field(default=0.0, ge=0, description="rate integral, 1/s²")
+    lead: LeadLag | None = None
+    notch: Notch | None = None
+    friction_ff: bool = False
+    ff_width: Gain("rad/s") = Field(default=1e-3, gt=0)
+
+    @model_validator(mode="after")
+    def _hurwitz(self) -> RateLoopGains:
+        # nominal loop without filters: s⁴ + Kp s³ + (Kp Kθ + Ki) s² + (Kp Kiθ + Ki Kθ) s + Ki Kiθ
+        kp, ki, kt, kit = self.kp_rate, self.ki_rate, self.k_theta, self.ki_theta
+        a3, a2, a1, a0 = kp, kp * kt + ki, kp * kit + ki * kt, ki * kit
+        stable = (a3 * a2 > a1 and a3 * a2 * a1 > a1 * a1 + a3 * a3 * a0) if a0 > 0 else             (a3 * a2 > a1 if a1 > 0 else True)
+        if not stable:
+            raise ValueError(
+                f"k_theta: the nominal loop s⁴ + {a3:g} s³ + {a2:g} s² + {a1:g} s + {a0:g} is "
+                "not Hurwitz (Routh); keep the outer loop (k_theta, ki_theta) well inside the "
+                "rate loop (kp_rate, ki_rate)")
+        return self
+
+    def check_sample_period(self, ts: float, prefix: str = "") -> None:
+        """Refuse filters the rig cannot run at sample period ``ts`` (docs/rate_loop.md §2)."""
+        nyquist = 0.5 / ts
+        for name, f in (("lead.zero", self.lead and self.lead.zero),
+                        ("lead.pole", self.lead and self.lead.pole),
+                        ("notch.frequency", self.notch and self.notch.frequency)):
+            if f and f >= nyquist:
+                raise ValueError(f"{prefix}{name}: {f:g} Hz is at or above the Nyquist rate "
+                                 f"{nyquist:g} Hz of the {ts * 1e3:g} ms sample period")
+        if self.notch is not None:
+            limit = NOTCH_STEP_FRACTION * 2 * self.notch.damping / (2 * math.pi * ts)
+            if self.notch.frequency > limit:
+                raise ValueError(
+                    f"{prefix}notch.frequency: {self.notch.frequency:g} Hz is above "
+                    f"{limit:g} Hz, the most a notch of damping {self.notch.damping:g} runs "
+                    f"at on a {ts * 1e3:g} ms sample (ωn·Ts ≤ ζp, per-sample Euler); widen "
+                    "it or sample faster")
+
+    # the parameter record's fields (rad/s; 0/1 flags), read by name
+    @property
+    def lead_on(self) -> float:
+        return float(self.lead is not None)
+
+    @property
+    def lead_zero(self) -> float:
+        return 2 * math.pi * self.lead.zero if self.lead else 0.0
+
+    @property
+    def lead_pole(self) -> float:
+        return 2 * math.pi * self.lead.pole if self.lead else 0.0
+
+    @property
+    def notch_on(self) -> float:
+        return float(self.notch is not None)
+
+    @property
+    def notch_omega(self) -> float:
+        return 2 * math.pi * self.notch.frequency if self.notch else 0.0
+
+    @property
+    def notch_zeta_pole(self) -> float:
+        return self.notch.damping if self.notch else 0.0
+
+    @property
+    def notch_zeta_zero(self) -> float:
+        return self.notch.depth * self.notch.damping if self.notch else 0.0
+
+
+Gains = NFTSMGains | AIBSMGains | PIDGains | RateLoopGains
 
 #: gains models by ``kind``; :func:`eots.control.registry.register` adds new kinds here
 _GAINS_MODELS: dict[str, type[Model]] = {"nftsm": NFTSMGains, "aibsm": AIBSMGains,

@@ -6,7 +6,7 @@ it is refused: sampled, it would alias to a lower frequency, and the run would a
 question nobody asked. The step is the plant step for what acts on the plant
 (disturbance, base motion, the test sine of a disturbance sweep) and, on the rig, the
 controller's sample period for what the controller reads (reference, gyro, the test
-sine of a rig sweep).
+sine of a rig sweep) and for a law's own filters (a gains model's ``check_sample_period``).
 """
 
 from __future__ import annotations
@@ -82,3 +82,8 @@ def check_scenario_sampling(scenario) -> None:
     if axes is not None:
         for field, f in _base_motion_content(scenario.base_motion):
             check_below_nyquist(field, f, h, plant)
+    if scenario.rig.mode == "rig":
+        for prefix, part in parts:
+            check = getattr(part.controller, "check_sample_period", None)
+            if check is not None:  # a law with filters (eots.config.controllers.RateLoopGains)
+                check(scenario.rig.sample_period, f"{prefix}controller.")

@@ -100,3 +100,5 @@ PID = register(ControllerKind(
         start={"kp": 2700.0, "kd": 90.0, "ki_ratio": 27000.0 / (2700.0 * 90.0),
                "ff_width": 1e-3},
         build=_pid)))
+
+import eots.control.rate_loop_kind  # noqa: E402,F401  (registers rate-loop after the others)
