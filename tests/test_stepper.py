@@ -16,7 +16,6 @@ import pytest
 
 from eots.config.plant import StribeckWarning
 from eots.config.presets import CONTROLLER_IDS, load_scenario
-from eots.control.states import STANDARD_STATES as STATE_NAMES
 from eots.control.stepper import DigitalController, Reference
 from eots.sim.simulate import simulate
 
@@ -39,7 +38,7 @@ def replay(ctl: DigitalController, r, n: int | None = None):
     """U, s and the states U was computed from, for each logged sample."""
     n = len(r.t) if n is None else n
     u, s = np.empty(n), np.empty(n)
-    states = np.empty((n, len(STATE_NAMES)))
+    states = np.empty((n, len(ctl.kind.states)))
     for k in range(n):
         states[k] = list(ctl.state.values())
         u[k] = ctl.update(r.t[k], r.angle_meas[k], r.rate_meas[k],
@@ -62,7 +61,7 @@ def test_full_run_voltages_match_engine(controller: str, delay: bool) -> None:
     np.testing.assert_allclose(applied, r.voltage, rtol=1e-12, atol=1e-12)
     np.testing.assert_allclose(s, r.sliding, rtol=1e-12, atol=1e-15)
     # a logged row holds the controller states at t_k, before that sample's update
-    logged = np.column_stack([r[name] for name in STATE_NAMES])
+    logged = np.column_stack([r[name] for name in controller_for(sc).kind.states])
     np.testing.assert_allclose(states, logged, rtol=1e-12, atol=1e-15)
     assert np.abs(u).max() <= sc.rig.drive_limit
     assert np.ptp(r.voltage) > 1.0  # a real run, not a constant

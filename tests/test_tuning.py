@@ -18,12 +18,12 @@ from eots.campaigns.objective import Objective
 from eots.campaigns.spaces import SPACES
 from eots.campaigns.tuning import Plan, PlanMismatch, _violations, tune
 from eots.cli.main import app
-from eots.config.controllers import AIBSMGains, NFTSMGains, PIDGains
+from eots.config.controllers import AIBSMGains, NFTSMGains, PIDGains, RateLoopGains
 from eots.config.presets import ConfigError, gains_data, load_scenario, tuning_info
 from eots.sim.running_metrics import series_measures
 
 DEG = math.pi / 180
-MODELS = {"nftsm": NFTSMGains, "aibsm": AIBSMGains, "pid": PIDGains}
+MODELS = {"nftsm": NFTSMGains, "aibsm": AIBSMGains, "pid": PIDGains, "rate-loop": RateLoopGains}
 
 
 @pytest.fixture(autouse=True)

@@ -9,7 +9,7 @@ from __future__ import annotations
 from importlib.resources import files
 from pathlib import Path
 
-BUILTIN_CONTROLLER_IDS = ("nftsm", "aibsm", "pid", "nftsm-nocomp", "nftsm-fixed")
+BUILTIN_CONTROLLER_IDS = ("nftsm", "aibsm", "pid", "rate-loop", "nftsm-nocomp", "nftsm-fixed")
 
 
 def preset_root() -> Path:

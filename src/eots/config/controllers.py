@@ -220,7 +220,7 @@ Gains = NFTSMGains | AIBSMGains | PIDGains | RateLoopGains
 
 #: gains models by ``kind``; :func:`eots.control.registry.register` adds new kinds here
 _GAINS_MODELS: dict[str, type[Model]] = {"nftsm": NFTSMGains, "aibsm": AIBSMGains,
-                                         "pid": PIDGains}
+                                         "pid": PIDGains, "rate-loop": RateLoopGains}
 
 
 def register_gains(model: type[Model]) -> bool:
