@@ -160,7 +160,10 @@ class RateLoopGains(Model):
         # nominal loop without filters: s⁴ + Kp s³ + (Kp Kθ + Ki) s² + (Kp Kiθ + Ki Kθ) s + Ki Kiθ
         kp, ki, kt, kit = self.kp_rate, self.ki_rate, self.k_theta, self.ki_theta
         a3, a2, a1, a0 = kp, kp * kt + ki, kp * kit + ki * kt, ki * kit
-        stable = (a3 * a2 > a1 and a3 * a2 * a1 > a1 * a1 + a3 * a3 * a0) if a0 > 0 else             (a3 * a2 > a1 if a1 > 0 else True)
+        if a0 > 0:  # quartic: a3 a2 > a1 and a3 a2 a1 > a1² + a3² a0
+            stable = a3 * a2 > a1 and a3 * a2 * a1 > a1 * a1 + a3 * a3 * a0
+        else:  # no outer integral: s·(s³ + a3 s² + a2 s + a1)
+            stable = a1 == 0 or a3 * a2 > a1
         if not stable:
             raise ValueError(
                 f"k_theta: the nominal loop s⁴ + {a3:g} s³ + {a2:g} s² + {a1:g} s + {a0:g} is "
@@ -182,7 +185,7 @@ class RateLoopGains(Model):
             if self.notch.frequency > limit:
                 raise ValueError(
                     f"{prefix}notch.frequency: {self.notch.frequency:g} Hz is above "
-                    f"{limit:g} Hz, the most a notch of damping {self.notch.damping:g} runs "
+                    f"{limit:.3g} Hz, the most a notch of damping {self.notch.damping:g} runs "
                     f"at on a {ts * 1e3:g} ms sample (ωn·Ts ≤ ζp, per-sample Euler); widen "
                     "it or sample faster")
 
