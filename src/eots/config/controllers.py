@@ -162,7 +162,7 @@ class RateLoopGains(Model):
         a3, a2, a1, a0 = kp, kp * kt + ki, kp * kit + ki * kt, ki * kit
         if a0 > 0:  # quartic: a3 a2 > a1 and a3 a2 a1 > a1² + a3² a0
             stable = a3 * a2 > a1 and a3 * a2 * a1 > a1 * a1 + a3 * a3 * a0
-        else:  # no outer integral: s·(s³ + a3 s² + a2 s + a1)
+        else:  # an integrator off: s·(s³ + a3 s² + a2 s + a1)
             stable = a1 == 0 or a3 * a2 > a1
         if not stable:
             raise ValueError(
