@@ -9,7 +9,9 @@ Each measurement runs on a fresh clone of the commit (HEAD for "now": commit fir
   (short one-axis ideal, rig and batch runs, two-axis ideal and rig runs, the stepper);
 - ``warm``: ``eots warm`` (now only);
 - ``stab-ship``, ``sine``: the first ``eots run SCENARIO --controller aibsm|nftsm``;
-- ``main-law``: a script that defines and registers a law in ``__main__`` and runs it;
+- ``main-law``: a script that defines and registers a law in ``__main__`` and runs it,
+  the engine's kernels already in the cache where the commit can cache them (now: after
+  an untimed warm-up; before, a ``__main__`` law compiled its whole engine uncached);
 - ``make-test``, ``make-reproduce``: ``make test`` and ``make reproduce`` of the clone,
   the virtual environment's creation and install included (pip's cache is under
   ``XDG_CACHE_HOME`` too, so it downloads again: a fresh machine).
@@ -129,6 +131,9 @@ def measure(name: str, repo: Path, scratch: Path) -> float | None:
     if name == "main-law":
         script = scratch / "main_law.py"
         script.write_text(MAIN_LAW)
+        if (src / "eots/sim/warm.py").is_file():  # the engine cached, the law new
+            timed([py, "-c", "from eots.sim.warm import warm\nfor _ in warm(): pass"], repo,
+                  cache, src)
         return timed([py, str(script)], repo, cache, src)
     target = name.removeprefix("make-")
     return timed(["make", target, f"PYTHON={sys.executable}"], repo, cache, None)
