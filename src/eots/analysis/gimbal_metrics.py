@@ -133,8 +133,30 @@ def gimbal_summary(result, *, transient: float = TRANSIENT_S,
         out["isolation_excited_fraction"] = EXCITED_FRACTION
     if reasons:
         out["isolation_note"] = reasons
+    floor = gyro_drift_floor(result.scenario)
+    if floor is not None:
+        out["gyro_drift_floor_urad"] = floor
     for axis in ("az", "el"):
         e = s[f"error_{axis}"][keep]
         out[f"rms_error_urad_{axis}"] = float(np.sqrt(np.mean(e * e)) * URAD)
         out[f"rms_control_V_{axis}"] = float(np.sqrt(np.mean(s[f"voltage_{axis}"][keep] ** 2)))
+    return out
+
+
+def gyro_drift_floor(scenario: dict[str, Any]) -> dict[str, dict[str, float]] | None:
+    """What a gyro-held angle (``sensors.angle_source = "gyro"``) drifts by over the run,
+    per LOS axis (el: the elevation gyro; xel: the azimuth one, cross-elevation), in µrad:
+    ``random_walk`` = N √(T/4), the RMS over [0, T] of the integral of white rate noise of
+    one-sided density N, and ``bias`` = |b| T/√3, the RMS of the ramp b t. None unless the
+    run holds gyro angles on the rig."""
+    sensors = scenario.get("sensors", {})
+    if sensors.get("angle_source") != "gyro" or scenario.get("rig", {}).get("mode") != "rig":
+        return None
+    duration = float(scenario["duration"])
+    out = {}
+    for los_axis, axis in (("el", 1), ("xel", 0)):
+        gyro = scenario["axes"][axis].get("gyro") or {}
+        out[los_axis] = {
+            "random_walk": float(gyro.get("noise_density", 0.0) * np.sqrt(duration / 4) * URAD),
+            "bias": float(abs(gyro.get("bias", 0.0)) * duration / np.sqrt(3) * URAD)}
     return out

@@ -51,9 +51,11 @@ class Sensors(Model):
     rate_source: Literal["encoder", "gyro", "blend"] = "gyro"
     azimuth_gyro: Literal["cross-elevation", "azimuth-axis"] = "cross-elevation"
     #: the controllers' angle: ``navigation`` (encoder + the base's share from the vehicle's
-    #: navigation, holding the integrated gyro angles) or ``tracker`` (a video tracker: the
-    #: reference plus the LOS pointing error, what a track loop closes on; docs/gimbal.md §10)
-    angle_source: Literal["navigation", "tracker"] = "navigation"
+    #: navigation, taken as exact), ``gyro`` (the gyro-held angle: the measured gyro rate
+    #: integrated from the true angle at t = 0, drifting with the gyro's noise and bias, as
+    #: a turret's stabiliser holds it) or ``tracker`` (a video tracker: the reference plus
+    #: the LOS pointing error, what a track loop closes on; docs/gimbal.md §4, §10)
+    angle_source: Literal["navigation", "gyro", "tracker"] = "navigation"
     blend: float = Field(default=0.5, ge=0, le=1)
 
 
@@ -93,6 +95,12 @@ class GimbalScenario(Model):
                 elif self.sensors.rate_source != "encoder":
                     raise ValueError(f"axes.{a.name}.gyro: missing, but sensors.rate_source = "
                                      f"{self.sensors.rate_source!r} reads a gyro")
+            if self.sensors.angle_source == "gyro" and self.sensors.rate_source == "encoder":
+                raise ValueError("sensors.angle_source = 'gyro' integrates the gyro rate; "
+                                 "sensors.rate_source must be 'gyro' or 'blend', not 'encoder'")
+        elif self.sensors.angle_source == "gyro":
+            raise ValueError("sensors.angle_source = 'gyro' is a rig sensor (rig.mode = 'rig'); "
+                             "the ideal loop reads the true inertial angles")
         if self.solver.log_period > self.duration:
             raise ValueError("solver.log_period exceeds the duration")
         if self.solver.refine is not None:

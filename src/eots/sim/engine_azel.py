@@ -498,9 +498,14 @@ def _azel_ideal_loop(X, plant, cps, signals, steps, logs, W, xa, xe, dxc, rlc, o
 @njit(cache=True, error_model="numpy")
 def _measure(k, axis, sensors, rig, est, angle_true, inertial_angle, tracked, inertial_rate,
              gyro_state, u_prev, ts, tracker):
-    """(angle, rate) the controller of ``axis`` (0 az, 1 el) reads at sample k (rig mode):
-    the tracker's angle with the rig's angle noise, or the quantised encoder angle plus
-    the base's share from the navigation solution."""
+    """(angle, rate) the controller of ``axis`` (0 az, 1 el) reads at sample k (rig mode).
+
+    The angle: the tracker's with the rig's angle noise; or the quantised encoder angle
+    plus the base's share from the navigation solution, taken as exact; or
+    (``sensors.gyro_angle``) the gyro-held angle, the sum of the measured gyro rates
+    times Ts from the true inertial angle at t = 0, which drifts with the gyro's noise
+    and bias (docs/gimbal.md §4). ``gyro_state`` = [filter az, el, held angle az, el].
+    """
     if tracker:
         angle = tracked + rig.noise[k]
     else:
@@ -520,6 +525,11 @@ def _measure(k, axis, sensors, rig, est, angle_true, inertial_angle, tracked, in
     rate = gyro_state[axis] + bias + sensors.gyro_noise[axis, k]
     if count > 0.0:
         rate = count * math.floor(rate / count + 0.5)
+    if sensors.gyro_angle != 0.0:
+        if k == 0:
+            gyro_state[2 + axis] = inertial_angle
+        angle = gyro_state[2 + axis]  # the rates of samples 0 … k − 1, integrated
+        gyro_state[2 + axis] += ts * rate
     if sensors.rate_source == RATE_GYRO:
         return angle, rate
     return angle, sensors.blend * rate + (1.0 - sensors.blend) * encoder_rate
@@ -533,7 +543,7 @@ def run_azel_rig(X, plant, cps, signals, steps, rig_a, rig_e, sensors, logs):
                           np.zeros(_MEMO_SIZE), np.zeros(N_AZEL),
                           np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n),
                           np.zeros(n), np.zeros(MEMORY), np.zeros(MEMORY), np.zeros(_AXIS_OUT),
-                          np.zeros(_AXIS_OUT), np.zeros(_SHARED_OUT), np.zeros(4), np.zeros(2),
+                          np.zeros(_AXIS_OUT), np.zeros(_SHARED_OUT), np.zeros(4), np.zeros(4),
                           np.zeros(2))
 
 

@@ -46,12 +46,14 @@ class AzElSignals(NamedTuple):
 
 class AzElSensors(NamedTuple):
     """Rate source code, blend weight, per-axis gyro [α, bias, count] and its white noise
-    per sample (rows: azimuth, elevation)."""
+    per sample (rows: azimuth, elevation), and whether the controllers' angle is the
+    gyro-held angle (1.0) rather than encoder + navigation (0.0)."""
 
     rate_source: int
     blend: float
     gyro: np.ndarray
     gyro_noise: np.ndarray
+    gyro_angle: float
 
 
 @dataclass(frozen=True)
@@ -106,5 +108,6 @@ def pack_azel_rig(scenario: GimbalScenario, substeps: int,
         if std > 0:
             noise[i] = np.random.default_rng(g.seed).normal(0.0, std, n_samples)
     sensors = AzElSensors(rate_source=RATE_SOURCES[scenario.sensors.rate_source],
-                          blend=float(scenario.sensors.blend), gyro=gyro, gyro_noise=noise)
+                          blend=float(scenario.sensors.blend), gyro=gyro, gyro_noise=noise,
+                          gyro_angle=float(scenario.sensors.angle_source == "gyro"))
     return rigs[0], rigs[1], sensors
