@@ -19,9 +19,9 @@ from eots.codegen import CodegenError, ControllerSpec, render, spec_from_scenari
 from eots.codegen.build import compile_shared, find_compiler
 from eots.codegen.provenance import load_with_provenance
 from eots.codegen.render import c_literal
-from eots.codegen.spec import CODEGEN_IDS
 from eots.config.plant import StribeckWarning
 from eots.config.presets import load_scenario, preset_root
+from eots.control.registry import codegen_ids
 
 runner = CliRunner()
 
@@ -36,7 +36,7 @@ def _defines(header: str) -> dict[str, str]:
     return dict(re.findall(r"#define (\w+) \(([^)]*)\)", header))
 
 
-@pytest.mark.parametrize("controller", CODEGEN_IDS)
+@pytest.mark.parametrize("controller", codegen_ids())
 @pytest.mark.parametrize("precision", ["double", "float"])
 def test_header_declares_the_exact_abi(controller, precision) -> None:
     sc = _scenario(controller=controller)

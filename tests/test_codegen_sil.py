@@ -30,10 +30,10 @@ from eots.codegen import build, find_compiler, render, spec_from_scenario
 from eots.codegen.build import STRICT_FLAGS
 from eots.codegen.closed_loop import close_loop
 from eots.codegen.provenance import load_with_provenance
-from eots.codegen.spec import CODEGEN_IDS
 from eots.codegen.study import precision_study
 from eots.config.plant import StribeckWarning
 from eots.config.rig import BackwardDifference
+from eots.control.registry import codegen_ids
 from eots.control.stepper import DigitalController, Reference
 from eots.sim.simulate import CoarseEncoderWarning, simulate
 
@@ -83,7 +83,7 @@ def _replay(sc, r, ctl):
 
 
 @pytest.mark.parametrize("scenario", SCENARIOS)
-@pytest.mark.parametrize("controller", CODEGEN_IDS)
+@pytest.mark.parametrize("controller", codegen_ids())
 def test_double_step_matches_digital_controller_every_sample(scenario, controller,
                                                              tmp_path) -> None:
     sc, prov = _load(scenario, controller)

@@ -87,7 +87,7 @@ def result_for(controller: dict, disturbance: dict | None = None) -> Result:
 
 
 def test_undefined_cases_raise() -> None:
-    with pytest.raises(ValueError, match="nftsm and aibsm"):
+    with pytest.raises(ValueError, match="V is defined for nftsm, aibsm runs"):
         lyapunov(result_for({"kind": "pid"}))
     nocomp = {"kind": "nftsm", "estimation": Estimation(compensation=False).model_dump()}
     with pytest.raises(ValueError, match="compensation"):

@@ -3,7 +3,7 @@
 Public entry points::
 
     from eots import load_scenario, simulate
-    result = simulate(load_scenario("sim-sine", controller="nftsm"))
+    result = simulate(load_scenario("sim-sine"))  # the default controller, NFTSM
 
 The public names are imported on first use (PEP 562 module ``__getattr__``), so that
 ``import eots`` and the command line start without loading pint, SciPy or the compiled

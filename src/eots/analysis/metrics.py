@@ -37,7 +37,6 @@ SETTLING_BAND_FRACTION = 0.02
 FINE_SETTLING_BAND = math.radians(0.01)
 STEADY_FRACTION = 0.2
 DEFAULT_REACHING_THRESHOLD = 1e-4
-SLIDING_CONTROLLERS = ("nftsm", "aibsm")
 
 SUMMARY_KEYS = (
     "rms_error_deg", "max_error_deg", "max_error_pct", "peak_to_peak_error_deg",
@@ -158,12 +157,19 @@ def summary(result: Result, *, reaching_threshold: float | None = None,
     if is_step and amplitude > 0:
         initial = float(reference.get("initial", 0.0))
         out |= _step_metrics(t, result.angle, e, start, initial, reference["amplitude"])
-    if controller.get("kind") in SLIDING_CONTROLLERS:
+    if _has_sliding(controller.get("kind")):
         threshold = reaching_threshold or _layer_width(controller) or DEFAULT_REACHING_THRESHOLD
         out["reaching_threshold"] = threshold
         out["reaching_time_s"] = time_to_stay_within(t, result.sliding, threshold, start,
                                                      _min_stay(t))
     return out
+
+
+def _has_sliding(kind: str | None) -> bool:
+    """Whether the registered ``kind``'s ``s`` is a sliding variable (False if unknown)."""
+    from eots.control.registry import kinds
+
+    return any(k.name == kind and k.sliding for k in kinds())
 
 
 def _step_metrics(t, y, e, start, initial, travel) -> dict[str, Any]:

@@ -3,8 +3,8 @@
 The file keeps its layout: ``[tuning]`` (the plan and, under ``[tuning.results.<id>]``,
 each controller's best objective, budget, seed and date, the measures of the scored
 run (``run``, on the plan's shortened scenario) and of the rig check (``check``), and
-of the full-length ``validation`` runs), then ``[nftsm]``, ``[aibsm]``, ``[pid]``. The
-ablations are derived from ``[nftsm]`` when loaded.
+of the full-length ``validation`` runs), then one table per registered kind, in
+registration order. Variants are derived from their kind's table when loaded.
 """
 
 from __future__ import annotations
@@ -19,9 +19,9 @@ import tomli_w
 
 from eots.campaigns.tuning import Outcome, Plan
 from eots.config.presets import preset_root, read_toml
+from eots.control.registry import kinds
 from eots.io.outputs import atomic_write
 
-TABLE_ORDER = ("tuning", "nftsm", "aibsm", "pid")
 KEPT_MEASURES = ("rms_error_deg", "itae_deg", "max_error_deg", "late_rms_error_deg",
                  "control_variation_V_per_s", "late_control_variation_V_per_s",
                  "late_saturation_fraction")
@@ -51,7 +51,8 @@ def write_outcomes(plan: Plan, outcomes: Sequence[Outcome], path: Path | None = 
                "sampler": f"optuna {optuna.__version__} TPESampler (multivariate), seeded",
                "results": results}
     data["tuning"] = tuning
-    ordered = {key: data[key] for key in TABLE_ORDER if key in data}
+    order = ("tuning", *(kind.name for kind in kinds()))
+    ordered = {key: data[key] for key in order if key in data}
     ordered |= {key: value for key, value in data.items() if key not in ordered}
     with atomic_write(path) as tmp:
         tmp.write_text(HEADER.format(family=plan.family) + "\n" + tomli_w.dumps(ordered))

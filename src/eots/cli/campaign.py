@@ -14,12 +14,17 @@ from typing import Annotated, get_type_hints
 
 import typer
 
-from eots.cli.commands import check_controller, fail, number_or_quantity, one_axis_only
+from eots.cli.commands import (
+    ControllerOption,
+    check_controller,
+    fail,
+    number_or_quantity,
+    one_axis_only,
+)
 from eots.cli.messages import announce_compiles, capped_workers, show_recorded
 
 campaign = typer.Typer(no_args_is_help=True, help="Many runs of one scenario: Monte Carlo, grid.")
 
-Controller = Annotated[str, typer.Option(help="controller id (see `eots list`)")]
 Duration = Annotated[str | None, typer.Option(help="shorten every run, e.g. '10 s'")]
 DaskAddress = Annotated[str | None, typer.Option(
     "--dask", help="address of a running Dask scheduler, e.g. tcp://host:8786")]
@@ -84,7 +89,7 @@ def _where_options(command: Callable[..., None]) -> Callable[..., None]:
 @_where_options
 def montecarlo(
     scenario: Annotated[str, typer.Argument(help="scenario id or TOML file")],
-    controller: Controller = "nftsm",
+    controller: ControllerOption = None,
     runs: Annotated[int, typer.Option(help="number of runs")] = 100,
     seed: Annotated[int, typer.Option(help="seed of the perturbations")] = 0,
     mu: Annotated[str | None, typer.Option(help="range of true μ, 'LO,HI' (default: bounds)")] =
@@ -123,7 +128,7 @@ def grid(
     scenario: Annotated[str, typer.Argument(help="scenario id or TOML file")],
     param: Annotated[list[str], typer.Option(
         "--set", help="PATH=V1,V2,... e.g. axis.friction.mu=0.8,1,1.2 (repeatable)")],
-    controller: Controller = "nftsm",
+    controller: ControllerOption = None,
     duration: Duration = None,
     *,
     where: Where,
@@ -145,10 +150,10 @@ def grid(
     _run(cases, where, f"eots campaign grid {scenario}", per_point=True)
 
 
-def _scenario(scenario: str, controller: str, duration: str | None):
+def _scenario(scenario: str, controller: str | None, duration: str | None):
     from eots.config.presets import ConfigError, load_scenario
 
-    check_controller(controller)
+    controller = check_controller(controller)
     try:
         base = load_scenario(scenario, controller,
                              overrides={"duration": duration} if duration else None)

@@ -17,9 +17,12 @@ import typer
 from eots.catalog import BUILTIN_CONTROLLER_IDS, names
 from eots.cli.messages import EXIT_DIVERGED, announce_compiles, fail
 
-__all__ = ["check_controller", "fail", "number_or_quantity", "one_axis_only", "register"]
+__all__ = ["ControllerOption", "check_controller", "fail", "number_or_quantity", "one_axis_only",
+           "register"]
 
 TRACE_SUFFIXES = (".csv", ".parquet", ".pq")
+ControllerOption = Annotated[str | None, typer.Option(
+    help="controller id (see `eots list`) [default: the first registered kind, the paper's]")]
 FIGURE_SUFFIXES = (".png", ".pdf", ".svg")
 
 
@@ -31,12 +34,16 @@ def number_or_quantity(text: str) -> float | str:
         return text
 
 
-def check_controller(controller: str) -> None:
-    """Refuse an unknown controller id, listing the valid ones."""
-    from eots.control.registry import controller_ids
+def check_controller(controller: str | None) -> str:
+    """The id to run: ``controller``, or the registry's default when None; an unknown id
+    is refused, listing the valid ones."""
+    from eots.control.registry import controller_ids, default_id
 
+    if controller is None:
+        return default_id()
     if controller not in controller_ids():
         raise fail(f"unknown controller {controller!r}; valid: {', '.join(controller_ids())}")
+    return controller
 
 
 def one_axis_only(scenario, command: str) -> None:
@@ -79,7 +86,7 @@ def _controller_ids() -> tuple[str, ...]:
 
 def run(
     scenario: Annotated[str, typer.Argument(help="scenario id (see `eots list`) or TOML file")],
-    controller: Annotated[str, typer.Option(help="controller id")] = "nftsm",
+    controller: ControllerOption = None,
     gains: Annotated[str | None, typer.Option(
         help="gains family instead of the scenario's (see `eots list`)")] = None,
     config: Annotated[Path | None, typer.Option(help="TOML overriding scenario tables")] = None,
@@ -98,7 +105,7 @@ def run(
     A run that diverges prints the time and state of failure,
     saves the trace up to that time if --save is given, and exits with code 4.
     """
-    check_controller(controller)
+    controller = check_controller(controller)
     check_output(save, TRACE_SUFFIXES, "--save")
     check_output(plot, FIGURE_SUFFIXES, "--plot")
     announce_compiles()

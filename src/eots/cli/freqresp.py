@@ -10,7 +10,7 @@ from typing import Annotated
 
 import typer
 
-from eots.cli.commands import check_controller, fail, one_axis_only
+from eots.cli.commands import ControllerOption, check_controller, fail, one_axis_only
 
 DEFAULT_AMPLITUDE = {"reference": "0.1 deg", "disturbance": "0.1 N*m"}
 
@@ -54,7 +54,7 @@ def parse_frequencies(text: str) -> list[float]:
 
 def freqresp(
     scenario: Annotated[str, typer.Argument(help="scenario id (see `eots list`) or TOML file")],
-    controller: Annotated[str, typer.Option(help="controller id")] = "nftsm",
+    controller: ControllerOption = None,
     gains: Annotated[str | None, typer.Option(help="gains family instead of the scenario's")]
     = None,
     config: Annotated[Path | None, typer.Option(help="TOML overriding scenario tables")] = None,
@@ -92,7 +92,7 @@ def freqresp(
     from eots.cli.commands import FIGURE_SUFFIXES, check_output
     from eots.config.presets import ConfigError, load_axis, load_scenario, read_toml
 
-    check_controller(controller)
+    controller = check_controller(controller)
     if input not in INPUTS:
         raise fail(f"--input {input!r}: valid: {', '.join(INPUTS)}")
     if background not in ("quiet", "scenario"):

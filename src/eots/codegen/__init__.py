@@ -1,6 +1,7 @@
 """Embedded C for the controller step (issue 11; docs/codegen.md).
 
->>> spec = spec_from_scenario(load_scenario("sine", "nftsm"), "nftsm")
+>>> scenario = load_scenario("sine")              # the default controller, NFTSM
+>>> spec = spec_from_scenario(scenario, scenario.controller_id)
 >>> code = render(spec, "double")          # eots_nftsm.h / eots_nftsm.c as text
 >>> ctl = build(code, folder)              # compiled with the system C compiler, ctypes
 

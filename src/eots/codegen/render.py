@@ -9,7 +9,6 @@ from dataclasses import dataclass
 import jinja2
 import numpy as np
 
-from eots.codegen import templates
 from eots.codegen.spec import (
     PRECISIONS,
     CodegenError,
@@ -21,14 +20,8 @@ from eots.codegen.spec import (
 )
 from eots.config.controllers import AIBSMGains, NFTSMGains
 from eots.config.rig import BackwardDifference, TrackingObserver
+from eots.control.registry import resolve_id
 
-TITLES = {
-    "nftsm": "robust adaptive NFTSM controller (docs/model.md §2-3)",
-    "nftsm-nocomp": "NFTSM without friction compensation (ablation, docs/baselines.md §3)",
-    "nftsm-fixed": "NFTSM with fixed estimates (ablation, docs/baselines.md §3)",
-    "aibsm": "AIBSM baseline derived after [3] (docs/baselines.md §1)",
-    "pid": "PID with friction feed-forward and anti-windup (docs/baselines.md §2)",
-}
 MATH_FUNCTIONS = ("fabs", "pow", "exp", "tanh")
 
 
@@ -155,6 +148,8 @@ def render(spec: ControllerSpec, precision: str = "double", *,
     est = spec.rate_estimator
     rate_kind = est.kind if est is not None else ""
     g = spec.gains
+    template = resolve_id(spec.controller_id)[0].c_template
+    header_text, source_text = template.texts()
     sliding = isinstance(g, NFTSMGains | AIBSMGains)
     sources = [("gains:", prov["gains"]), ("axis model:", prov["axis"]),
                ("sample, drive:", prov["rig"])]
@@ -165,7 +160,7 @@ def render(spec: ControllerSpec, precision: str = "double", *,
                          for line in textwrap.wrap(f"{label:16}{text}", 84,
                                                    subsequent_indent=" " * 16)],
         "notes": [line for note in notes for line in textwrap.wrap(note, 86)],
-        "prefix": prefix, "title": TITLES[spec.controller_id], "real": real, "R": real,
+        "prefix": prefix, "title": template.titles[spec.controller_id], "real": real, "R": real,
         "guard": f"{prefix.upper()}_H", "prov": prov,
         "groups": _groups(spec, precision),
         "rate": {"title": f"rate estimator: {rate_kind}",
@@ -182,7 +177,7 @@ def render(spec: ControllerSpec, precision: str = "double", *,
         "L": lambda x: c_literal(float(x), precision),
         "M": lambda name: name if precision == "double" else name + "f",
     }
-    header = env.from_string(templates.HEADER).render(context)
+    header = env.from_string(header_text).render(context)
     context["rate"] = rate_kind if fields else ""
-    source = env.from_string(templates.SOURCE).render(context)
+    source = env.from_string(source_text).render(context)
     return GeneratedCode(spec, precision, f"{prefix}.h", header, f"{prefix}.c", source, fields)

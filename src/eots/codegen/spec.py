@@ -15,10 +15,9 @@ from eots.config.controllers import AIBSMGains, Gains, NFTSMGains, PIDGains
 from eots.config.plant import Axis
 from eots.config.rig import RateEstimator
 from eots.config.scenario import Scenario
+from eots.control.registry import codegen_ids, resolve_id
 
 PRECISIONS = ("double", "float")
-#: the controller ids the C templates implement (the built-in kinds and their variants)
-CODEGEN_IDS = ("nftsm", "aibsm", "pid", "nftsm-nocomp", "nftsm-fixed")
 STATE_FIELDS = ("zhat", "muhat", "nuhat", "deltahat", "integral")
 
 
@@ -43,10 +42,10 @@ class ControllerSpec:
     provenance: dict[str, str] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
-        if self.controller_id not in CODEGEN_IDS:
+        if self.controller_id not in codegen_ids():
             raise CodegenError(f"no C generator for controller {self.controller_id!r}; "
-                               f"valid: {', '.join(CODEGEN_IDS)}")
-        law = self.controller_id.split("-")[0]
+                               f"valid: {', '.join(codegen_ids())}")
+        law = resolve_id(self.controller_id)[0].name
         if self.gains.kind != law:
             raise CodegenError(f"controller {self.controller_id!r} needs {law} gains; got "
                                f"gains of kind {self.gains.kind!r}")
@@ -68,7 +67,7 @@ class ControllerSpec:
 
     @property
     def kind(self) -> str:
-        """The law: ``nftsm``, ``aibsm`` or ``pid`` (ablations are NFTSM)."""
+        """The law: the gains' kind (a variant's is its kind's)."""
         return self.gains.kind
 
     @property

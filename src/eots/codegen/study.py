@@ -31,8 +31,9 @@ from eots.analysis.metrics import rms, steady_window
 from eots.codegen.build import build
 from eots.codegen.closed_loop import close_loop
 from eots.codegen.render import render
-from eots.codegen.spec import CODEGEN_IDS, ControllerSpec
+from eots.codegen.spec import ControllerSpec
 from eots.config.scenario import Scenario
+from eots.control.registry import codegen_ids
 from eots.control.stepper import DigitalController, Reference
 from eots.sim.simulate import CoarseEncoderWarning, simulate
 
@@ -177,7 +178,7 @@ def main(argv: list[str] | None = None) -> None:
 
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--scenarios", nargs="+", default=["sine", "multisine", "step"])
-    parser.add_argument("--controllers", nargs="+", default=list(CODEGEN_IDS))
+    parser.add_argument("--controllers", nargs="+", default=list(codegen_ids()))
     args = parser.parse_args(argv)
     rows = []
     with tempfile.TemporaryDirectory() as tmp, warnings.catch_warnings():

@@ -8,7 +8,7 @@ outside the range the stability proof needs is an error, not a warning. Defaults
 
 from __future__ import annotations
 
-from typing import Literal
+from typing import Annotated, Literal, Union
 
 from pydantic import Field, model_validator
 
@@ -117,20 +117,59 @@ _GAINS_MODELS: dict[str, type[Model]] = {"nftsm": NFTSMGains, "aibsm": AIBSMGain
                                          "pid": PIDGains}
 
 
+#: the models holding gains, in definition order (:func:`holds_gains`)
+_HOLDERS: list[type[Model]] = []
+
+
 def register_gains(model: type[Model]) -> bool:
-    """Make ``model`` (a gains model with a ``kind`` literal) acceptable in a Scenario;
-    True if that changed anything."""
+    """Make ``model`` (a gains model with a ``kind`` literal) acceptable in every scenario
+    model (one and two axes); True if that changed anything."""
     field = model.model_fields.get("kind")
     if field is None or not isinstance(field.default, str):
         raise TypeError(f"{model.__name__} needs a field `kind: Literal[...] = \"<name>\"`")
     changed = _GAINS_MODELS.get(field.default) is not model
     _GAINS_MODELS[field.default] = model
+    if changed:
+        _rebuild_holders()
     return changed
 
 
 def unregister_gains(kind: str) -> bool:
     """Stop accepting gains of ``kind``; True if it was accepted."""
-    return _GAINS_MODELS.pop(kind, None) is not None
+    changed = _GAINS_MODELS.pop(kind, None) is not None
+    if changed:
+        _rebuild_holders()
+    return changed
+
+
+def _gains_union():
+    models = gains_models()
+    return models[0] if len(models) == 1 else Union[models]  # noqa: UP007
+
+
+def gains_field():
+    """The annotation of a ``controller`` field: any accepted gains model, by ``kind``."""
+    return Annotated[_gains_union(), Field(discriminator="kind")]
+
+
+def holds_gains(model: type[Model]) -> type[Model]:
+    """Class decorator of a model whose ``controller`` field holds gains, or that holds such
+    a model: rebuilt now and after every (un)registration, so that it accepts every
+    registered kind whatever the import order."""
+    _HOLDERS.append(model)
+    _rebuild(model)
+    return model
+
+
+def _rebuild(model: type[Model]) -> None:
+    if "controller" in model.model_fields:
+        model.model_fields["controller"].annotation = _gains_union()
+    model.model_rebuild(force=True)
+
+
+def _rebuild_holders() -> None:
+    for model in _HOLDERS:  # containers after what they contain (definition order)
+        _rebuild(model)
 
 
 def gains_models() -> tuple[type[Model], ...]:

@@ -15,6 +15,7 @@ from typing import Literal
 from pydantic import Field, model_validator
 
 from eots.config._base import Dimensional, Model
+from eots.config.controllers import holds_gains
 from eots.config.gimbal import BaseMotion, ConstantBaseMotion, Gimbal, Gyro, check_gyro
 from eots.config.plant import Axis
 from eots.config.rig import Rig, Solver
@@ -25,6 +26,7 @@ from eots.config.signals import Disturbance
 AXIS_NAMES = ("azimuth", "elevation")
 
 
+@holds_gains
 class GimbalAxis(Model):
     """One gimbal axis: plant, controller, reference (inertial angle), disturbance, gyro."""
 
@@ -57,6 +59,7 @@ class Sensors(Model):
     blend: float = Field(default=0.5, ge=0, le=1)
 
 
+@holds_gains
 class GimbalScenario(Model):
     """Everything one two-axis simulation needs (``axes``: azimuth, then elevation)."""
 

@@ -141,14 +141,19 @@ def tuning_info(family: str) -> dict[str, Any]:
     return dict(read_toml(resolve_preset("controllers", family)).get("tuning", {}))
 
 
-def scenario_data(name_or_path: str | Path, controller: str = "nftsm",
+def scenario_data(name_or_path: str | Path, controller: str | None = None,
                   gains: str | None = None) -> dict[str, Any]:
-    """Raw scenario data with the axis and gains presets filled in.
+    """Raw scenario data with the axis and gains presets filled in (``controller``: an
+    id; None: the registry's default, :func:`~eots.control.registry.default_id`).
 
     ``gains`` names a gains family that replaces the scenario's own (``eots list``).
     """
     path = resolve_preset("scenarios", name_or_path)
     data = dict(read_toml(path))
+    if controller is None:
+        from eots.control.registry import default_id
+
+        controller = default_id()
     if is_gimbal_data(data):
         return gimbal_scenario_data(data, path, controller, gains)
     try:
@@ -168,7 +173,7 @@ def scenario_data(name_or_path: str | Path, controller: str = "nftsm",
     return data
 
 
-def load_scenario(name_or_path: str | Path, controller: str = "nftsm", *,
+def load_scenario(name_or_path: str | Path, controller: str | None = None, *,
                   gains: str | None = None,
                   overrides: dict[str, Any] | None = None) -> Scenario:
     """A validated :class:`Scenario` from a preset id or file, for ``controller`` (a

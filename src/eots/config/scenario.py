@@ -2,12 +2,12 @@
 
 from __future__ import annotations
 
-from typing import Annotated, Union
+from typing import Annotated
 
 from pydantic import Field, model_validator
 
 from eots.config._base import Dimensional, Model
-from eots.config.controllers import gains_models
+from eots.config.controllers import gains_field, holds_gains
 from eots.config.plant import Axis
 from eots.config.rig import Rig, Solver
 from eots.config.sampling import check_scenario_sampling
@@ -21,17 +21,12 @@ from eots.config.signals import (
 from eots.config.stability import start_limit_error
 from eots.io.tables import TableError, check_coverage, time_span
 
-
-def _gains_union():
-    models = gains_models()
-    return models[0] if len(models) == 1 else Union[models]  # noqa: UP007
-
-
-GainsField = Annotated[_gains_union(), Field(discriminator="kind")]
+GainsField = gains_field()
 ReferenceField = Annotated[SineReference | StepReference | RampReference | TableReference,
                            Field(discriminator="kind")]
 
 
+@holds_gains
 class Scenario(Model):
     """Everything one simulation needs.
 
@@ -97,12 +92,6 @@ class Scenario(Model):
         if self.nominal is not None:
             return self.nominal
         return self.axis.with_friction(mu=1.0, nu=1.0)
-
-    @classmethod
-    def refresh_controllers(cls) -> None:
-        """Accept every registered gains model (after :func:`register_gains`)."""
-        cls.model_fields["controller"].annotation = _gains_union()
-        cls.model_rebuild(force=True)
 
     def with_(self, **changes) -> Scenario:
         """A validated copy with top-level fields replaced."""

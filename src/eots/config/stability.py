@@ -10,10 +10,12 @@ so λ² + (c2 + |ω|/g) λ + c2|ω|/g + γ μ̂ κ²/J² = 0, an oscillation of 
 ω_n = |κ| √(γ μ̂)/J once that term dominates (NFTSM: s' = ρ e2' + …, so
 ω_n = ρ |κ| √(γ μ̂)/J with ρ = k2 φ2 |e2|^(φ2−1)). The engine integrates this coupling
 explicitly (RK4 stages; only the relaxation −|ω|/g is exact), and RK4 is stable on the
-imaginary axis up to |λ h| = 2√2; eots requires ω_n h ≤ 2.5 (a 12 % margin). Measured
-on sim-sine, AIBSM, paper gains (μ̂ = 1, at rest, ω_n = 2.05e4 √γ rad/s): the limit
-allows γ ≤ 1.48 at h = 1e-4 s and γ ≤ 5.93 at 5e-5 s; runs diverge from γ = 1.8 and
-γ = 7 (``benchmarks/observer_step_limit.py``, docs/decisions.md "Observer step limit").
+imaginary axis up to |λ h| = 2√2 (a kind states its coupling factor, 1 or ρ, as
+:attr:`~eots.control.registry.ControllerKind.step_stability`); eots requires ω_n h ≤ 2.5
+(a 12 % margin). Measured on sim-sine, AIBSM, paper gains (μ̂ = 1, at rest, ω_n = 2.05e4
+√γ rad/s): the limit allows γ ≤ 1.48 at h = 1e-4 s and γ ≤ 5.93 at 5e-5 s; runs diverge
+from γ = 1.8 and γ = 7 (``benchmarks/observer_step_limit.py``, docs/decisions.md
+"Observer step limit").
 
 At t = 0 (κ at the initial rate, ρ at e2(0) = ω(0) − yd'(0), μ̂ = mu0) the limit is a
 fact about the first steps: exceeding it in the ideal loop is a configuration error
@@ -74,21 +76,22 @@ def kappa(friction, rate: np.ndarray | float) -> np.ndarray:
 
 
 def _observer_gains(scenario):
+    """The gains when their kind runs a friction observer with a step limit, else None."""
+    from eots.control.registry import controller_kind
+
     gains = scenario.controller
-    if gains.kind not in ("aibsm", "nftsm") or not gains.estimation.compensation:
+    coupling = controller_kind(gains.kind).step_stability
+    if coupling is None or coupling(gains, 0.0) is None:
         return None
     return gains
 
 
-def _rho(gains, e2: float) -> float:
-    return gains.k2 * gains.phi2 * abs(e2) ** (gains.phi2 - 1.0)
-
-
 def _limit(gains, inertia: float, kappa_abs: float, e2: float) -> float:
+    from eots.control.registry import controller_kind
+
     est = gains.estimation
     rate = kappa_abs * math.sqrt(est.gamma * max(est.mu0, 1e-12)) / inertia
-    if gains.kind == "nftsm":
-        rate *= _rho(gains, e2)
+    rate *= controller_kind(gains.kind).step_stability(gains, e2)
     return math.inf if rate == 0 else RK4_MARGIN / rate
 
 

@@ -21,6 +21,18 @@ from typing import Any
 
 from eots.config.controllers import AIBSMGains, NFTSMGains, PIDGains
 from eots.control.aibsm import aibsm_law
+from eots.control.builtin_facts import (
+    AIBSM_C,
+    AIBSM_COLORS,
+    NFTSM_C,
+    NFTSM_COLORS,
+    PID_C,
+    PID_COLORS,
+    aibsm_coupling,
+    aibsm_lyapunov,
+    nftsm_coupling,
+    nftsm_lyapunov,
+)
 from eots.control.nftsm import nftsm_law
 from eots.control.pid import pid_law
 from eots.control.registry import ControllerKind, register
@@ -66,6 +78,8 @@ def _pid(point: dict[str, float], fixed: dict[str, Any], nominal) -> dict[str, A
 NFTSM = register(ControllerKind(
     name="nftsm", label="NFTSM (paper)", gains=NFTSMGains, law=nftsm_law,
     gain_fields=("k1", "k2", "phi1", "phi2", "k3", "k4"),
+    colors=NFTSM_COLORS, sliding=True, lyapunov=nftsm_lyapunov,
+    step_stability=nftsm_coupling, c_template=NFTSM_C,
     variants={"nftsm-nocomp": {"estimation": {"compensation": False}},
               "nftsm-fixed": {"estimation": {"adaptation": False}}},
     search_space=SearchSpace(
@@ -82,6 +96,8 @@ NFTSM = register(ControllerKind(
 AIBSM = register(ControllerKind(
     name="aibsm", label="AIBSM (after [3])", gains=AIBSMGains, law=aibsm_law,
     gain_fields=("c1", "c2", "lam", "k"),
+    colors=AIBSM_COLORS, sliding=True, lyapunov=aibsm_lyapunov,
+    step_stability=aibsm_coupling, c_template=AIBSM_C,
     search_space=SearchSpace(
         params=(Param("c1", 1.0, 300.0), Param("c2", 1.0, 300.0), Param("lam", 1.0, 1e4),
                 Param("k", 1e-3, 10.0), Param("width", 1e-5, 1e-1), *ESTIMATION),
@@ -93,6 +109,7 @@ AIBSM = register(ControllerKind(
 PID = register(ControllerKind(
     name="pid", label="PID + friction FF", gains=PIDGains, law=pid_law,
     gain_fields=("kp", "ki", "kd", "coulomb_ff", "viscous_ff", "ff_width"),
+    colors=PID_COLORS, c_template=PID_C,
     search_space=SearchSpace(
         params=(Param("kp", 10.0, 1e5), Param("kd", 1.0, 1e3),
                 Param("ki_ratio", 1e-3, 0.9), Param("ff_width", 1e-5, 1e-1)),

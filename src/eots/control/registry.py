@@ -22,6 +22,7 @@ compiled once for every kind.
 from __future__ import annotations
 
 import importlib
+import importlib.metadata
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from functools import cached_property
@@ -45,6 +46,23 @@ from eots.control.states import (
 )
 
 BUILTIN_MODULES = ("eots.control.builtin",)
+#: entry point group of plugin kinds: each entry names a module that calls :func:`register`
+ENTRY_POINT_GROUP = "eots.controllers"
+
+
+@dataclass(frozen=True)
+class CTemplate:
+    """A kind's C code generator: ``module`` holds the jinja2 texts ``HEADER`` and
+    ``SOURCE`` of ``eots_<id>.h`` / ``.c`` (imported when rendered, by
+    :mod:`eots.codegen.render`); ``titles``: the header's title of each of its ids."""
+
+    module: str
+    titles: Mapping[str, str]
+
+    def texts(self) -> tuple[str, str]:
+        """(header, source) templates."""
+        module = importlib.import_module(self.module)
+        return module.HEADER, module.SOURCE
 
 
 @dataclass(frozen=True)
@@ -64,6 +82,21 @@ class ControllerKind:
     #: other controller ids run with this law: id -> changes merged into the gains table
     variants: Mapping[str, Mapping[str, Any]] = field(default_factory=dict)
     search_space: SearchSpace | None = None
+    #: plot colour of each of its ids (a matplotlib colour; missing: the colour cycle's)
+    colors: Mapping[str, str] = field(default_factory=dict)
+    #: short name in narrow tables (default: the name in capitals)
+    short_label: str = ""
+    #: whether ``s`` is a sliding variable (reaching-time metrics; else it is an error)
+    sliding: bool = False
+    #: (gains dict, signals) -> V(t)'s terms by name, or None: no Lyapunov function
+    lyapunov: Callable[[Mapping[str, Any], Mapping[str, np.ndarray]],
+                       dict[str, np.ndarray]] | None = None
+    #: (gains, e2) -> ω_n/(|κ|√(γ μ̂)/J) of the friction observer's explicit coupling at
+    #: error rate e2 (docs/model.md §3a.1), None when these gains run no observer;
+    #: None: the kind has no step-stability limit
+    step_stability: Callable[[Any, float], float | None] | None = None
+    #: its C generator (``eots codegen``); None: it has none
+    c_template: CTemplate | None = None
 
     @cached_property
     def dtype(self) -> np.dtype:
@@ -77,6 +110,16 @@ class ControllerKind:
         from eots.control.law_abi import compile_adapter
 
         return compile_adapter(self.name, self.law, self.dtype, len(self.states))
+
+    @property
+    def ids(self) -> tuple[str, ...]:
+        """Its controller ids: the name, then the variants."""
+        return (self.name, *self.variants)
+
+    @property
+    def short(self) -> str:
+        """:attr:`short_label`, or the name in capitals."""
+        return self.short_label or self.name.upper()
 
     def params(self, gains, nominal, drive_limit: float | None) -> np.void:
         """The parameter record of ``gains`` with the ``nominal`` axis and drive limit."""
@@ -114,34 +157,39 @@ def register(kind: ControllerKind, *, replace: bool = False) -> ControllerKind:
         raise ValueError(f"controller ids {taken} are already registered")
     kind.dtype  # noqa: B018  (fail now on a gain name clash)
     _KINDS[kind.name] = kind
-    if register_gains(kind.gains):
-        _refresh_scenario()
+    register_gains(kind.gains)
     return kind
 
 
 def unregister(name: str) -> None:
     """Remove a kind registered by :func:`register` (for tests and plugins)."""
-    if _KINDS.pop(name, None) is not None and unregister_gains(name):
-        _refresh_scenario()
-
-
-def _refresh_scenario() -> None:
-    from eots.config.scenario import Scenario
-
-    Scenario.refresh_controllers()
+    if _KINDS.pop(name, None) is not None:
+        unregister_gains(name)
 
 
 def _ids_of(name: str) -> tuple[str, ...]:
     kind = _KINDS.get(name)
-    return () if kind is None else (kind.name, *kind.variants)
+    return () if kind is None else kind.ids
+
+
+def plugin_entry_points() -> tuple[importlib.metadata.EntryPoint, ...]:
+    """The installed plugins' entry points (group :data:`ENTRY_POINT_GROUP`)."""
+    return tuple(importlib.metadata.entry_points(group=ENTRY_POINT_GROUP))
 
 
 def _load_builtins() -> None:
+    """Import the built-in kinds, then every plugin's entry point, once."""
     global _loaded
     if not _loaded:
         _loaded = True
         for module in BUILTIN_MODULES:
             importlib.import_module(module)
+        for entry in plugin_entry_points():
+            try:
+                entry.load()
+            except Exception as exc:
+                raise ImportError(f"controller plugin {entry.name!r} ({entry.value}) failed "
+                                  f"to load: {exc}") from exc
 
 
 def kinds() -> tuple[ControllerKind, ...]:
@@ -164,6 +212,24 @@ def controller_ids() -> tuple[str, ...]:
     """Every controller id: each kind, then each kind's variants."""
     all_kinds = kinds()
     return (*(k.name for k in all_kinds), *(v for k in all_kinds for v in k.variants))
+
+
+def default_id() -> str:
+    """The id a command runs when none is given: the first registered kind (NFTSM)."""
+    return kinds()[0].name
+
+
+def color(controller_id: str) -> str | None:
+    """The plot colour of ``controller_id`` (None: unknown id or none declared)."""
+    for kind in kinds():
+        if controller_id in kind.ids:
+            return kind.colors.get(controller_id)
+    return None
+
+
+def codegen_ids() -> tuple[str, ...]:
+    """The ids whose kind has a C generator (:attr:`ControllerKind.c_template`)."""
+    return tuple(i for k in kinds() if k.c_template is not None for i in k.ids)
 
 
 def resolve_id(controller_id: str) -> tuple[ControllerKind, Mapping[str, Any]]:

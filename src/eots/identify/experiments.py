@@ -126,9 +126,10 @@ def _static_run(axis: Axis, rig: Rig, design: StaticExperiment, omega: float, st
     settle = min(design.max_time, max(design.min_settle, design.settle_angle / abs(omega)))
     window = min(design.max_time, max(design.min_window, design.window_counts * q / abs(omega)))
     samples = math.ceil((settle + window) / ts)
+    gains = design.gains()
     scenario = Scenario(
-        name=f"static {omega:+.4g} rad/s", axis=axis, controller=design.gains(),
-        controller_id="pid", reference=RampReference(rate=omega), initial_rate=omega,
+        name=f"static {omega:+.4g} rad/s", axis=axis, controller=gains,
+        controller_id=gains.kind, reference=RampReference(rate=omega), initial_rate=omega,
         rig=rig.model_copy(update={"seed": _seed(rig.seed, stream)}),
         solver=Solver(step=ts / PLANT_SUBSTEPS, log_period=ts, max_rate=max(50.0, 4 * abs(omega))),
         duration=samples * ts)

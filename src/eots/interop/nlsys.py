@@ -17,7 +17,6 @@ import warnings
 import control
 import numpy as np
 
-from eots.config.controllers import AIBSMGains, NFTSMGains
 from eots.config.scenario import Scenario
 from eots.control.stepper import DigitalController
 from eots.model.axis import axis_rates, plant_vector
@@ -41,7 +40,8 @@ def controller_of(scenario: Scenario) -> DigitalController:
 def to_nlsys(scenario: Scenario, *, name: str | None = None) -> control.NonlinearIOSystem:
     """The ideal plant + controller of ``scenario`` (module docstring for the signals)."""
     gains = scenario.controller
-    if isinstance(gains, NFTSMGains | AIBSMGains) and gains.estimation.projection:
+    estimation = getattr(gains, "estimation", None)  # the built-in observer's settings
+    if estimation is not None and estimation.projection:
         warnings.warn(f"scenario {scenario.name!r}: the projection of the estimates is not "
                       "part of the continuous system; results differ from eots.simulate "
                       "wherever it acts", ProjectionIgnoredWarning, stacklevel=2)

@@ -13,9 +13,10 @@ from typing import Any
 
 from eots.config.presets import gains_data, preset_root, read_toml, tuning_info
 from eots.config.scenario import Scenario
+from eots.reproduction.plan import KINDS
 
 UNITS = {"bandwidth": "Hz", "cutoff": "Hz", "window": "samples"}
-GAINS_CONTROLLERS = ("nftsm", "aibsm", "pid")
+GAINS_CONTROLLERS = KINDS
 
 
 def _deg(rad: float) -> str:

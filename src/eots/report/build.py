@@ -29,7 +29,7 @@ from eots.reproduction.collect import (
     metrics_frame,
     write_metrics,
 )
-from eots.reproduction.plan import CONTROLLERS, QUICK_DURATION_S, SCENARIOS
+from eots.reproduction.plan import CONTROLLERS, PROPOSED, QUICK_DURATION_S, SCENARIOS
 from eots.reproduction.runner import Outcome, run_matrix
 from eots.reproduction.scorecard import Score, scorecard
 from eots.reproduction.scorecard import headline as scorecard_headline
@@ -103,7 +103,7 @@ def reproduce(out: Path, *, quick: bool = False, jobs: int | None = None,
 def _load_presets() -> dict[str, Scenario]:
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # each run records its own warnings
-        return {s.id: load_scenario(s.id, "nftsm") for s in SCENARIOS}
+        return {s.id: load_scenario(s.id, PROPOSED) for s in SCENARIOS}
 
 
 def _commit() -> str | None:

@@ -19,16 +19,20 @@ from typing import Any
 import matplotlib.pyplot as plt
 import numpy as np
 
+from eots.control.registry import color as color_of
 from eots.report.plotting import envelope, window_label
 from eots.reproduction.paper import ENCODER_RESOLUTION_DEG
-from eots.reproduction.plan import COMPARED, CONTROLLER_LABELS, PaperScenario
+from eots.reproduction.plan import (
+    ABLATIONS,
+    COMPARED,
+    CONTROLLER_LABELS,
+    PROPOSED,
+    PaperScenario,
+)
 from eots.sim.result import Result
 
 DPI = 110
 LEGEND_LOC = "upper right"  # "best" costs ~1 s per figure on 60 000-sample signals
-ABLATIONS = ("nftsm-nocomp", "nftsm-fixed")
-COLORS = {"nftsm": "C0", "aibsm": "C1", "pid": "C2", "nftsm-nocomp": "C3",
-          "nftsm-fixed": "C4"}
 START_UP = 0.05
 """Sines: voltage and F̂ − F axes are scaled to t ≥ START_UP × duration (the start-up
 transient is clipped, and the axis label says so)."""
@@ -90,7 +94,7 @@ def _abs_error_panel(ax, scenario: PaperScenario, results: Mapping[str, Result],
     for controller, r in results.items():
         t, _, hi = envelope(r.t, np.degrees(np.abs(r.error)))
         window = window_label(r.t)
-        ax.plot(t, hi, color=COLORS.get(controller), lw=1.0,
+        ax.plot(t, hi, color=color_of(controller), lw=1.0,
                 label=_label(controller) + _metric_note(scenario, metrics.get(controller)))
         positive = hi[hi > 0]
         if positive.size:
@@ -123,7 +127,7 @@ def _range_panel(ax, results: Mapping[str, Result], values, ylabel: str,
         start = START_UP * float(r.t[-1]) if clip_start else 0.0
         late = t >= start
         low, high = min(low, lo[late].min()), max(high, hi[late].max())
-        color = COLORS.get(controller)
+        color = color_of(controller)
         ax.fill_between(t, lo, hi, color=color, alpha=0.3, lw=0, zorder=z,
                         label=f"{_label(controller)}: range per window")
         ax.plot(t, mean, color=color, lw=0.9, zorder=z + 0.5,
@@ -144,7 +148,7 @@ def _angle_panel(ax, results: Mapping[str, Result]) -> None:
     first = next(iter(results.values()))
     ax.plot(first.t, np.degrees(first.yd), "k--", lw=1.0, label="reference yd")
     for controller, r in results.items():
-        ax.plot(r.t, np.degrees(r.angle), color=COLORS.get(controller), lw=1.0,
+        ax.plot(r.t, np.degrees(r.angle), color=color_of(controller), lw=1.0,
                 label=_label(controller))
     ax.set_ylabel("angle [deg]", fontsize=8)
     ax.grid(alpha=0.3)
@@ -156,7 +160,7 @@ def _friction_panel(ax, results: Mapping[str, Result]) -> None:
     true friction's range so the start-up transient of F̂ does not hide it)."""
     limit = 0.0
     for controller, r in results.items():
-        color = COLORS.get(controller)
+        color = color_of(controller)
         ax.plot(r.t, r.friction, color=color, lw=1.0, label=f"{_label(controller)}: F (true)")
         ax.plot(r.t, r.friction_est, color=color, lw=1.0, ls="--",
                 label=f"{_label(controller)}: $\\hat F$ (estimate)")
@@ -201,7 +205,7 @@ def errors_figure(scenario: PaperScenario, mode: str, results: Mapping[str, Resu
     if not results:
         return _empty(title)
     groups = ([c for c in results if c not in ABLATIONS],
-              [c for c in results if c in ABLATIONS or c == "nftsm"])
+              [c for c in results if c in ABLATIONS or c == PROPOSED])
     groups = [g for g in groups if g]
     fig, axes = plt.subplots(len(groups), 1, sharex=True, figsize=(9, 2.6 * len(groups) + 0.9),
                              squeeze=False)

@@ -32,6 +32,7 @@ from eots.config.plant import StribeckWarning
 from eots.config.presets import load_axis, load_scenario
 from eots.config.scenario import Scenario
 from eots.report.frequency_templates import HTML, MARKDOWN, PROSE
+from eots.reproduction.plan import KINDS
 
 REJECTION_HZ = 1.0
 #: the linear check's PID: all three closed-loop poles at −2π·10 rad/s
@@ -43,7 +44,7 @@ class Plan:
     """What the page measures."""
 
     scenario: str = "sine"
-    controllers: tuple[str, ...] = ("nftsm", "aibsm", "pid")
+    controllers: tuple[str, ...] = KINDS
     reference_amplitudes: tuple[float, float] = (math.radians(0.1), math.radians(1.0))
     disturbance_amplitudes: tuple[float, float] = (0.1, 2.0)
     fmin: float = 0.1
@@ -67,8 +68,8 @@ def check_pid() -> PIDGains:
 def linear_check_scenarios(base: Scenario) -> tuple[Scenario, Scenario]:
     """The frictionless PID loop, ideal and on an exact rig (no encoder, no drive limit,
     backward-difference rate, one-sample delay), with ``base``'s sample period."""
-    axis = load_axis("frictionless")
-    ideal = base.with_(axis=axis, nominal=None, controller=check_pid(), controller_id="pid",
+    axis, gains = load_axis("frictionless"), check_pid()
+    ideal = base.with_(axis=axis, nominal=None, controller=gains, controller_id=gains.kind,
                        rig={"mode": "ideal"})
     rig = ideal.with_(rig={"mode": "rig", "sample_period": base.rig.sample_period,
                            "computation_delay": True,

@@ -11,7 +11,7 @@ import numpy as np
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 
-from eots.sim.result import Result, unit_of
+from eots.sim.result import Result, state_units_of, unit_of
 
 LABELS = {
     "angle": "angle", "yd": "reference", "error": "error e1 = y − yd", "rate": "rate",
@@ -22,8 +22,8 @@ LABELS = {
 ANGULAR = {"rad": "deg", "rad/s": "deg/s", "rad/s**2": "deg/s²"}
 
 
-def _scaled(name: str, degrees: bool) -> tuple[float, str]:
-    unit = unit_of(name)
+def _scaled(name: str, degrees: bool, state_units) -> tuple[float, str]:
+    unit = unit_of(name, state_units)
     if degrees and unit in ANGULAR:
         return 180.0 / math.pi, ANGULAR[unit]
     return 1.0, unit.replace("**2", "²")
@@ -45,7 +45,7 @@ def plot_signals(results: Sequence[Result], signals: Sequence[str], *, labels=No
         fig = axes[0].figure
     labels = labels or [r.meta.get("controller", f"run {i}") for i, r in enumerate(results)]
     for ax, name in zip(axes, signals, strict=True):
-        factor, unit = _scaled(name, degrees)
+        factor, unit = _scaled(name, degrees, state_units_of(results[0].scenario))
         if name == "angle":
             ref = results[0]
             ax.plot(ref.t, ref.yd * factor, "k--", lw=1.0, label="reference")

@@ -50,10 +50,11 @@ from eots.report.stabilization_templates import (
     render,
     sig,
 )
+from eots.reproduction.plan import KINDS
 from eots.sim.simulate import simulate
 
 SCENARIOS = ("stab-ship", "stab-vehicle", "track-ship")
-CONTROLLERS = ("nftsm", "aibsm", "pid")
+CONTROLLERS = KINDS
 QUICK_DURATION_S = 10.0
 """``--quick`` shortens every run to this (or less): same outputs, short signals."""
 RATE_AXIS = "el"

@@ -13,7 +13,6 @@ from typing import Any
 
 import jinja2
 
-LABELS = {"nftsm": "NFTSM", "aibsm": "AIBSM", "pid": "PID"}
 LEAD_EXPOSURE = "10 ms"
 """The exposure whose jitter ranks the controllers (a key of ``jitter_urad["exposure"]``)."""
 
@@ -42,7 +41,13 @@ OUTSIDE_LOOPS_RATIO = 2.0
 
 
 def label(controller: str) -> str:
-    return LABELS.get(controller, controller.upper())
+    """The controller's short label (the registry's), or its id in capitals."""
+    from eots.control.registry import resolve_id
+
+    try:
+        return resolve_id(controller)[0].short
+    except ValueError:
+        return controller.upper()
 
 
 def sig(x: float, digits: int = 3) -> str:

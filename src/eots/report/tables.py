@@ -7,12 +7,12 @@ from collections.abc import Mapping, Sequence
 from typing import Any
 
 from eots.reproduction.paper import PROPOSED, REF3, STEP, TABLES
-from eots.reproduction.plan import CONTROLLER_LABELS
+from eots.reproduction.plan import CONTROLLER_LABELS, KINDS, RIVAL
 from eots.reproduction.verdicts import Metrics
 
 Table = dict[str, list]
 
-COMPARISON_CONTROLLERS = ("nftsm", "aibsm", "pid")
+COMPARISON_CONTROLLERS = KINDS
 METRIC_COLUMNS = (
     ("rms_error_deg", "RMS e [°]"), ("max_error_deg", "max |e| [°]"),
     ("max_error_pct", "max |e| [%]"), ("peak_to_peak_error_deg", "p-p e [°]"),
@@ -57,7 +57,7 @@ def _get(metrics: Metrics, scenario: str, controller: str, key: str) -> Any:
 
 
 def _ratio(metrics: Metrics, scenario: str, controller: str, key: str) -> Any:
-    a, b = (_get(metrics, scenario, c, key) for c in (controller, "aibsm"))
+    a, b = (_get(metrics, scenario, c, key) for c in (controller, RIVAL))
     return a / b if isinstance(a, float) and isinstance(b, float) and b else None
 
 

@@ -51,3 +51,8 @@ CONTROLLER_LABELS = {
 }
 COMPARED = ("nftsm", "aibsm")
 """The pair every paper figure compares (blue and green curves in the paper)."""
+PROPOSED, RIVAL = COMPARED
+KINDS = ("nftsm", "aibsm", "pid")
+"""The paper's controllers without the ablations: the comparison and gains tables."""
+ABLATIONS = ("nftsm-nocomp", "nftsm-fixed")
+"""NFTSM without compensation, NFTSM without adaptation (docs/baselines.md §3)."""

@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 from dataclasses import dataclass, field
 from pathlib import Path
+from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
@@ -14,8 +15,7 @@ SIGNAL_UNITS: dict[str, str] = {
     "t": "s", "yd": "rad", "yd_rate": "rad/s", "yd_accel": "rad/s**2", "angle": "rad",
     "rate": "rad/s", "bristle": "rad", "voltage": "V", "friction": "N*m",
     "disturbance": "N*m", "angle_meas": "rad", "rate_meas": "rad/s", "sliding": "-",
-    "friction_est": "N*m", "zhat": "rad", "muhat": "-", "nuhat": "-", "deltahat": "N*m",
-    "integral": "rad*s", "error": "rad",
+    "friction_est": "N*m", "error": "rad",
     # two-axis runs (docs/gimbal.md): shared signals; per-axis ones carry _az / _el
     "los_el": "rad", "los_xel": "rad", "base_rate_x": "rad/s", "base_rate_y": "rad/s",
     "base_rate_z": "rad/s", "los_rate_el": "rad/s", "los_rate_xel": "rad/s",
@@ -24,16 +24,24 @@ SIGNAL_UNITS: dict[str, str] = {
 }
 
 
-def unit_of(name: str) -> str:
-    """The SI unit of signal ``name`` (a two-axis signal's _az / _el suffix dropped)."""
-    if name in SIGNAL_UNITS:
-        return SIGNAL_UNITS[name]
+def unit_of(name: str, state_units: Mapping[str, str] | None = None) -> str:
+    """The SI unit of signal ``name`` (a two-axis signal's _az / _el suffix dropped); the
+    controller's states from ``state_units`` (its kind's :attr:`state_units`)."""
+    units = {**SIGNAL_UNITS, **(state_units or {})}
+    if name in units:
+        return units[name]
     base, _, suffix = name.rpartition("_")
-    return SIGNAL_UNITS.get(base, "-") if suffix in ("az", "el") else "-"
+    return units.get(base, "-") if suffix in ("az", "el") else "-"
 
 
-def _column(name: str) -> str:
-    return f"{name} [{unit_of(name)}]"
+def state_units_of(scenario: Mapping[str, Any]) -> Mapping[str, str]:
+    """The state units of the kind that ran ``scenario`` (a dict; one or two axes),
+    none when that kind is not registered."""
+    from eots.control.registry import kinds
+
+    axes = scenario.get("axes") or [scenario]
+    kind = (axes[0].get("controller") or {}).get("kind")
+    return next((k.state_units for k in kinds() if k.name == kind), {})
 
 
 def sidecar(path: Path) -> Path:
@@ -88,7 +96,8 @@ class Result:
 
     def to_frame(self) -> pd.DataFrame:
         """A pandas DataFrame with one column per signal, the unit in each column name."""
-        return pd.DataFrame({_column(k): v for k, v in self.signals.items()})
+        states = state_units_of(self.scenario)
+        return pd.DataFrame({f"{k} [{unit_of(k, states)}]": v for k, v in self.signals.items()})
 
     def save(self, path: str | Path) -> Path:
         """Write CSV or Parquet, chosen by the extension; the scenario goes in a sidecar
