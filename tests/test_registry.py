@@ -3,7 +3,11 @@ the scenario validator and ``eots list`` with no other edit (issue 8, "Engine st
 
 from __future__ import annotations
 
+import json
 import math
+import os
+import subprocess
+import sys
 from typing import Literal
 
 import numpy as np
@@ -108,3 +112,73 @@ def test_unregistered_kind_is_refused(paper_axis) -> None:
         _scenario(paper_axis, "ideal")
     with pytest.raises(ValueError, match="unknown controller kind 'pd-test'"):
         controller_kind("pd-test")
+
+
+def test_registered_controller_runs_on_two_axes(pd_kind, tmp_path) -> None:
+    """A kind registered after the scenario models were built reaches GimbalAxis too."""
+    family = tmp_path / "pd.toml"
+    family.write_text("[pd-test]\nkp = 900.0\nkd = 60.0\n")
+    sc = load_scenario("stab-ship", "pd-test", gains=str(family),
+                       overrides={"duration": "0.5 s"})
+    assert sc.controller_id == "pd-test" and {a.controller.kind for a in sc.axes} == {"pd-test"}
+    r = simulate(sc)
+    assert r.success
+    for suffix in ("az", "el"):
+        integral = r.signals[f"abs_error_integral_{suffix}"]
+        assert integral[0] == 0.0 and np.all(np.diff(integral) >= 0) and integral[-1] > 0
+
+
+PLUGIN = '''
+from typing import Literal
+
+import numpy as np
+from numba import njit
+
+from eots.config._base import Model
+from eots.control.registry import ControllerKind, register
+
+
+class PlainPD(Model):
+    kind: Literal["pd-plugin"] = "pd-plugin"
+    kp: float
+    kd: float
+
+
+@njit(cache=True, inline="always")
+def law(p, x, theta, omega, yd, yd1, yd2, dx, relax):
+    e1 = theta - yd
+    torque = p.inertia * (yd2 - p.kp * e1 - p.kd * (omega - yd1))
+    return torque * p.resistance / p.torque_constant + p.back_emf_constant * omega, e1, 0.0
+
+
+register(ControllerKind(
+    name="pd-plugin", label="PD (plugin)", gains=PlainPD, law=law, gain_fields=("kp", "kd"),
+    states=("unused",), state_units={"unused": "-"}, initial_state=lambda g: np.zeros(1),
+    state_bounds=lambda p: (np.full(1, -np.inf), np.full(1, np.inf))))
+'''
+
+
+def test_a_plugin_installed_through_an_entry_point_runs_from_the_cli(tmp_path) -> None:
+    """A distribution declaring an ``eots.controllers`` entry point is seen by a fresh
+    ``eots list`` and ``eots run`` with no import of it anywhere."""
+    (tmp_path / "eots_pd_plugin.py").write_text(PLUGIN)
+    info = tmp_path / "eots_pd_plugin-0.1.dist-info"
+    info.mkdir()
+    (info / "METADATA").write_text("Metadata-Version: 2.1\nName: eots-pd-plugin\nVersion: 0.1\n")
+    (info / "entry_points.txt").write_text("[eots.controllers]\npd-plugin = eots_pd_plugin\n")
+    (tmp_path / "gains.toml").write_text('duration = "2 s"\n[controller]\n'
+                                         'kind = "pd-plugin"\nkp = 900.0\nkd = 60.0\n')
+    env = os.environ | {"PYTHONPATH": os.pathsep.join([str(tmp_path), *sys.path])}
+
+    def eots(*args: str) -> subprocess.CompletedProcess:
+        return subprocess.run([sys.executable, "-m", "eots.cli.main", *args], env=env,
+                              cwd=tmp_path, capture_output=True, text=True, timeout=600)
+
+    listing = eots("list")
+    assert listing.returncode == 0, listing.stderr
+    assert "pd-plugin" in listing.stdout.split("controllers:", 1)[1].splitlines()[0]
+    run = eots("run", "sine-ideal", "--controller", "pd-plugin", "--config", "gains.toml",
+               "--json")
+    assert run.returncode == 0, run.stderr
+    metrics = json.loads(run.stdout)
+    assert 0 < metrics["rms_error_deg"] < 1 and metrics["reaching_time_s"] is None

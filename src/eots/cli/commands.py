@@ -14,7 +14,7 @@ from typing import Annotated, Any
 
 import typer
 
-from eots.catalog import BUILTIN_CONTROLLER_IDS, names
+from eots.catalog import BUILTIN_CONTROLLER_IDS, names, plugins_installed
 from eots.cli.messages import EXIT_DIVERGED, announce_compiles, fail
 
 __all__ = ["ControllerOption", "check_controller", "fail", "number_or_quantity", "one_axis_only",
@@ -78,10 +78,14 @@ def list_presets() -> None:
 
 
 def _controller_ids() -> tuple[str, ...]:
-    """The registry's ids if it is loaded (kinds registered in this process), else the
-    built-in ones, which a fresh process registers (a test checks they agree)."""
-    registry = sys.modules.get("eots.control.registry")
-    return registry.controller_ids() if registry else BUILTIN_CONTROLLER_IDS
+    """The registry's ids if it is loaded (kinds registered in this process) or a plugin
+    is installed, else the built-in ones, which a fresh process without plugins registers
+    (a test checks they agree)."""
+    if "eots.control.registry" not in sys.modules and not plugins_installed():
+        return BUILTIN_CONTROLLER_IDS
+    from eots.control.registry import controller_ids
+
+    return controller_ids()
 
 
 def run(

@@ -142,11 +142,13 @@ def tuning_info(family: str) -> dict[str, Any]:
 
 
 def scenario_data(name_or_path: str | Path, controller: str | None = None,
-                  gains: str | None = None) -> dict[str, Any]:
+                  gains: str | None = None, *, own_gains: bool = False) -> dict[str, Any]:
     """Raw scenario data with the axis and gains presets filled in (``controller``: an
     id; None: the registry's default, :func:`~eots.control.registry.default_id`).
 
-    ``gains`` names a gains family that replaces the scenario's own (``eots list``).
+    ``gains`` names a gains family that replaces the scenario's own (``eots list``) or
+    a gains-family file; ``own_gains``: a one-axis ``[controller]`` table comes from
+    elsewhere (an override), so no family is read.
     """
     path = resolve_preset("scenarios", name_or_path)
     data = dict(read_toml(path))
@@ -164,7 +166,9 @@ def scenario_data(name_or_path: str | Path, controller: str | None = None,
     if gains is not None:
         family = gains
         data.pop("controller", None)
-    if "controller" not in data:
+    if own_gains:
+        data["controller_id"] = controller
+    elif "controller" not in data:
         if family is None:
             raise ConfigError(f"{path}: needs 'gains = <family>' or a [controller] table")
         data["controller"] = gains_data(family, controller)
@@ -183,7 +187,9 @@ def load_scenario(name_or_path: str | Path, controller: str | None = None, *,
     configuration); ``overrides`` is merged table by table (e.g.
     ``{"rig": {"drive_limit": "24 V"}}``).
     """
-    data = preset_names(_merge(scenario_data(name_or_path, controller, gains), overrides or {}))
+    overrides = overrides or {}
+    raw = scenario_data(name_or_path, controller, gains, own_gains="controller" in overrides)
+    data = preset_names(_merge(raw, overrides))
     if is_gimbal_data(data):  # two axes (docs/gimbal.md): a GimbalScenario
         from eots.config.gimbal_scenario import GimbalScenario
 

@@ -30,6 +30,7 @@ from typing import Any
 
 import numpy as np
 
+from eots.catalog import PLUGIN_GROUP
 from eots.config.controllers import register_gains, unregister_gains
 from eots.control.params import (
     ControllerInputs,
@@ -46,8 +47,6 @@ from eots.control.states import (
 )
 
 BUILTIN_MODULES = ("eots.control.builtin",)
-#: entry point group of plugin kinds: each entry names a module that calls :func:`register`
-ENTRY_POINT_GROUP = "eots.controllers"
 
 
 @dataclass(frozen=True)
@@ -173,8 +172,8 @@ def _ids_of(name: str) -> tuple[str, ...]:
 
 
 def plugin_entry_points() -> tuple[importlib.metadata.EntryPoint, ...]:
-    """The installed plugins' entry points (group :data:`ENTRY_POINT_GROUP`)."""
-    return tuple(importlib.metadata.entry_points(group=ENTRY_POINT_GROUP))
+    """The installed plugins' entry points (group ``eots.controllers``)."""
+    return tuple(importlib.metadata.entry_points(group=PLUGIN_GROUP))
 
 
 def _load_builtins() -> None:
