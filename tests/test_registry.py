@@ -117,7 +117,7 @@ def test_unregistered_kind_is_refused(paper_axis) -> None:
 def test_registered_controller_runs_on_two_axes(pd_kind, tmp_path) -> None:
     """A kind registered after the scenario models were built reaches GimbalAxis too."""
     family = tmp_path / "pd.toml"
-    family.write_text("[pd-test]\nkp = 900.0\nkd = 60.0\n")
+    family.write_text('[pd-test]\nkind = "pd-test"\nkp = 900.0\nkd = 60.0\n')
     sc = load_scenario("stab-ship", "pd-test", gains=str(family),
                        overrides={"duration": "0.5 s"})
     assert sc.controller_id == "pd-test" and {a.controller.kind for a in sc.axes} == {"pd-test"}

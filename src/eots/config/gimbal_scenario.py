@@ -10,6 +10,7 @@ Both axes use the same controller kind (one compiled engine), each with its own 
 
 from __future__ import annotations
 
+import math
 from typing import Literal
 
 from pydantic import Field, model_validator
@@ -28,7 +29,9 @@ AXIS_NAMES = ("azimuth", "elevation")
 
 @holds_gains
 class GimbalAxis(Model):
-    """One gimbal axis: plant, controller, reference (inertial angle), disturbance, gyro."""
+    """One gimbal axis: plant, controller, reference (inertial angle), disturbance, gyro,
+    and its gimbal angle and rate at t = 0 (the inertial angle φ starts at that angle,
+    docs/gimbal.md §10)."""
 
     name: Literal["azimuth", "elevation"]
     axis: Axis
@@ -36,6 +39,16 @@ class GimbalAxis(Model):
     reference: ReferenceField
     disturbance: Disturbance = Disturbance()
     gyro: Gyro | None = None
+    initial_angle: Dimensional("rad") = 0.0
+    initial_rate: Dimensional("rad/s") = 0.0
+
+    @model_validator(mode="after")
+    def _start(self) -> GimbalAxis:
+        if self.name == "elevation" and not abs(self.initial_angle) < math.pi / 2:
+            raise ValueError(f"initial_angle: the elevation must start within (-90°, 90°) "
+                             f"(the azimuth rate is divided by cos θe); got "
+                             f"{math.degrees(self.initial_angle):g}°")
+        return self
 
     @property
     def controller_model(self) -> Axis:

@@ -38,6 +38,10 @@ def simulate_azel(scenario: GimbalScenario, steps_of, throw: bool,
     k = pack_azel(scenario)
     X = np.zeros(N_AZEL + 2 * n_c)
     X[8] = 1.0  # base attitude: identity quaternion
+    axes = scenario.azimuth, scenario.elevation
+    X[0:2] = [a.initial_angle for a in axes]
+    X[2:4] = [a.initial_rate for a in axes]
+    X[6:8] = X[0:2]  # φ(0) = θ(0): the base frame is the inertial frame at t = 0
     X[N_AZEL:] = k.state0
     solver, rig = scenario.solver, scenario.rig
     if rig.mode == "ideal":
