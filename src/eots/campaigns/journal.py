@@ -20,6 +20,7 @@ from pathlib import Path
 from typing import Any
 
 from eots.campaigns.cases import Case
+from eots.io.jsonout import dumps_finite
 from eots.io.outputs import OutputError, atomic_write
 from eots.io.paths import check_regular_file
 
@@ -81,7 +82,7 @@ class Journal:
             if not finished:  # a new journal: its header written whole, then appended to
                 head = {"key": self.key, "total": self.total, "command": self.command}
                 with atomic_write(self.path) as tmp:
-                    tmp.write_text(json.dumps(head) + "\n", encoding="utf-8")
+                    tmp.write_text(dumps_finite(head) + "\n", encoding="utf-8")
             self._file = self.path.open("a", encoding="utf-8")
         except OSError as exc:
             raise OutputError(f"cannot write {self.path}: {exc.strerror or exc}") from None
@@ -101,7 +102,7 @@ class Journal:
     def _line(self, record: dict[str, Any]) -> None:
         assert self._file is not None
         try:
-            self._file.write(json.dumps(record, default=_plain) + "\n")
+            self._file.write(dumps_finite(record, non_finite="null") + "\n")
             self._file.flush()
             os.fsync(self._file.fileno())
         except OSError as exc:
@@ -138,11 +139,4 @@ class Journal:
         return OutputError(f"campaign journal {self.path}: {why}; it is not a journal eots "
                            "wrote (left unchanged): --force starts the campaign over")
 
-
-def _plain(value: Any) -> Any:
-    """numpy scalars in a run dict as Python numbers."""
-    try:
-        return value.item()
-    except AttributeError:
-        return str(value)
 

@@ -6,7 +6,6 @@ command modules import these helpers, and ``eots list`` must start fast.
 
 from __future__ import annotations
 
-import json
 import math
 import sys
 from pathlib import Path
@@ -136,8 +135,9 @@ def run(
         raise fail(result.message, code=130 if interrupted else EXIT_DIVERGED)
     metrics = summary(result, exposures=exposures)
     if as_json:
-        typer.echo(json.dumps({k: _json_value(v) for k, v in metrics.items()}, indent=2,
-                              allow_nan=False))
+        from eots.io.jsonout import dumps_finite
+
+        typer.echo(dumps_finite(metrics, non_finite="null", indent=2))
     else:
         for key, value in metrics.items():
             typer.echo(f"{key:28s} {_shown(value)}")
@@ -180,13 +180,6 @@ def _write(result, save: Path | None, plot: Path | None) -> None:
         with atomic_write(plot) as tmp:
             fig.savefig(tmp, dpi=120)
         typer.echo(f"wrote {plot}: {span}", err=True)
-
-
-def _json_value(value: Any) -> Any:
-    """Metrics for ``--json``: a non-finite number (a step that never settles) is null."""
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
-    return value
 
 
 def _shown(value: Any) -> str:

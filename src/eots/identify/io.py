@@ -22,6 +22,7 @@ import pandas as pd
 
 from eots.identify.diagnostics import IdentificationError
 from eots.identify.validation import Where, check_presliding, check_static
+from eots.io.jsonout import dumps_finite
 from eots.io.outputs import temporary_name
 from eots.io.tables import read_columns
 from eots.units import from_si, has_dimension
@@ -159,7 +160,7 @@ def write_outputs(directory: Path | str, files: dict[str, bytes], command: str, 
     stale = [name for name, by in earlier.items() if by == command and name not in files]
     record = {name: by for name, by in earlier.items() if name not in stale}
     record |= dict.fromkeys(files, command)
-    manifest = json.dumps({"tool": MANIFEST_TOOL, "files": record}, indent=2) + "\n"
+    manifest = dumps_finite({"tool": MANIFEST_TOOL, "files": record}, indent=2) + "\n"
     written = write_files(directory, files | {MANIFEST: manifest.encode()})
     removed = []
     for name in stale:

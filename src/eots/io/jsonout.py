@@ -1,15 +1,19 @@
-"""JSON output that never prints a non-finite number (docs/decisions.md "Numbers").
+"""The one way eots writes JSON: never a non-finite number (docs/decisions.md "Numbers").
 
 ``json.dumps`` writes ``Infinity``/``NaN``, which are not JSON and hide a failed result;
 with ``allow_nan=False`` it raises without saying which value. :func:`dumps_finite`
 names the key path of the first non-finite value instead; ``None`` stays ``null``.
+Where a non-finite number means "undefined" (a metric of a step that never settles, a
+diverged campaign run) the writer says so with ``non_finite="null"``. numpy scalars and
+arrays are written as Python numbers and lists. Every command writes JSON through here:
+``eots run --json``, ``eots bounds``, ``eots identify``, the campaign journal.
 """
 
 from __future__ import annotations
 
 import json
 import math
-from typing import Any
+from typing import Any, Literal
 
 
 class NonFiniteError(ValueError):
@@ -41,9 +45,25 @@ def find_non_finite(value: Any, path: str = "$") -> tuple[str, float] | None:
     return None
 
 
-def dumps_finite(value: Any, **kwargs: Any) -> str:
+def nulled(value: Any) -> Any:
+    """``value`` with every infinite or NaN float (numpy's too) replaced by None."""
+    value = _plain(value)
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    if isinstance(value, dict):
+        return {key: nulled(item) for key, item in value.items()}
+    if isinstance(value, list | tuple):
+        return [nulled(item) for item in value]
+    return value
+
+
+def dumps_finite(value: Any, *, non_finite: Literal["refuse", "null"] = "refuse",
+                 **kwargs: Any) -> str:
     """``json.dumps(value)``, refusing (:class:`NonFiniteError`, one line naming the key)
-    any infinite or NaN number; numpy scalars and arrays are converted."""
+    any infinite or NaN number, or writing it as ``null`` (``non_finite="null"``);
+    numpy scalars and arrays are converted."""
+    if non_finite == "null":
+        value = nulled(value)
     found = find_non_finite(value)
     if found is not None:
         path, bad = found

@@ -29,6 +29,7 @@ from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
+from eots.io.jsonout import dumps_finite
 from eots.io.paths import check_replaceable
 
 MANIFEST = "eots-manifest.json"
@@ -131,7 +132,7 @@ def read_manifest(folder: Path) -> dict[str, Any] | None:
 
 def _write_manifest(folder: Path, manifest: dict[str, Any]) -> None:
     with atomic_write(folder / MANIFEST) as tmp:
-        tmp.write_text(json.dumps(manifest, indent=2) + "\n")
+        tmp.write_text(dumps_finite(manifest, indent=2) + "\n")
 
 
 class OutputFolder:

@@ -8,7 +8,6 @@ message and ``null`` metrics.
 
 from __future__ import annotations
 
-import json
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -16,6 +15,7 @@ from typing import Any
 import pandas as pd
 
 from eots.analysis.metrics import SUMMARY_KEYS
+from eots.io.jsonout import dumps_finite
 from eots.reproduction.runner import Outcome
 from eots.reproduction.verdicts import Metrics, Verdict
 
@@ -59,6 +59,6 @@ def metrics_frame(outcomes: Sequence[Outcome], modes: Mapping[str, str]) -> pd.D
 def write_metrics(out: Path, document: Mapping[str, Any], frame: pd.DataFrame) -> list[Path]:
     """Write ``metrics.json`` (strict JSON: no NaN) and ``metrics.csv`` into ``out``."""
     json_path, csv_path = out / "metrics.json", out / "metrics.csv"
-    json_path.write_text(json.dumps(document, indent=2, allow_nan=False) + "\n")
+    json_path.write_text(dumps_finite(document, indent=2) + "\n")
     frame.to_csv(csv_path, index=False, float_format="%.6g")
     return [json_path, csv_path]
