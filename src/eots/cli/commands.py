@@ -6,7 +6,6 @@ command modules import these helpers, and ``eots list`` must start fast.
 
 from __future__ import annotations
 
-import json
 import math
 import sys
 from pathlib import Path
@@ -14,12 +13,15 @@ from typing import Annotated, Any
 
 import typer
 
-from eots.catalog import BUILTIN_CONTROLLER_IDS, names
+from eots.catalog import BUILTIN_CONTROLLER_IDS, names, plugins_installed
 from eots.cli.messages import EXIT_DIVERGED, announce_compiles, fail
 
-__all__ = ["check_controller", "fail", "number_or_quantity", "one_axis_only", "register"]
+__all__ = ["ControllerOption", "check_controller", "fail", "number_or_quantity", "one_axis_only",
+           "register"]
 
 TRACE_SUFFIXES = (".csv", ".parquet", ".pq")
+ControllerOption = Annotated[str | None, typer.Option(
+    help="controller id (see `eots list`) [default: the first registered kind, the paper's]")]
 FIGURE_SUFFIXES = (".png", ".pdf", ".svg")
 
 
@@ -31,12 +33,16 @@ def number_or_quantity(text: str) -> float | str:
         return text
 
 
-def check_controller(controller: str) -> None:
-    """Refuse an unknown controller id, listing the valid ones."""
-    from eots.control.registry import controller_ids
+def check_controller(controller: str | None) -> str:
+    """The id to run: ``controller``, or the registry's default when None; an unknown id
+    is refused, listing the valid ones."""
+    from eots.control.registry import controller_ids, default_id
 
+    if controller is None:
+        return default_id()
     if controller not in controller_ids():
         raise fail(f"unknown controller {controller!r}; valid: {', '.join(controller_ids())}")
+    return controller
 
 
 def one_axis_only(scenario, command: str) -> None:
@@ -71,15 +77,19 @@ def list_presets() -> None:
 
 
 def _controller_ids() -> tuple[str, ...]:
-    """The registry's ids if it is loaded (kinds registered in this process), else the
-    built-in ones, which a fresh process registers (a test checks they agree)."""
-    registry = sys.modules.get("eots.control.registry")
-    return registry.controller_ids() if registry else BUILTIN_CONTROLLER_IDS
+    """The registry's ids if it is loaded (kinds registered in this process) or a plugin
+    is installed, else the built-in ones, which a fresh process without plugins registers
+    (a test checks they agree)."""
+    if "eots.control.registry" not in sys.modules and not plugins_installed():
+        return BUILTIN_CONTROLLER_IDS
+    from eots.control.registry import controller_ids
+
+    return controller_ids()
 
 
 def run(
     scenario: Annotated[str, typer.Argument(help="scenario id (see `eots list`) or TOML file")],
-    controller: Annotated[str, typer.Option(help="controller id")] = "nftsm",
+    controller: ControllerOption = None,
     gains: Annotated[str | None, typer.Option(
         help="gains family instead of the scenario's (see `eots list`)")] = None,
     config: Annotated[Path | None, typer.Option(help="TOML overriding scenario tables")] = None,
@@ -98,7 +108,7 @@ def run(
     A run that diverges prints the time and state of failure,
     saves the trace up to that time if --save is given, and exits with code 4.
     """
-    check_controller(controller)
+    controller = check_controller(controller)
     check_output(save, TRACE_SUFFIXES, "--save")
     check_output(plot, FIGURE_SUFFIXES, "--plot")
     announce_compiles()
@@ -125,8 +135,9 @@ def run(
         raise fail(result.message, code=130 if interrupted else EXIT_DIVERGED)
     metrics = summary(result, exposures=exposures)
     if as_json:
-        typer.echo(json.dumps({k: _json_value(v) for k, v in metrics.items()}, indent=2,
-                              allow_nan=False))
+        from eots.io.jsonout import dumps_finite
+
+        typer.echo(dumps_finite(metrics, non_finite="null", indent=2))
     else:
         for key, value in metrics.items():
             typer.echo(f"{key:28s} {_shown(value)}")
@@ -169,13 +180,6 @@ def _write(result, save: Path | None, plot: Path | None) -> None:
         with atomic_write(plot) as tmp:
             fig.savefig(tmp, dpi=120)
         typer.echo(f"wrote {plot}: {span}", err=True)
-
-
-def _json_value(value: Any) -> Any:
-    """Metrics for ``--json``: a non-finite number (a step that never settles) is null."""
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
-    return value
 
 
 def _shown(value: Any) -> str:

@@ -141,14 +141,22 @@ def tuning_info(family: str) -> dict[str, Any]:
     return dict(read_toml(resolve_preset("controllers", family)).get("tuning", {}))
 
 
-def scenario_data(name_or_path: str | Path, controller: str = "nftsm",
-                  gains: str | None = None) -> dict[str, Any]:
-    """Raw scenario data with the axis and gains presets filled in.
+def scenario_data(name_or_path: str | Path, controller: str | None = None,
+                  gains: str | None = None, *, own_gains: bool = False) -> dict[str, Any]:
+    """Raw scenario data with the axis and gains presets filled in (``controller``: an
+    id; None: the registry's default, :func:`~eots.control.registry.default_id`).
 
-    ``gains`` names a gains family that replaces the scenario's own (``eots list``).
+    ``gains`` names a gains family that replaces the scenario's own (``eots list``) or
+    a gains-family file; ``own_gains``: a one-axis ``[controller]`` table naming its kind
+    comes from elsewhere (an override): the family's table is its base where the family
+    has one for that kind, and none is needed where it has not.
     """
     path = resolve_preset("scenarios", name_or_path)
     data = dict(read_toml(path))
+    if controller is None:
+        from eots.control.registry import default_id
+
+        controller = default_id()
     if is_gimbal_data(data):
         return gimbal_scenario_data(data, path, controller, gains)
     try:
@@ -159,7 +167,14 @@ def scenario_data(name_or_path: str | Path, controller: str = "nftsm",
     if gains is not None:
         family = gains
         data.pop("controller", None)
-    if "controller" not in data:
+    if own_gains:
+        data["controller_id"] = controller
+        if family is not None and "controller" not in data:
+            try:
+                data["controller"] = gains_data(family, controller)
+            except ConfigError:
+                pass  # the override is the whole table
+    elif "controller" not in data:
         if family is None:
             raise ConfigError(f"{path}: needs 'gains = <family>' or a [controller] table")
         data["controller"] = gains_data(family, controller)
@@ -168,7 +183,7 @@ def scenario_data(name_or_path: str | Path, controller: str = "nftsm",
     return data
 
 
-def load_scenario(name_or_path: str | Path, controller: str = "nftsm", *,
+def load_scenario(name_or_path: str | Path, controller: str | None = None, *,
                   gains: str | None = None,
                   overrides: dict[str, Any] | None = None) -> Scenario:
     """A validated :class:`Scenario` from a preset id or file, for ``controller`` (a
@@ -178,7 +193,12 @@ def load_scenario(name_or_path: str | Path, controller: str = "nftsm", *,
     configuration); ``overrides`` is merged table by table (e.g.
     ``{"rig": {"drive_limit": "24 V"}}``).
     """
-    data = preset_names(_merge(scenario_data(name_or_path, controller, gains), overrides or {}))
+    overrides = overrides or {}
+    # a [controller] override naming its kind may be the whole table (a plugin's gains,
+    # with no family table); one without a kind changes the family's table
+    own = "kind" in overrides.get("controller", {})
+    raw = scenario_data(name_or_path, controller, gains, own_gains=own)
+    data = preset_names(_merge(raw, overrides))
     if is_gimbal_data(data):  # two axes (docs/gimbal.md): a GimbalScenario
         from eots.config.gimbal_scenario import GimbalScenario
 

@@ -19,10 +19,12 @@ SHORT = {"duration": "0.01 s"}
 IDEAL = {"rig": {"mode": "ideal", "encoder_resolution": "0 deg", "angle_noise_std": "0 deg"}}
 
 
-def _scenario(name: str, controller: str = "pid", extra: dict | None = None):
+def _scenario(name: str, extra: dict | None = None):
+    """A short run of preset ``name`` with the registry's default controller (the engine
+    is the same for every controller)."""
     from eots.config.presets import load_scenario
 
-    return load_scenario(name, controller, overrides={**SHORT, **(extra or {})})
+    return load_scenario(name, overrides={**SHORT, **(extra or {})})
 
 
 def _run(name: str, extra: dict | None = None) -> None:
