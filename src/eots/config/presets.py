@@ -7,6 +7,7 @@ pint converts them to SI radians once, here. Presets live in ``eots/presets``:
 
 from __future__ import annotations
 
+import contextlib
 import tomllib
 from pathlib import Path
 from typing import Any
@@ -170,10 +171,8 @@ def scenario_data(name_or_path: str | Path, controller: str | None = None,
     if own_gains:
         data["controller_id"] = controller
         if family is not None and "controller" not in data:
-            try:
+            with contextlib.suppress(ConfigError):  # no table there: the override is all
                 data["controller"] = gains_data(family, controller)
-            except ConfigError:
-                pass  # the override is the whole table
     elif "controller" not in data:
         if family is None:
             raise ConfigError(f"{path}: needs 'gains = <family>' or a [controller] table")
