@@ -67,14 +67,7 @@ def los_error_figure(title: str, traces: Traces, labels: Mapping[str, str],
         ax.set_title(f"{AXIS_NAMES[axis]} (err_{axis} > 0: LOS "
                      f"{'above' if axis == 'el' else 'right of'} the target)", fontsize=8)
         ax.grid(alpha=0.3, which="both")
-    if not traces:
-        axes[0].text(0.5, 0.5, "every run of this scenario diverged", ha="center",
-                     va="center", transform=axes[0].transAxes)
-    axes[0].legend(fontsize=7, ncols=4, loc=LEGEND_LOC)
-    axes[-1].set_xlabel("time [s]")
-    fig.suptitle(title, fontsize=9)
-    fig.tight_layout()
-    return fig
+    return _finish(fig, axes, traces, title, "time [s]")
 
 
 def psd_figure(title: str, traces: Traces, labels: Mapping[str, str], transient_s: float,
@@ -96,11 +89,17 @@ def psd_figure(title: str, traces: Traces, labels: Mapping[str, str], transient_
         ax.set_ylabel(f"PSD of LOS error {axis} [µrad²/Hz]", fontsize=8)
         ax.set_title(AXIS_NAMES[axis], fontsize=8)
         ax.grid(alpha=0.3, which="both")
+    return _finish(fig, axes, traces, title, "frequency [Hz]")
+
+
+def _finish(fig, axes, traces: Traces, title: str, xlabel: str):
+    """The two-panel figures' common end: a note when every run diverged, the legend,
+    the x label and the title."""
     if not traces:
         axes[0].text(0.5, 0.5, "every run of this scenario diverged", ha="center",
                      va="center", transform=axes[0].transAxes)
     axes[0].legend(fontsize=7, ncols=4, loc=LEGEND_LOC)
-    axes[-1].set_xlabel("frequency [Hz]")
+    axes[-1].set_xlabel(xlabel)
     fig.suptitle(title, fontsize=9)
     fig.tight_layout()
     return fig

@@ -9,8 +9,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from eots.config.presets import CONTROLLER_IDS
-
 QUICK_DURATION_S = 3.0
 """``--quick`` shortens every run to this (or less): same outputs, short signals."""
 
@@ -41,7 +39,9 @@ SCENARIOS: tuple[PaperScenario, ...] = (
 )
 SCENARIO_BY_ID = {s.id: s for s in SCENARIOS}
 
-CONTROLLERS: tuple[str, ...] = CONTROLLER_IDS
+CONTROLLERS: tuple[str, ...] = ("nftsm", "aibsm", "pid", "nftsm-nocomp", "nftsm-fixed")
+"""The paper's controllers and NFTSM's ablations: what `eots reproduce` runs (a
+stabilizer such as ``rate-loop`` is not part of the paper's comparison)."""
 CONTROLLER_LABELS = {
     "nftsm": "NFTSM (proposed)",
     "aibsm": "AIBSM (after [3])",
