@@ -135,8 +135,8 @@ def measure(name: str, repo: Path, scratch: Path) -> float | None:
             timed([py, "-c", "from eots.sim.warm import warm\nfor _ in warm(): pass"], repo,
                   cache, src)
         return timed([py, str(script)], repo, cache, src)
-    target = name.removeprefix("make-")
-    return timed(["make", target, f"PYTHON={sys.executable}"], repo, cache, None)
+    target = name.removeprefix("make-")  # the README's command, with its own python3
+    return timed(["make", target], repo, cache, None)
 
 
 def main() -> None:
