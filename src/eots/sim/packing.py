@@ -8,7 +8,6 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-from scipy import interpolate, signal
 
 from eots.config.plant import Axis
 from eots.config.rig import BackwardDifference, Refinement, Rig, TrackingObserver
@@ -59,7 +58,9 @@ def pack_reference(ref, duration: float) -> tuple[int, np.ndarray, np.ndarray]:
         cols = read_columns(ref.file, {"time": ref.time_unit, "angle": ref.angle_unit},
                             {"time": "s", "angle": "rad"}, increasing="time")
         t, y = cols["time"], cols["angle"]
-        spline = interpolate.CubicSpline(t, y)
+        from scipy.interpolate import CubicSpline  # on first use: SciPy loads in ~1 s
+
+        spline = CubicSpline(t, y)
         return REF_TABLE, np.zeros(1), np.column_stack([t, y, spline(t, 1), spline(t, 2)])
     raise TypeError(f"unknown reference {type(ref).__name__}")
 
@@ -67,7 +68,9 @@ def pack_reference(ref, duration: float) -> tuple[int, np.ndarray, np.ndarray]:
 @functools.lru_cache(maxsize=16)
 def _lowpass(bandwidth: float, fs: float) -> tuple[tuple[float, ...], ...]:
     """The 2nd-order Butterworth of :func:`band_limited_noise` (designed once per band)."""
-    return tuple(map(tuple, signal.butter(2, bandwidth, fs=fs, output="sos")))
+    from scipy.signal import butter  # on first use: a run that filters nothing never loads it
+
+    return tuple(map(tuple, butter(2, bandwidth, fs=fs, output="sos")))
 
 
 def band_limited_noise(std: float, bandwidth: float, duration: float, seed: int) -> np.ndarray:
@@ -77,7 +80,9 @@ def band_limited_noise(std: float, bandwidth: float, duration: float, seed: int)
     n = math.ceil(duration * fs) + 2
     rng = np.random.default_rng(seed)
     white = rng.standard_normal(n + 200)
-    x = signal.sosfiltfilt(np.array(_lowpass(bandwidth, fs)), white)[100:100 + n]
+    from scipy.signal import sosfiltfilt
+
+    x = sosfiltfilt(np.array(_lowpass(bandwidth, fs)), white)[100:100 + n]
     x *= std / (x.std() or 1.0)
     return np.column_stack([np.arange(n) / fs, x])
 

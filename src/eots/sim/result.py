@@ -6,10 +6,12 @@ import json
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-import pandas as pd
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 SIGNAL_UNITS: dict[str, str] = {
     "t": "s", "yd": "rad", "yd_rate": "rad/s", "yd_accel": "rad/s**2", "angle": "rad",
@@ -96,6 +98,8 @@ class Result:
 
     def to_frame(self) -> pd.DataFrame:
         """A pandas DataFrame with one column per signal, the unit in each column name."""
+        import pandas as pd  # on first use: a run that writes no table never loads it
+
         states = state_units_of(self.scenario)
         return pd.DataFrame({f"{k} [{unit_of(k, states)}]": v for k, v in self.signals.items()})
 
@@ -140,6 +144,8 @@ class Result:
         check_regular_file(path, kind="a trace file")
         info: dict[str, Any] = {}
         if path.suffix == ".csv":
+            import pandas as pd
+
             frame = pd.read_csv(path)
             side = next((p for p in (sidecar(path), path.with_suffix(".json")) if p.exists()),
                         None)  # ``trace.json``: the sidecar name before eots 0.2
