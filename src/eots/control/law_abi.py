@@ -29,7 +29,9 @@ import hashlib
 import inspect
 import re
 import sys
+import time
 import types as pytypes
+from collections.abc import Callable
 from pathlib import Path
 
 from numba import carray, cfunc, types
@@ -38,6 +40,10 @@ _F8 = types.float64
 _PTR = types.CPointer(types.float64)
 #: The adapter's C signature (the docstring above, in numba's types).
 LAW_SIGNATURE = _F8(types.voidptr, _PTR, _PTR, _PTR, _F8, _F8, _F8, _F8, _F8, _PTR)
+#: called with (kind, seconds) when an adapter was compiled, not loaded from the cache
+#: (numba's ``numba:compile`` event does not fire for a ``cfunc``; the CLI's notice,
+#: :mod:`eots.sim.compile_notice`, adds a line here)
+ON_COMPILED: list[Callable[[str, float], None]] = []
 
 
 def _adapter(params, x, dx, relax, theta, omega, yd, yd1, yd2, s_and_f_hat):
@@ -87,4 +93,9 @@ def compile_adapter(kind_name: str, law, dtype, n_states: int):
     bound = dict(_adapter.__globals__, LAW=law, RECORD=dtype, N_STATES=n_states)
     function = pytypes.FunctionType(_adapter.__code__, bound, name)
     function.__qualname__ = name
-    return cfunc(LAW_SIGNATURE, cache=_importable(law), error_model="numpy")(function)
+    start = time.perf_counter()
+    adapter = cfunc(LAW_SIGNATURE, cache=_importable(law), error_model="numpy")(function)
+    if adapter.cache_hits == 0:
+        for hook in ON_COMPILED:
+            hook(kind_name, time.perf_counter() - start)
+    return adapter

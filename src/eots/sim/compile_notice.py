@@ -2,7 +2,8 @@
 
 numba's ``numba:compile`` event fires only on a cache miss, so the notice appears on the
 first run after an install or a change to the kernel sources, never on a cached start.
-Kernels compiled as part of another one are not announced separately.
+Kernels compiled as part of another one are not announced separately. A controller's
+law adapter (a ``cfunc``, for which numba fires no event) is announced once compiled.
 """
 
 from __future__ import annotations
@@ -34,9 +35,18 @@ class _Announcer(event.Listener):
                   flush=True)
 
 
+def _law_compiled(kind: str, seconds: float) -> None:
+    print(f"compiled the law of controller kind {kind!r} in {seconds:.1f} s (first use "
+          "after an install or a change of the law; cached afterwards)", file=sys.stderr,
+          flush=True)
+
+
 def announce_compiles() -> None:
     """Register the notice (once per process)."""
     global _installed
     if not _installed:
+        from eots.control.law_abi import ON_COMPILED
+
         event.register("numba:compile", _Announcer())
+        ON_COMPILED.append(_law_compiled)
         _installed = True
