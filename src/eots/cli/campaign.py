@@ -243,7 +243,7 @@ def _run(cases, where: Where, command: str, *, per_point: bool) -> None:
             raise fail(str(exc)) from None
     _check_work(cases, where.allow_large)
     processes = capped_workers(where.processes, "--processes")
-    announce_compiles()  # the batch kernel compiles in this process, once per kind
+    announce_compiles()  # the batch kernel compiles in this process, once
     columns = _columns(cases[0].scenario)
     err = Console(stderr=True)
     with _client(where) as client:

@@ -154,8 +154,9 @@ def run_case(scenario_id: str, controller: str, quick: bool = False) -> Case:
 
 def run_all(plan: Plan, on_done: Callable[[Case], None] | None = None) -> list[Case]:
     """Every (scenario, controller) run of ``plan``, in its order. With more than one
-    worker, one run per controller goes first, so that each controller's compiled
-    kernel is built once (into numba's cache) rather than by every worker."""
+    worker, the first run goes alone, so that the two-axis engine (the same for every
+    controller) is compiled once into numba's cache rather than by every worker; each
+    controller then adds only its law's adapter."""
     pairs, jobs = plan.pairs(), plan.workers()
     done: dict[tuple[str, str], Case] = {}
 
@@ -168,7 +169,7 @@ def run_all(plan: Plan, on_done: Callable[[Case], None] | None = None) -> list[C
         for s, c in pairs:
             finish(run_case(s, c, plan.quick))
     else:
-        first = list({c: (s, c) for s, c in reversed(pairs)}.values())
+        first = pairs[:1]
         with process_pool(jobs, mp_context=multiprocessing.get_context("spawn")) as pool:
             for case in pool.map(run_case, *zip(*first, strict=True), [plan.quick] * len(first)):
                 finish(case)
@@ -211,8 +212,8 @@ def build(out: Path, plan: Plan = Plan(), *, command: str = "eots report stabili
         warnings.simplefilter("ignore")  # each run records its own warnings
         presets = {s: load(s, plan.controllers[0], plan.quick) for s in plan.scenarios}
         full = {s: load(s, plan.controllers[0]).duration for s in plan.scenarios}
-    say(f"{len(plan.pairs())} runs on {plan.workers()} worker(s) (the first use of a "
-        "controller compiles its two-axis kernel)")
+    say(f"{len(plan.pairs())} runs on {plan.workers()} worker(s) (the first run compiles "
+        "the two-axis engine)")
     cases = run_all(plan, on_done=lambda c: say(
         f"{c.scenario} / {c.controller}: {c.status} ({c.elapsed_s:.1f} s)"))
     sections, data = [], {}
