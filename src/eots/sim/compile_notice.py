@@ -18,19 +18,27 @@ _installed = False
 
 
 class _Announcer(event.Listener):
+    """Prints the outermost compile of an eots kernel; numba's own helpers compiled
+    outside one (overload ``impl`` functions that a law adapter's compile pulls in) are
+    not announced."""
+
     def on_start(self, ev: event.Event) -> None:
         global _depth
         _depth += 1
         if _depth == 1:
+            dispatcher = ev.data["dispatcher"]
+            module = getattr(getattr(dispatcher, "py_func", None), "__module__", "") or ""
+            self.shown = module.startswith("eots")
             self.start = time.perf_counter()
-            name = getattr(ev.data["dispatcher"], "__name__", "kernel")
-            print(f"compiling {name} (first use after an install or an engine change; "
-                  "cached afterwards) ...", file=sys.stderr, flush=True)
+            if self.shown:
+                name = getattr(dispatcher, "__name__", "kernel")
+                print(f"compiling {name} (first use after an install or an engine change; "
+                      "cached afterwards) ...", file=sys.stderr, flush=True)
 
     def on_end(self, ev: event.Event) -> None:
         global _depth
         _depth -= 1
-        if _depth == 0:
+        if _depth == 0 and self.shown:
             print(f"  compiled in {time.perf_counter() - self.start:.1f} s", file=sys.stderr,
                   flush=True)
 
