@@ -16,7 +16,7 @@ from eots.cli.main import app
 from eots.config.gimbal_scenario import GimbalScenario
 
 SCENARIOS = ("stab-ship", "stab-vehicle", "track-ship")
-CONTROLLERS = {"NFTSM": "nftsm", "AIBSM": "aibsm", "PID": "pid"}
+CONTROLLERS = {"NFTSM": "nftsm", "AIBSM": "aibsm", "PID": "pid", "Rate loop": "rate-loop"}
 QUICK_S = 10.0
 PNG = b"\x89PNG\r\n\x1a\n"
 #: the page's column headers and where summary() keeps each value
@@ -209,3 +209,67 @@ def test_a_diverged_run_is_kept_in_the_table_findings_and_figures(page, tmp_path
     entries = stab._figures(tmp_path, "stab-ship", [lost])  # no run to draw
     for e in entries:
         assert (tmp_path / e["path"]).read_bytes()[:8] == PNG
+
+
+def _budget_tables(md: str, sid: str) -> dict[str, dict[str, dict[str, str]]]:
+    """Metric title -> source row -> controller label -> cell, from the Markdown."""
+    section = md.split(f"## {sid}:", 1)[1].split("### Jitter budget", 1)[1]
+    section = section.split("### Assumptions", 1)[0]
+    tables = {}
+    for block in section.split(", contribution c of each source:")[1:]:
+        title = section[:section.index(block)].rsplit("\n", 1)[-1].split(
+            ", contribution c")[0]
+        lines = [ln for ln in block.splitlines() if ln.startswith("| ")]
+        header = [c.strip() for c in lines[0].strip("|").split("|")]
+        tables[title] = {r[0]: dict(zip(header[1:], r[1:], strict=True))
+                         for r in ([c.strip() for c in ln.strip("|").split("|")]
+                                   for ln in lines[1:])}
+    return tables
+
+
+def test_budget_is_printed_from_independent_runs(page, reference_metrics) -> None:
+    """The jitter budget's cells (issue 21 item 5): the measured total is the main
+    table's run, and a source's contribution √(m_all² − m_without²) is that of a run built
+    here by hand without the source (the frictionless axis preset; a fixed base)."""
+    from eots.analysis.jitter import exposure_jitter_urad
+    from eots.analysis.metrics import summary
+    from eots.config.presets import load_axis
+
+    md = (page / "stabilization.md").read_text()
+    tables = _budget_tables(md, "stab-vehicle")
+    jitter = tables["10 ms exposure jitter total [µrad]"]
+    sc = eots.load_scenario("stab-vehicle", "aibsm")
+    sc = GimbalScenario.model_validate(sc.model_dump() | {"duration": QUICK_S})
+    total = reference_metrics["stab-vehicle", "aibsm"]["jitter_urad"]["exposure"]["10 ms"]
+    assert float(jitter["all sources (measured)"]["AIBSM"]) == pytest.approx(
+        total["total"], rel=CELL_REL)
+    frictionless = load_axis("frictionless")
+    hand = sc.model_copy(update={"axes": tuple(
+        a.model_copy(update={"axis": frictionless}) for a in sc.axes)})
+    run = eots.simulate(hand)
+    begin = run.signals["t"] >= summary(run)["transient_excluded_s"]
+    without = math.hypot(*(exposure_jitter_urad(run.signals["t"][begin],
+                                                run.signals[f"los_{a}"][begin], 0.010)
+                           for a in ("el", "xel")))
+    c = math.copysign(math.sqrt(abs(total["total"] ** 2 - without**2)),
+                      total["total"] - without)
+    assert float(jitter["friction (c)"]["AIBSM"]) == pytest.approx(c, rel=2e-3)
+
+
+def test_budget_floor_of_a_still_los_is_zero_and_the_json_adds_up(page) -> None:
+    """With every source off, a gimbal told to hold the LOS still does not move; the
+    JSON's quadrature ratio is √(Σ c² + floor²) over the measured value."""
+    data = json.loads((page / "stabilization.json").read_text())["scenarios"]
+    for ctl in CONTROLLERS.values():
+        entry = data["stab-ship"]["budget"][ctl]
+        for title, parts in entry["contributions"].items():
+            runs = entry["runs"]
+            assert runs["all off"][title] == 0.0, (ctl, title)
+            rss = math.sqrt(sum(c * c for c in parts.values()))
+            assert entry["quadrature_ratio"][title] == pytest.approx(
+                rss / runs["all sources"][title], rel=1e-12)
+    assert "the sources" in md_section(page, "stab-ship")
+
+
+def md_section(page, sid: str) -> str:
+    return (page / "stabilization.md").read_text().split(f"## {sid}:", 1)[1].split("\n## ")[0]

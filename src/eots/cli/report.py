@@ -29,23 +29,27 @@ def stabilization(
     jobs: Annotated[int | None, typer.Option(
         min=1, help="worker processes [default: CPUs; capped at the CPU count]")] = None,
     quick: Annotated[bool, typer.Option(help="short runs (10 s each), same outputs")] = False,
+    budget: Annotated[bool, typer.Option(
+        help="the jitter budget: each run again without each error source (7 more runs "
+             "each)")] = True,
     force: Annotated[bool, typer.Option(
         "--force", help="write into a non-empty folder that eots did not create")] = False,
 ) -> None:
     """LOS stabilisation of the two-axis scenarios (stab-ship, stab-vehicle, track-ship)
-    for NFTSM, AIBSM and PID per axis: stabilization.md, .html, .json and figures."""
+    for every controller of their gains family, with a jitter budget per run:
+    stabilization.md, .html, .json and figures."""
     from eots.cli.messages import capped_workers, fail
     from eots.config.presets import ConfigError
     from eots.io.outputs import OutputError, OutputFolder
     from eots.report.stabilization import Plan, build
 
-    folder = OutputFolder(out, "eots report stabilization" + (" --quick" if quick else ""),
-                          force=force)
+    flags = (" --quick" if quick else "") + ("" if budget else " --no-budget")
+    folder = OutputFolder(out, "eots report stabilization" + flags, force=force)
     try:
         folder.check()
     except OutputError as exc:
         raise fail(str(exc)) from None
-    plan = Plan(quick=quick, jobs=capped_workers(jobs, "--jobs"))
+    plan = Plan(quick=quick, jobs=capped_workers(jobs, "--jobs"), budget=budget)
     try:
         with folder.staging() as staging:
             page = build(staging, plan, command=folder.command,

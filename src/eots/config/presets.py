@@ -137,6 +137,17 @@ def gains_data(family: str, controller: str) -> dict[str, Any]:
     return _merge(dict(data[kind.name]), dict(change))
 
 
+def family_kinds(family: str) -> tuple[str, ...]:
+    """The controller kinds that family ``family`` holds gains for, in its file's order."""
+    data = read_toml(resolve_preset("controllers", family))
+    return tuple(k for k, v in data.items() if k != "tuning" and isinstance(v, dict))
+
+
+def scenario_family(name_or_path: str | Path) -> str | None:
+    """The gains family a scenario preset names (its ``gains`` key), or None."""
+    return read_toml(resolve_preset("scenarios", name_or_path)).get("gains")
+
+
 def tuning_info(family: str) -> dict[str, Any]:
     """The ``[tuning]`` table of a gains family: objective, budget, seed, how chosen."""
     return dict(read_toml(resolve_preset("controllers", family)).get("tuning", {}))

@@ -26,7 +26,8 @@ def _build(point: dict[str, float], fixed: dict[str, Any], nominal) -> dict[str,
 
 
 RATE_LOOP = register(ControllerKind(
-    name="rate-loop", label="Rate loop (PI + filters)", gains=RateLoopGains,
+    name="rate-loop", label="Rate loop (PI + filters)", short_label="Rate loop",
+    gains=RateLoopGains,
     law=rate_loop_law,
     gain_fields=("k_theta", "ki_theta", "kp_rate", "ki_rate", "lead_on", "lead_zero",
                  "lead_pole", "notch_on", "notch_omega", "notch_zeta_pole", "notch_zeta_zero",

@@ -1,9 +1,10 @@
 """The two-axis stabilisation page (``eots report stabilization``; issue 8 item 5).
 
-Runs each two-axis scenario (``stab-ship``, ``stab-vehicle``, ``track-ship``) with NFTSM,
-AIBSM and PID on both axes, in a process pool of at most the CPU count, and measures each
-run with :func:`eots.analysis.metrics.summary` (exposure jitter first, then jitter and
-drift, LOS error, isolation, voltage; docs/gimbal.md §7). Writes into the output folder
+Runs each two-axis scenario (``stab-ship``, ``stab-vehicle``, ``track-ship``) with every
+controller its gains family holds, the same law on both axes, in a process pool of at most
+the CPU count, and measures each run with :func:`eots.analysis.metrics.summary` (exposure
+jitter first, then jitter and drift, LOS error, isolation, voltage; docs/gimbal.md §7) and
+its jitter budget (:mod:`eots.report.stabilization_budget`, §7a). Writes into the output folder
 ``stabilization.md`` (figures linked), ``stabilization.html`` (figures embedded),
 ``stabilization.json`` (every run's metrics and each scenario's assumptions) and, per
 scenario, ``figures/<scenario>-los.png`` (the LOS error), ``figures/<scenario>-psd.png``
@@ -34,12 +35,14 @@ from eots.analysis.jitter import CORNER_HZ
 from eots.analysis.los import EXCITED_FRACTION
 from eots.analysis.metrics import summary
 from eots.config.gimbal_scenario import GimbalScenario
-from eots.config.presets import ConfigError, load_scenario
+from eots.config.presets import ConfigError, family_kinds, load_scenario, scenario_family
 from eots.parallel import process_pool
+from eots.report import stabilization_budget as budget
 from eots.report import stabilization_figures as figures
 from eots.report.plotting import window_label
 from eots.report.stabilization_assumptions import assumption_rows
 from eots.report.stabilization_templates import (
+    BUDGET_INTRO,
     HTML,
     INTRO,
     LEAD_EXPOSURE,
@@ -50,11 +53,9 @@ from eots.report.stabilization_templates import (
     render,
     sig,
 )
-from eots.reproduction.plan import KINDS
 from eots.sim.simulate import simulate
 
 SCENARIOS = ("stab-ship", "stab-vehicle", "track-ship")
-CONTROLLERS = KINDS
 QUICK_DURATION_S = 10.0
 """``--quick`` shortens every run to this (or less): same outputs, short signals."""
 RATE_AXIS = "el"
@@ -76,17 +77,28 @@ COLUMNS = (
     ("RMS U az [V]", ("rms_control_V_az",)), ("RMS U el [V]", ("rms_control_V_el",)),
 )
 HEADER = ["controller", *(h for h, _ in COLUMNS)]
-TITLE = "Two-axis LOS stabilisation: NFTSM, AIBSM and PID per axis"
+TITLE = "Two-axis LOS stabilisation: jitter, drift and their budget per controller"
+
+
+def default_controllers(scenarios: Sequence[str] = SCENARIOS) -> tuple[str, ...]:
+    """Every kind the scenarios' gains families hold gains for, in the families' order."""
+    kinds: dict[str, None] = {}
+    for sid in scenarios:
+        if (family := scenario_family(sid)) is not None:
+            kinds |= dict.fromkeys(family_kinds(family))
+    return tuple(kinds)
 
 
 @dataclass(frozen=True)
 class Plan:
-    """What the page runs; ``jobs`` ``None``: one worker per core, at most one per run."""
+    """What the page runs; ``jobs`` ``None``: one worker per core, at most one per run;
+    ``budget``: also run each case without each error source (7 more runs per case)."""
 
     scenarios: tuple[str, ...] = SCENARIOS
-    controllers: tuple[str, ...] = CONTROLLERS
+    controllers: tuple[str, ...] = field(default_factory=default_controllers)
     quick: bool = False
     jobs: int | None = None
+    budget: bool = True
 
     def pairs(self) -> list[tuple[str, str]]:
         return [(s, c) for s in self.scenarios for c in self.controllers]
@@ -97,7 +109,9 @@ class Plan:
 
 @dataclass
 class Case:
-    """One run: its summary() (or why it diverged) and the signals the figures draw."""
+    """One run: its summary() (or why it diverged), the signals the figures draw and its
+    jitter budget (:func:`~eots.report.stabilization_budget.budget_runs`; empty if not
+    asked for or if the run diverged)."""
 
     scenario: str
     controller: str
@@ -107,6 +121,7 @@ class Case:
     signals: dict[str, np.ndarray] = field(default_factory=dict)
     warnings: list[str] = field(default_factory=list)
     elapsed_s: float = 0.0
+    budget: dict[str, dict[str, float] | None] = field(default_factory=dict)
 
     @property
     def ok(self) -> bool:
@@ -135,16 +150,21 @@ def load(scenario_id: str, controller: str, quick: bool = False) -> GimbalScenar
     return scenario
 
 
-def run_case(scenario_id: str, controller: str, quick: bool = False) -> Case:
-    """Simulate one scenario with one controller and measure it (a diverged run is kept,
-    with the engine's message, and has no metrics)."""
+def run_case(scenario_id: str, controller: str, quick: bool = False,
+             with_budget: bool = False) -> Case:
+    """Simulate one scenario with one controller and measure it, with its jitter budget
+    if ``with_budget`` (a diverged run is kept, with the engine's message, and has no
+    metrics)."""
     start = time.perf_counter()
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
-        result = simulate(load(scenario_id, controller, quick), throw=False)
+        scenario = load(scenario_id, controller, quick)
+        result = simulate(scenario, throw=False)
         if result.success:
-            case = Case(scenario_id, controller, "ok", metrics=summary(result),
-                        signals={k: result.signals[k] for k in FIGURE_SIGNALS})
+            metrics = summary(result)
+            case = Case(scenario_id, controller, "ok", metrics=metrics,
+                        signals={k: result.signals[k] for k in FIGURE_SIGNALS},
+                        budget=budget.budget_runs(scenario, metrics) if with_budget else {})
         else:
             case = Case(scenario_id, controller, "diverged", message=result.message)
     case.warnings = sorted({f"{w.category.__name__}: {w.message}" for w in caught})
@@ -167,13 +187,11 @@ def run_all(plan: Plan, on_done: Callable[[Case], None] | None = None) -> list[C
 
     if jobs == 1:
         for s, c in pairs:
-            finish(run_case(s, c, plan.quick))
+            finish(run_case(s, c, plan.quick, plan.budget))
     else:
-        first = pairs[:1]
         with process_pool(jobs, mp_context=multiprocessing.get_context("spawn")) as pool:
-            for case in pool.map(run_case, *zip(*first, strict=True), [plan.quick] * len(first)):
-                finish(case)
-            futures = [pool.submit(run_case, s, c, plan.quick) for s, c in pairs
+            finish(pool.submit(run_case, *pairs[0], plan.quick, plan.budget).result())
+            futures = [pool.submit(run_case, s, c, plan.quick, plan.budget) for s, c in pairs
                        if (s, c) not in done]
             for future in as_completed(futures):
                 finish(future.result())
@@ -229,6 +247,9 @@ def build(out: Path, plan: Plan = Plan(), *, command: str = "eots report stabili
                                  sc.rig.drive_limit if sc.rig.mode == "rig" else None),
             "figures": _figures(out, sid, mine), "assumptions": rows,
             "warnings": sorted({w for c in mine for w in c.warnings}),
+            "budget": _budget_tables(mine),
+            "budget_findings": budget.findings({c.controller: c.budget for c in mine
+                                                if c.budget}),
         }
         sections.append(section)
         data[sid] = {
@@ -236,6 +257,7 @@ def build(out: Path, plan: Plan = Plan(), *, command: str = "eots report stabili
             "runs": {c.controller: {"status": c.status, "message": c.message,
                                     "metrics": c.metrics, "warnings": c.warnings,
                                     "elapsed_s": round(c.elapsed_s, 3)} for c in mine},
+            "budget": budget.budget_json({c.controller: c.budget for c in mine if c.budget}),
         }
     best = {s["id"]: _best(cases, s["id"]) for s in sections}
     elapsed = time.perf_counter() - start
@@ -244,6 +266,7 @@ def build(out: Path, plan: Plan = Plan(), *, command: str = "eots report stabili
                "intro": INTRO.format(transient=TRANSIENT_S, corner=CORNER_HZ,
                                      excited=EXCITED_FRACTION * 100),
                "overall": overall(best),
+               "budget_intro": BUDGET_INTRO.format(sources=", ".join(budget.SOURCES)),
                "header": HEADER, "scenarios": sections}
     files = [out / "stabilization.md", out / "stabilization.html", out / "stabilization.json"]
     files[0].write_text(render(MARKDOWN, context, html=False))
@@ -255,11 +278,23 @@ def build(out: Path, plan: Plan = Plan(), *, command: str = "eots report stabili
             "quick_duration_s": QUICK_DURATION_S if plan.quick else None,
             "jobs": plan.workers(), "elapsed_s": round(elapsed, 2),
             "date": dt.datetime.now(dt.UTC).isoformat(timespec="seconds"),
-            "table_columns": {h: list(p) for h, p in COLUMNS}}
+            "table_columns": {h: list(p) for h, p in COLUMNS},
+            "budget_sources": list(budget.SOURCES), "budget_metrics": {
+                t: list(p) for t, p in budget.METRICS.items()} if plan.budget else {}}
     files[2].write_text(json.dumps({"meta": meta, "scenarios": data}, indent=1) + "\n")
     say("page written")
     figure_files = [out / f["path"] for s in sections for f in s["figures"]]
     return Page(files + figure_files, cases, time.perf_counter() - start)
+
+
+def _budget_tables(cases: Sequence[Case]) -> list[dict[str, Any]]:
+    """One budget table per metric of :data:`~eots.report.stabilization_budget.METRICS`
+    (none if the budget was not run)."""
+    budgets = {c.controller: c.budget for c in cases if c.budget}
+    if not budgets:
+        return []
+    return [dict(zip(("title", "header", "rows"), (title, *budget.table(budgets, title)),
+                     strict=True)) for title in budget.METRICS]
 
 
 def _best(cases: Sequence[Case], scenario: str) -> str | None:
