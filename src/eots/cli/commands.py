@@ -45,12 +45,13 @@ def check_controller(controller: str | None) -> str:
     return controller
 
 
-def one_axis_only(scenario, command: str) -> None:
-    """Refuse a two-axis scenario for a command that measures one axis."""
+def one_axis_only(scenario, command: str, hint: str = "") -> None:
+    """Refuse a two-axis scenario for a command that measures one axis (``hint``: what
+    else the command offers for it)."""
     if hasattr(scenario, "axes"):
         raise fail(f"{command} supports one-axis scenarios only; {scenario.name!r} is a "
                    "two-axis scenario ([[axes]]): run it with `eots run` or `eots report "
-                   "stabilization`")
+                   f"stabilization`{', ' + hint if hint else ''}")
 
 
 def check_output(path: Path | None, suffixes: tuple[str, ...], option: str) -> None:

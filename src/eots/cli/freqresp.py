@@ -12,7 +12,8 @@ import typer
 
 from eots.cli.commands import ControllerOption, check_controller, fail, one_axis_only
 
-DEFAULT_AMPLITUDE = {"reference": "0.1 deg", "disturbance": "0.1 N*m"}
+DEFAULT_AMPLITUDE = {"reference": "0.1 deg", "disturbance": "0.1 N*m", "base": "1 deg/s"}
+DEFAULT_OUTPUT = {"one-axis": "error", "base": "los-el"}
 
 
 def parse_list(text: str, option: str) -> list[str]:
@@ -60,9 +61,12 @@ def freqresp(
     config: Annotated[Path | None, typer.Option(help="TOML overriding scenario tables")] = None,
     axis: Annotated[str | None, typer.Option(help="axis preset or TOML instead of the "
                                              "scenario's, e.g. frictionless")] = None,
-    input: Annotated[str, typer.Option("--input", help="reference | disturbance")]
-    = "disturbance",
-    output: Annotated[str, typer.Option(help="error | angle | voltage")] = "error",
+    input: Annotated[str, typer.Option("--input", help=(
+        "reference | disturbance (one axis); base-roll | base-pitch | base-yaw (two axes: "
+        "the base-motion rejection curve)"))] = "disturbance",
+    output: Annotated[str | None, typer.Option(help=(
+        "error | angle | voltage (one axis, default error); los-el | los-xel (base-motion "
+        "input, default los-el)"))] = None,
     fmin: Annotated[float, typer.Option(help="lowest frequency, Hz")] = 0.1,
     fmax: Annotated[float, typer.Option(help="highest frequency, Hz")] = 200.0,
     points: Annotated[int, typer.Option(help="frequencies, log-spaced")] = 30,
@@ -70,7 +74,8 @@ def freqresp(
         help="comma-separated frequencies in Hz, instead of --fmin/--fmax/--points")] = None,
     amplitude: Annotated[str | None, typer.Option(
         help="test-sine amplitude(s) with unit, comma-separated: '0.01deg,0.1deg' "
-             "(reference) or '0.1 N*m' (disturbance); default 0.1 deg or 0.1 N*m")] = None,
+             "(reference), '0.1 N*m' (disturbance) or '1 deg/s' (base rate); default "
+             "0.1 deg, 0.1 N*m or 1 deg/s")] = None,
     background: Annotated[str, typer.Option(
         help="quiet: test sine alone on the operating point; scenario: added to the "
              "scenario's own reference and disturbance")] = "quiet",
@@ -80,42 +85,57 @@ def freqresp(
     plot: Annotated[Path | None, typer.Option(help="Bode plot file, .png/.pdf/.svg")] = None,
     jobs: Annotated[int, typer.Option(help="worker processes (≤ CPU count)")] = 1,
 ) -> None:
-    """Sine-stream frequency response of the closed loop, measured on the simulation."""
+    """Sine-stream frequency response of the closed loop, measured on the simulation; with
+    a base-motion input, the isolation of a two-axis scenario's LOS against one base rate."""
     from eots.analysis.freqresp import (
         FrequencyResponseError,
         SettleRule,
         frequency_response,
         log_frequencies,
     )
-    from eots.analysis.freqresp.excitation import INPUTS
+    from eots.analysis.freqresp.excitation import BASE_INPUTS, INPUTS
+    from eots.analysis.freqresp.isolation import check_isolation_sweep, isolation_response
     from eots.analysis.freqresp.sweep import check_sweep, sweep_work
     from eots.cli.commands import FIGURE_SUFFIXES, check_output
     from eots.config.presets import ConfigError, load_axis, load_scenario, read_toml
 
     controller = check_controller(controller)
-    if input not in INPUTS:
-        raise fail(f"--input {input!r}: valid: {', '.join(INPUTS)}")
+    base = input in BASE_INPUTS
+    if not base and input not in INPUTS:
+        raise fail(f"--input {input!r}: valid: {', '.join((*INPUTS, *BASE_INPUTS))}")
+    output = output or DEFAULT_OUTPUT["base" if base else "one-axis"]
     if background not in ("quiet", "scenario"):
         raise fail(f"--background {background!r}: valid: quiet, scenario")
     check_output(plot, FIGURE_SUFFIXES, "--plot")
     amplitudes = parse_amplitudes(amplitude if amplitude is not None
-                                  else DEFAULT_AMPLITUDE[input], input)
+                                  else DEFAULT_AMPLITUDE["base" if base else input], input)
     try:
         freqs = parse_frequencies(frequencies) if frequencies is not None else \
             list(log_frequencies(fmin, fmax, points))
         rule = SettleRule(max_duration=max_duration)
         overrides = read_toml(config) if config else None
         sc = load_scenario(scenario, controller, gains=gains, overrides=overrides)
-        one_axis_only(sc, "eots freqresp")
-        if axis:
-            sc = sc.with_(axis=load_axis(axis), nominal=None)
-        check_sweep(sc, input, output, freqs, amplitudes, rule)
-        work = sweep_work(sc, freqs, amplitudes, rule)
-        typer.echo(f"sweep: {len(freqs) * len(amplitudes)} runs, at least {work:.3g} plant "
-                   f"steps (more where a run must settle longer)", err=True)
-        responses = frequency_response(sc, input=input, output=output, frequencies=freqs,
-                                       amplitudes=amplitudes, rule=rule,
-                                       background=background, jobs=jobs)
+        if base:
+            if axis:
+                raise fail("--axis replaces the axis of a one-axis scenario; give a two-axis "
+                           "scenario's axes in --config")
+            check_isolation_sweep(sc, input, output, freqs, amplitudes, rule)
+            typer.echo(f"sweep: {len(freqs) * len(amplitudes)} two-axis runs", err=True)
+            responses = isolation_response(sc, input=input, output=output, frequencies=freqs,
+                                           amplitudes=amplitudes, rule=rule,
+                                           background=background, jobs=jobs)
+        else:
+            one_axis_only(sc, "eots freqresp", hint=f"or a base-motion --input "
+                                                     f"({', '.join(BASE_INPUTS)})")
+            if axis:
+                sc = sc.with_(axis=load_axis(axis), nominal=None)
+            check_sweep(sc, input, output, freqs, amplitudes, rule)
+            work = sweep_work(sc, freqs, amplitudes, rule)
+            typer.echo(f"sweep: {len(freqs) * len(amplitudes)} runs, at least {work:.3g} "
+                       "plant steps (more where a run must settle longer)", err=True)
+            responses = frequency_response(sc, input=input, output=output,
+                                           frequencies=freqs, amplitudes=amplitudes,
+                                           rule=rule, background=background, jobs=jobs)
     except (ConfigError, FrequencyResponseError, ValueError) as exc:
         raise fail(str(exc)) from None
     by_kind: dict[str, list[str]] = {}
@@ -145,12 +165,16 @@ def freqresp(
         typer.echo(json.dumps(docs[0] if len(docs) == 1 else docs, indent=1))
         return
     for r in responses:
+        what = ("isolation in dB (locked-gimbal rate over LOS rate; phase of the LOS rate "
+                "against the locked-gimbal rate)" if base
+                else f"magnitude in {r.to_dict()['units']['magnitude']}")
         typer.echo(f"{r.input} → {r.output}, amplitude {r.amplitude:g} "
-                   f"{r.to_dict()['units']['amplitude']} ({r.mode}); magnitude in "
-                   f"{r.to_dict()['units']['magnitude']}")
-        typer.echo(f"{'f [Hz]':>10} {'|G| [dB]':>10} {'phase [°]':>10} {'distortion':>10} "
+                   f"{r.to_dict()['units']['amplitude']} ({r.mode}); {what}")
+        gain = "isolation" if base else "|G| [dB]"
+        typer.echo(f"{'f [Hz]':>10} {gain:>10} {'phase [°]':>10} {'distortion':>10} "
                    "settled")
-        for p, m, ph in zip(r.points, r.magnitude_db, r.phase_deg, strict=True):
+        for p, m, ph in zip(r.points, r.isolation_db if base else r.magnitude_db,
+                            r.phase_deg, strict=True):
             typer.echo(f"{p.frequency:10.4g} {m:10.3f} {ph:10.2f} {p.distortion:10.2e} "
                        f"{'yes' if p.settled else 'no'}")
 

@@ -32,24 +32,30 @@ def stabilization(
     budget: Annotated[bool, typer.Option(
         help="the jitter budget: each run again without each error source (7 more runs "
              "each)")] = True,
+    rejection: Annotated[bool, typer.Option(
+        help="the base-motion rejection curve per LOS axis (a sine-stream sweep each)")]
+    = True,
     force: Annotated[bool, typer.Option(
         "--force", help="write into a non-empty folder that eots did not create")] = False,
 ) -> None:
     """LOS stabilisation of the two-axis scenarios (stab-ship, stab-vehicle, track-ship)
-    for every controller of their gains family, with a jitter budget per run:
+    for every controller of their gains family, with a jitter budget and the base-motion
+    rejection curves per run:
     stabilization.md, .html, .json and figures."""
     from eots.cli.messages import capped_workers, fail
     from eots.config.presets import ConfigError
     from eots.io.outputs import OutputError, OutputFolder
     from eots.report.stabilization import Plan, build
 
-    flags = (" --quick" if quick else "") + ("" if budget else " --no-budget")
+    flags = ((" --quick" if quick else "") + ("" if budget else " --no-budget")
+             + ("" if rejection else " --no-rejection"))
     folder = OutputFolder(out, "eots report stabilization" + flags, force=force)
     try:
         folder.check()
     except OutputError as exc:
         raise fail(str(exc)) from None
-    plan = Plan(quick=quick, jobs=capped_workers(jobs, "--jobs"), budget=budget)
+    plan = Plan(quick=quick, jobs=capped_workers(jobs, "--jobs"), budget=budget,
+                rejection=rejection)
     try:
         with folder.staging() as staging:
             page = build(staging, plan, command=folder.command,

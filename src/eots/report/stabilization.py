@@ -17,6 +17,7 @@ from __future__ import annotations
 import base64
 import datetime as dt
 import json
+import math
 import multiprocessing
 import os
 import time
@@ -57,6 +58,12 @@ from eots.sim.simulate import simulate
 
 SCENARIOS = ("stab-ship", "stab-vehicle", "track-ship")
 QUICK_DURATION_S = 10.0
+REJECTION_HZ = (0.1, 50.0, 12)
+"""The rejection curve's sweep: (lowest, highest, points), log-spaced."""
+QUICK_REJECTION_HZ = (1.0, 50.0, 5)
+REJECTION_AMPLITUDE = math.radians(1.0)
+"""The rejection curve's base-rate amplitude: 1 °/s (the curve of a loop with friction
+depends on it)."""
 """``--quick`` shortens every run to this (or less): same outputs, short signals."""
 RATE_AXIS = "el"
 """The LOS axis of the rate figure: elevation, which carries the ships' pitch and the
@@ -92,13 +99,15 @@ def default_controllers(scenarios: Sequence[str] = SCENARIOS) -> tuple[str, ...]
 @dataclass(frozen=True)
 class Plan:
     """What the page runs; ``jobs`` ``None``: one worker per core, at most one per run;
-    ``budget``: also run each case without each error source (7 more runs per case)."""
+    ``budget``: also run each case without each error source (7 more runs per case);
+    ``rejection``: also sweep each case's base-motion rejection curve per LOS axis."""
 
     scenarios: tuple[str, ...] = SCENARIOS
     controllers: tuple[str, ...] = field(default_factory=default_controllers)
     quick: bool = False
     jobs: int | None = None
     budget: bool = True
+    rejection: bool = True
 
     def pairs(self) -> list[tuple[str, str]]:
         return [(s, c) for s in self.scenarios for c in self.controllers]
@@ -122,6 +131,7 @@ class Case:
     warnings: list[str] = field(default_factory=list)
     elapsed_s: float = 0.0
     budget: dict[str, dict[str, float] | None] = field(default_factory=dict)
+    rejection: dict[str, dict[str, Any]] = field(default_factory=dict)
 
     @property
     def ok(self) -> bool:
@@ -150,11 +160,34 @@ def load(scenario_id: str, controller: str, quick: bool = False) -> GimbalScenar
     return scenario
 
 
+def rejection_curves(scenario: GimbalScenario, quick: bool = False) -> dict[str, dict]:
+    """Per LOS axis, the isolation against the base rate that moves that axis most at the
+    initial angles (:func:`eots.analysis.freqresp.isolation.isolation_response`, quiet
+    background, :data:`REJECTION_AMPLITUDE`)."""
+    from eots.analysis.freqresp import log_frequencies
+    from eots.analysis.freqresp.excitation import BASE_INPUTS, LOS_OUTPUTS
+    from eots.analysis.freqresp.isolation import isolation_response, locked_share
+
+    low, high, points = QUICK_REJECTION_HZ if quick else REJECTION_HZ
+    frequencies = log_frequencies(low, high, points)
+    curves = {}
+    for output, axis in LOS_OUTPUTS.items():
+        source = max(BASE_INPUTS, key=lambda i: locked_share(scenario, i, output))
+        r = isolation_response(scenario, input=source, output=output,
+                               frequencies=frequencies, amplitudes=[REJECTION_AMPLITUDE])[0]
+        d = r.to_dict()
+        curves[axis] = {"input": source, "frequency_hz": d["frequency_hz"],
+                        "isolation_db": d["isolation_db"],
+                        "harmonic_distortion": d["harmonic_distortion"],
+                        "settled": d["settled"], "failures": d["failures"]}
+    return curves
+
+
 def run_case(scenario_id: str, controller: str, quick: bool = False,
-             with_budget: bool = False) -> Case:
+             with_budget: bool = False, with_rejection: bool = False) -> Case:
     """Simulate one scenario with one controller and measure it, with its jitter budget
-    if ``with_budget`` (a diverged run is kept, with the engine's message, and has no
-    metrics)."""
+    if ``with_budget`` and its rejection curves if ``with_rejection`` (a diverged run is
+    kept, with the engine's message, and has no metrics)."""
     start = time.perf_counter()
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
@@ -164,7 +197,9 @@ def run_case(scenario_id: str, controller: str, quick: bool = False,
             metrics = summary(result)
             case = Case(scenario_id, controller, "ok", metrics=metrics,
                         signals={k: result.signals[k] for k in FIGURE_SIGNALS},
-                        budget=budget.budget_runs(scenario, metrics) if with_budget else {})
+                        budget=budget.budget_runs(scenario, metrics) if with_budget else {},
+                        rejection=rejection_curves(scenario, quick) if with_rejection
+                        else {})
         else:
             case = Case(scenario_id, controller, "diverged", message=result.message)
     case.warnings = sorted({f"{w.category.__name__}: {w.message}" for w in caught})
@@ -178,6 +213,7 @@ def run_all(plan: Plan, on_done: Callable[[Case], None] | None = None) -> list[C
     controller) is compiled once into numba's cache rather than by every worker; each
     controller then adds only its law's adapter."""
     pairs, jobs = plan.pairs(), plan.workers()
+    flags = (plan.quick, plan.budget, plan.rejection)
     done: dict[tuple[str, str], Case] = {}
 
     def finish(case: Case) -> None:
@@ -187,11 +223,11 @@ def run_all(plan: Plan, on_done: Callable[[Case], None] | None = None) -> list[C
 
     if jobs == 1:
         for s, c in pairs:
-            finish(run_case(s, c, plan.quick, plan.budget))
+            finish(run_case(s, c, *flags))
     else:
         with process_pool(jobs, mp_context=multiprocessing.get_context("spawn")) as pool:
-            finish(pool.submit(run_case, *pairs[0], plan.quick, plan.budget).result())
-            futures = [pool.submit(run_case, s, c, plan.quick, plan.budget) for s, c in pairs
+            finish(pool.submit(run_case, *pairs[0], *flags).result())
+            futures = [pool.submit(run_case, s, c, *flags) for s, c in pairs
                        if (s, c) not in done]
             for future in as_completed(futures):
                 finish(future.result())
@@ -258,6 +294,7 @@ def build(out: Path, plan: Plan = Plan(), *, command: str = "eots report stabili
                                     "metrics": c.metrics, "warnings": c.warnings,
                                     "elapsed_s": round(c.elapsed_s, 3)} for c in mine},
             "budget": budget.budget_json({c.controller: c.budget for c in mine if c.budget}),
+            "rejection": {c.controller: c.rejection for c in mine if c.rejection},
         }
     best = {s["id"]: _best(cases, s["id"]) for s in sections}
     elapsed = time.perf_counter() - start
@@ -297,6 +334,25 @@ def _budget_tables(cases: Sequence[Case]) -> list[dict[str, Any]]:
                      strict=True)) for title in budget.METRICS]
 
 
+def _rejection_figure(out: Path, scenario: str, cases: Sequence[Case],
+                      labels: dict[str, str], note: str) -> list[dict[str, str]]:
+    curves = {c.controller: c.rejection for c in cases if c.rejection}
+    if not curves:
+        return []
+    path = f"figures/{scenario}-rejection.png"
+    figures.save(figures.rejection_figure(
+        f"{scenario}: base-motion rejection, one base rate of "
+        f"{math.degrees(REJECTION_AMPLITUDE):g} °/s at a time{note}", curves, labels),
+        out / path)
+    return [{"path": path, "caption": (
+        f"{scenario}: isolation of the LOS in elevation and cross-elevation against a sine "
+        f"base rate of {math.degrees(REJECTION_AMPLITUDE):g} °/s about the base axis that "
+        "moves it most (in brackets), the other base rates off, the references held and "
+        "only the constant disturbance kept; measured per frequency by a sine stream "
+        "(docs/frequency.md §8). Higher is better; 0 dB is a locked gimbal; hollow points "
+        "did not settle.")}]
+
+
 def _best(cases: Sequence[Case], scenario: str) -> str | None:
     """The controller of the lowest total exposure jitter at :data:`LEAD_EXPOSURE`."""
     ok = [c for c in cases if c.scenario == scenario and c.ok]
@@ -327,6 +383,7 @@ def _figures(out: Path, scenario: str, cases: Sequence[Case]) -> list[dict[str, 
     figures.save(figures.rate_figure(
         f"{scenario}: LOS {RATE_AXIS} rate against the locked-gimbal rate{note}", traces,
         labels, RATE_AXIS, TRANSIENT_S, rate_labels), out / rate)
+    rejection = _rejection_figure(out, scenario, cases, labels, note)
     return [
         {"path": los, "caption": f"{scenario}: |LOS error| in elevation and cross-elevation "
                                  "of each controller, µrad on a log scale: its peak in "
@@ -341,4 +398,5 @@ def _figures(out: Path, scenario: str, cases: Sequence[Case]) -> list[dict[str, 
                                   f"rates differ by at most {spread * 1e3:.2g} mrad/s); "
                                   "bottom, the LOS inertial rate of each controller, with "
                                   "its isolation."},
+        *rejection,
     ]

@@ -92,13 +92,13 @@ def psd_figure(title: str, traces: Traces, labels: Mapping[str, str], transient_
     return _finish(fig, axes, traces, title, "frequency [Hz]")
 
 
-def _finish(fig, axes, traces: Traces, title: str, xlabel: str):
+def _finish(fig, axes, traces: Traces, title: str, xlabel: str, loc: str = LEGEND_LOC):
     """The two-panel figures' common end: a note when every run diverged, the legend,
     the x label and the title."""
     if not traces:
         axes[0].text(0.5, 0.5, "every run of this scenario diverged", ha="center",
                      va="center", transform=axes[0].transAxes)
-    axes[0].legend(fontsize=7, ncols=4, loc=LEGEND_LOC)
+    axes[0].legend(fontsize=7, ncols=4, loc=loc)
     axes[-1].set_xlabel(xlabel)
     fig.suptitle(title, fontsize=9)
     fig.tight_layout()
@@ -156,3 +156,30 @@ def rate_figure(title: str, traces: Traces, labels: Mapping[str, str], axis: str
 def save(fig, path) -> None:
     fig.savefig(path, dpi=DPI)
     plt.close(fig)
+
+
+Curves = Mapping[str, Mapping[str, Mapping[str, object]]]
+"""controller -> LOS axis -> {"input", "frequency_hz", "isolation_db", "settled"}."""
+
+
+def rejection_figure(title: str, curves: Curves, labels: Mapping[str, str]):
+    """The base-motion rejection curve per LOS axis (two panels): isolation in dB against
+    frequency, one line per controller; points that did not settle hollow."""
+    fig, axes = plt.subplots(2, 1, sharex=True, figsize=(9, 5.6))
+    for ax, axis in zip(axes, ("el", "xel"), strict=True):
+        for i, (controller, by_axis) in enumerate(curves.items()):
+            if axis not in by_axis:
+                continue
+            c = by_axis[axis]
+            f = np.asarray(c["frequency_hz"], float)
+            iso = np.array([np.nan if v is None else v for v in c["isolation_db"]], float)
+            ok = np.asarray(c["settled"], bool)
+            ax.semilogx(f, iso, "-", lw=1.1, color=f"C{i}",
+                        label=f"{labels[controller]} ({c['input']})")
+            ax.plot(f[ok], iso[ok], "o", ms=3.5, color=f"C{i}")
+            ax.plot(f[~ok], iso[~ok], "o", ms=5, mfc="none", color=f"C{i}")
+        ax.axhline(0.0, color="k", lw=0.8)
+        ax.set_ylabel(f"isolation {axis} [dB]", fontsize=8)
+        ax.set_title(AXIS_NAMES[axis], fontsize=8)
+        ax.grid(alpha=0.3, which="both")
+    return _finish(fig, axes, curves, title, "frequency of the base rate [Hz]", "lower left")

@@ -31,8 +31,13 @@ Output = Literal["error", "angle", "voltage"]
 Background = Literal["quiet", "scenario"]
 INPUTS: tuple[str, ...] = ("reference", "disturbance")
 OUTPUTS: tuple[str, ...] = ("error", "angle", "voltage")
-INPUT_UNITS = {"reference": "rad", "disturbance": "N*m"}
-OUTPUT_UNITS = {"error": "rad", "angle": "rad", "voltage": "V"}
+#: two-axis scenarios: a base rate in, the LOS rate about one LOS axis out
+#: (eots.analysis.freqresp.isolation)
+BASE_INPUTS = {"base-roll": "roll", "base-pitch": "pitch", "base-yaw": "yaw"}
+LOS_OUTPUTS = {"los-el": "el", "los-xel": "xel"}
+INPUT_UNITS = {"reference": "rad", "disturbance": "N*m"} | dict.fromkeys(BASE_INPUTS, "rad/s")
+OUTPUT_UNITS = {"error": "rad", "angle": "rad", "voltage": "V"} | dict.fromkeys(LOS_OUTPUTS,
+                                                                             "rad/s")
 #: logged samples per period of the test sine, at least (log period ≤ 1 ms as well)
 SAMPLES_PER_PERIOD = 50
 

@@ -20,6 +20,7 @@ from typing import Any
 import numpy as np
 
 from eots.analysis.freqresp.excitation import (
+    BASE_INPUTS,
     DEFAULT_RULE,
     INPUT_UNITS,
     INPUTS,
@@ -72,6 +73,11 @@ class FrequencyResponse:
     def phase_deg(self) -> np.ndarray:
         """Phase unwrapped along frequency, the first point in (−180°, 180°]."""
         return np.degrees(np.unwrap(np.angle(self.response)))
+
+    @property
+    def isolation_db(self) -> np.ndarray:
+        """−|response| in dB: for a base-motion input, the isolation (higher is better)."""
+        return -self.magnitude_db
 
     @property
     def harmonic_distortion(self) -> np.ndarray:
@@ -127,7 +133,7 @@ class FrequencyResponse:
                                    f"({INPUT_UNITS[self.input]})",
                       "phase": "deg", "harmonic_distortion": "fraction of AC output energy"},
             "failures": self.failures,
-        }
+        } | ({"isolation_db": clean(self.isolation_db)} if self.input in BASE_INPUTS else {})
 
 
 def log_frequencies(fmin: float, fmax: float, points: int) -> np.ndarray:
