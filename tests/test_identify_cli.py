@@ -50,7 +50,7 @@ def test_static_json_keys_values_and_outputs(tmp_path, swapped_axis) -> None:
     assert result.exit_code == 0, result.output
     assert "positive side only:" in result.stdout
     assert {p.name for p in out.iterdir()} == {"static.json", "static.png", "identified.toml",
-                                               "identify-manifest.json"}
+                                               "eots-manifest.json"}
     axis = load_axis(out / "identified.toml")
     assert axis.name == "gimbal-az"
     assert axis.friction.coulomb == pytest.approx(fit["Fc"]["value"], rel=1e-3)
@@ -76,7 +76,7 @@ def test_presliding_json_and_axis_toml(tmp_path, swapped_axis) -> None:
     assert fit["sigma0"]["value"] == pytest.approx(swapped_axis.friction.sigma0, rel=2e-3)
     assert fit["sigma1"]["value"] == pytest.approx(swapped_axis.friction.sigma1, rel=2e-3)
     assert {p.name for p in out.iterdir()} == {"presliding.json", "presliding.png",
-                                               "identified.toml", "identify-manifest.json"}
+                                               "identified.toml", "eots-manifest.json"}
     assert load_axis(out / "identified.toml").friction.sigma1 == fit["sigma1"]["value"]
 
 

@@ -10,8 +10,9 @@ from typer.testing import CliRunner
 
 from eots.cli.main import app
 from eots.config.presets import load_axis
-from eots.identify.io import csv_bytes, read_static_csv, write_files
+from eots.identify.io import csv_bytes, output_folder, read_static_csv, write_outputs
 from eots.identify.outputs import axis_toml
+from eots.io.outputs import OutputError
 from eots.model.friction import steady_state_friction
 
 runner = CliRunner()
@@ -91,14 +92,19 @@ def test_units_convert_on_the_way_in_and_out(tmp_path) -> None:
     assert back_torque == pytest.approx(torque, rel=1e-15)
 
 
-def test_write_files_is_all_or_nothing(tmp_path) -> None:
-    (tmp_path / "b.json").mkdir()
-    with pytest.raises(IsADirectoryError):
-        write_files(tmp_path, {"a.json": b"{}", "b.json": b"{}"})
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["b.json"]
-    written = write_files(tmp_path / "new", {"a.json": b"1", "c.txt": b"2"})
-    assert [p.read_bytes() for p in written] == [b"1", b"2"]
-    assert sorted(p.name for p in (tmp_path / "new").iterdir()) == ["a.json", "c.txt"]
+def test_write_outputs_is_all_or_nothing(tmp_path) -> None:
+    out = tmp_path / "fit"
+    write_outputs(output_folder(out, "static"), {"a.json": b"{}"})
+    (out / "b.json").mkdir()
+    with pytest.raises(OutputError, match=r"b\.json is a directory"):
+        write_outputs(output_folder(out, "static"), {"a.json": b"1", "b.json": b"{}"})
+    assert (out / "a.json").read_bytes() == b"{}"
+    assert sorted(p.name for p in out.iterdir()) == ["a.json", "b.json", "eots-manifest.json"]
+    written, removed = write_outputs(output_folder(tmp_path / "new", "static"),
+                                     {"a.json": b"1", "c.txt": b"2"})
+    assert [p.read_bytes() for p in written] == [b"1", b"2"] and removed == []
+    assert sorted(p.name for p in (tmp_path / "new").iterdir()) == [
+        "a.json", "c.txt", "eots-manifest.json"]
 
 
 def test_axis_toml_loads_back_as_the_same_axis(tmp_path, swapped_axis) -> None:

@@ -23,6 +23,7 @@ from eots.identify.io import PRESLIDING_SI, STATIC_SI, csv_bytes
 from eots.identify.reliability import MISFIT, ill_conditioned, leaning_on, misfit
 from eots.identify.static import stribeck_jacobian
 from eots.identify.table import parameter_table
+from eots.io.outputs import OutputError, read_manifest
 from eots.model.friction import steady_state_friction
 
 runner = CliRunner()
@@ -126,7 +127,7 @@ def test_static_cli_exits_3_without_a_preset_and_writes_it_when_accepted(tmp_pat
         assert entries[name]["reliable"] is False and "misfit" in entries[name]["reason"]
     assert "identified.toml was not written" in result.stderr
     assert {p.name for p in out.iterdir()} == {"static.json", "static.png",
-                                               "identify-manifest.json"}
+                                               "eots-manifest.json"}
     assert json.loads((out / "static.json").read_text())["preset_written"] is False
     result = identify("static", str(data), "--preset", "paper-2019-swapped", "--out", str(out),
                       "--accept-unreliable")
@@ -179,8 +180,10 @@ def test_the_default_experiment_is_flagged_and_a_rerun_removes_the_earlier_prese
     out = tmp_path / "exp"
     out.mkdir()
     (out / "notes.txt").write_text("mine")
+    refused = identify("experiment", "--preset", "paper-2019-swapped", "--out", str(out))
+    assert refused.exit_code == 2 and "--force" in refused.stderr  # the user's folder
     result = identify("experiment", "--preset", "paper-2019-swapped", "--out", str(out),
-                      *README_FORM)
+                      *README_FORM, "--force")
     assert result.exit_code == 0, result.output
     assert result.stdout.count(" reliable") == 7  # six parameters, ω_s in two units
     assert (out / "identified.toml").exists()
@@ -199,9 +202,10 @@ def test_the_default_experiment_is_flagged_and_a_rerun_removes_the_earlier_prese
     assert not (out / "identified.toml").exists()
     assert "removed the earlier run's" in result.stderr
     assert (out / "notes.txt").read_text() == "mine"
-    manifest = json.loads((out / "identify-manifest.json").read_text())
+    manifest = read_manifest(out)
     assert "identified.toml" not in manifest["files"]
     assert "notes.txt" not in manifest["files"]
+    assert set(manifest["written_by"].values()) == {"eots identify experiment"}
 
 
 @pytest.mark.filterwarnings("ignore::eots.config.plant.StribeckWarning")
@@ -233,7 +237,7 @@ def test_a_presliding_run_keeps_the_static_runs_outputs(tmp_path, swapped_axis) 
     assert result.exit_code == 0, result.output
     assert {p.name for p in out.iterdir()} == {"static.json", "static.png", "presliding.json",
                                                "presliding.png", "identified.toml",
-                                               "identify-manifest.json"}
+                                               "eots-manifest.json"}
 
 
 # --- what is printed ---------------------------------------------------------------------
@@ -282,14 +286,14 @@ def test_bad_noise_and_resolution_options_are_one_line_errors(tmp_path, args, ex
 
 def test_a_file_identify_did_not_write_is_not_replaced(tmp_path) -> None:
     """issue 10 item 2: a user's own file named like an output survives unless --force."""
-    from eots.identify.io import write_outputs
+    from eots.identify.io import output_folder, write_outputs
 
     mine = tmp_path / "identified.toml"
     mine.write_text("# the user's own\n")
-    with pytest.raises(FileExistsError, match=r"identified\.toml already there"):
-        write_outputs(tmp_path, {"identified.toml": b"x", "fit.json": b"{}"}, "static")
-    assert mine.read_text() == "# the user's own\n" and not (tmp_path / "fit.json").exists()
-    write_outputs(tmp_path, {"identified.toml": b"x"}, "static", force=True)
+    with pytest.raises(OutputError, match=r"did not create .*--force"):
+        output_folder(tmp_path, "static")
+    assert mine.read_text() == "# the user's own\n"
+    write_outputs(output_folder(tmp_path, "static", force=True), {"identified.toml": b"x"})
     assert mine.read_text() == "x"
-    write_outputs(tmp_path, {"identified.toml": b"y"}, "static")  # its own now: replaced
+    write_outputs(output_folder(tmp_path, "static"), {"identified.toml": b"y"})  # its own now
     assert mine.read_text() == "y"

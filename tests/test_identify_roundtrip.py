@@ -73,9 +73,10 @@ def test_the_two_directions_agree_within_their_standard_errors(outcome) -> None:
 
 
 def test_writes_a_preset_that_loads_as_the_identified_axis(outcome, tmp_path) -> None:
-    from eots.identify.io import write_files
+    from eots.identify.io import output_folder, write_outputs
 
-    written = {p.name for p in write_files(tmp_path, outcome.files)}
+    written, _ = write_outputs(output_folder(tmp_path, "experiment"), outcome.files)
+    written = {p.name for p in written}
     assert written == {"static.csv", "presliding.csv", "static.png", "presliding.png",
                        "identified.toml", "experiment.json"}
     axis = load_axis(tmp_path / "identified.toml")

@@ -3,7 +3,6 @@
 
 from __future__ import annotations
 
-import json
 import math
 from pathlib import Path
 from typing import Annotated
@@ -141,8 +140,13 @@ def freqresp(
         except OutputError as exc:
             raise fail(str(exc)) from None
     if as_json:
+        from eots.io.jsonout import NonFiniteError, dumps_finite
+
         docs = [r.to_dict() for r in responses]
-        typer.echo(json.dumps(docs[0] if len(docs) == 1 else docs, indent=1))
+        try:
+            typer.echo(dumps_finite(docs[0] if len(docs) == 1 else docs, indent=1))
+        except NonFiniteError as exc:
+            raise fail(str(exc)) from None
         return
     for r in responses:
         typer.echo(f"{r.input} → {r.output}, amplitude {r.amplitude:g} "

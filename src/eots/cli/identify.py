@@ -34,7 +34,8 @@ Accept = Annotated[bool, typer.Option(
     "--accept-unreliable", help="write identified.toml and exit 0 even when a parameter is "
     "unreliable (its description names them)")]
 Force = Annotated[bool, typer.Option(
-    "--force", help="replace files in --out that an earlier eots identify did not write")]
+    "--force", help="write into a non-empty --out that eots did not write (files of an "
+    "output's name are replaced, the others kept)")]
 DIRECTION_HELP = ("both: one odd curve for both directions; positive/negative: that side "
                   "only; each: both together and each side alone")
 
@@ -59,19 +60,36 @@ def _run(job, *args, **kwargs):
     return outcome
 
 
-def _finish(outcome, out: Path | None, printed: dict[str, Any], as_json: bool,
-            lines: list[str], command: str, accept: bool, force: bool) -> None:
-    """Print ``printed`` as JSON, or ``lines`` for a human; write the files; exit 3 when a
-    parameter is unreliable and not accepted."""
-    from eots.identify.io import write_outputs
-    from eots.io.jsonout import dumps_finite
+def _folder(out: Path | None, command: str, force: bool):
+    """The checked ``--out`` folder (before the work), or None without ``--out``."""
+    from eots.identify.io import output_folder
+    from eots.io.outputs import OutputError
 
-    typer.echo(dumps_finite(printed, indent=2) if as_json else "\n".join(lines))
-    if out is not None:
+    if out is None:
+        return None
+    try:
+        return output_folder(out, command, force=force)
+    except OutputError as exc:
+        raise fail(str(exc)) from None
+
+
+def _finish(outcome, folder, printed: dict[str, Any], as_json: bool, lines: list[str],
+            accept: bool) -> None:
+    """Print ``printed`` as JSON, or ``lines`` for a human; write the files into
+    ``folder`` (if any); exit 3 when a parameter is unreliable and not accepted."""
+    from eots.identify.io import write_outputs
+    from eots.io.jsonout import NonFiniteError, dumps_finite
+    from eots.io.outputs import OutputError
+
+    try:
+        typer.echo(dumps_finite(printed, indent=2) if as_json else "\n".join(lines))
+    except NonFiniteError as exc:
+        raise fail(str(exc)) from None
+    if folder is not None:
         try:
-            written, removed = write_outputs(out, outcome.files, command, force=force)
-        except (OSError, ValueError) as exc:
-            raise fail(f"cannot write to {out}: {exc}") from None
+            written, removed = write_outputs(folder, outcome.files)
+        except OutputError as exc:
+            raise fail(str(exc)) from None
         if not as_json:
             typer.echo("wrote " + ", ".join(str(p) for p in written))
         if removed:
@@ -129,6 +147,7 @@ def static(
     from eots.identify.table import parameter_table
     from eots.identify.workflow import static_job
 
+    folder = _folder(out, "static", force)
     axis = _axis(preset) if preset else None
     noise = _quantity(torque_noise, "N*m", "--torque-noise") if torque_noise else None
     outcome = _run(static_job, file, velocity_unit=velocity_unit, torque_unit=torque_unit,
@@ -142,7 +161,7 @@ def static(
     for side, entry in entries.get("directions", {}).items():
         lines += ["", f"{side} side only:",
                   *parameter_table(entry, fit.directions_[side].reliability_)]
-    _finish(outcome, out, entries, as_json, lines, "static", accept_unreliable, force)
+    _finish(outcome, folder, entries, as_json, lines, accept_unreliable)
 
 
 def presliding(
@@ -177,6 +196,7 @@ def presliding(
     from eots.identify.table import parameter_table
     from eots.identify.workflow import presliding_job
 
+    folder = _folder(out, "presliding", force)
     axis = _axis(preset)
     step = _quantity(resolution, "rad", "--resolution") if resolution else None
     noise = _quantity(angle_noise, "rad", "--angle-noise")
@@ -191,8 +211,7 @@ def presliding(
              f"first guess eq. 11–12: sigma0 {fit.initial_guess_['sigma0']:.6g} N m/rad, sigma1 "
              f"{fit.initial_guess_['sigma1']:.6g} N m s/rad; rms residual "
              f"{math.degrees(fit.rms_):.3g} deg, noise floor {floor}"]
-    _finish(outcome, out, entries, as_json, lines, "presliding", accept_unreliable,
-            force)
+    _finish(outcome, folder, entries, as_json, lines, accept_unreliable)
 
 
 def experiment(
@@ -232,6 +251,7 @@ def experiment(
     from eots.identify.experiments import IDENTIFICATION_RIG, StaticExperiment
     from eots.identify.workflow import experiment_job
 
+    folder = _folder(out, "experiment", force)
     truth = _axis(preset)
     try:
         truth = truth.with_friction(require_units=True, **_assignments(friction or []))
@@ -252,8 +272,8 @@ def experiment(
                    units={"velocity": velocity_unit, "torque": torque_unit, "time": time_unit,
                           "angle": angle_unit}, accept_unreliable=accept_unreliable)
     table = outcome.summary["comparison"]
-    _finish(outcome, out, table, as_json, parameter_table(table, outcome.unreliable),
-            "experiment", accept_unreliable, force)
+    _finish(outcome, folder, table, as_json, parameter_table(table, outcome.unreliable),
+            accept_unreliable)
 
 
 def _quantity(text: str, si_unit: str, option: str) -> float:

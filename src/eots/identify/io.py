@@ -1,20 +1,19 @@
-"""CSV in and out for identification data, and all-or-nothing writing of outputs.
+"""CSV in and out for identification data, and the ``--out`` folder of the outputs.
 
 Static files have the header ``velocity,torque``; presliding files ``time,torque,angle``.
 The units of the columns are chosen by the caller (CLI flags such as
 ``--velocity-unit deg/s``) and converted by pint; inside, everything is SI radians.
 
-``write_outputs`` keeps a manifest in the output folder (``MANIFEST``: which identify
-command wrote each file), so that a rerun of a command removes the files its earlier run
-wrote and this one does not (e.g. an ``identified.toml`` withheld as unreliable), and
-leaves the files of the other commands and of the user alone.
+The outputs go into a shared :class:`eots.io.outputs.OutputFolder` (docs/decisions.md
+"Outputs"): all or none, listed in ``eots-manifest.json`` with the identify command that
+wrote each; a rerun of a command removes the files its earlier run wrote and this one
+does not (e.g. an ``identified.toml`` withheld as unreliable), and leaves the files of
+the other identify commands alone.
 """
 
 from __future__ import annotations
 
-import contextlib
 import io
-import json
 from pathlib import Path
 
 import numpy as np
@@ -22,17 +21,15 @@ import pandas as pd
 
 from eots.identify.diagnostics import IdentificationError
 from eots.identify.validation import Where, check_presliding, check_static
-from eots.io.jsonout import dumps_finite
-from eots.io.outputs import temporary_name
+from eots.io.outputs import OutputError, OutputFolder, read_manifest
 from eots.io.tables import read_columns
 from eots.units import from_si, has_dimension
 
 STATIC_SI = {"velocity": "rad/s", "torque": "N*m"}
 PRESLIDING_SI = {"time": "s", "torque": "N*m", "angle": "rad"}
 CSV_FIRST_ROW = 2  # the header is line 1
-#: The manifest of an output folder: {"tool": MANIFEST_TOOL, "files": {name: command}}.
-MANIFEST = "identify-manifest.json"
-MANIFEST_TOOL = "eots identify"
+#: The manifest of an identify folder written by eots 0.1.0 and before this policy.
+LEGACY_MANIFEST = "identify-manifest.json"
 
 
 def check_units(units: dict[str, str], si_units: dict[str, str]) -> None:
@@ -98,74 +95,37 @@ def figure_bytes(figure) -> bytes:
     return buffer.getvalue()
 
 
-def write_files(directory: Path | str, files: dict[str, bytes]) -> list[Path]:
-    """Write every file or none: each goes to a temporary file in ``directory`` first (a
-    hidden sibling, :func:`eots.io.outputs.temporary_name`), and only when all are written
-    are they renamed into place."""
-    directory = Path(directory)
-    if directory.exists() and not directory.is_dir():
-        raise NotADirectoryError(f"{directory} exists and is not a directory")
-    blocked = [name for name in files if (directory / name).is_dir()]
-    if blocked:
-        raise IsADirectoryError(f"{directory / blocked[0]} is a directory; nothing was written")
-    directory.mkdir(parents=True, exist_ok=True)
-    staged: list[tuple[str, Path]] = []
-    try:
-        for name, data in files.items():
-            tmp = temporary_name(directory / name)
-            staged.append((name, tmp))
-            with tmp.open("xb") as fh:
-                fh.write(data)
-        placed = []
-        for name, tmp in staged:
-            tmp.replace(directory / name)
-            placed.append(directory / name)
-        return placed
-    finally:
-        for _, tmp in staged:
-            with contextlib.suppress(FileNotFoundError):
-                tmp.unlink()
+def output_folder(directory: Path | str, command: str, *, force: bool = False
+                  ) -> OutputFolder:
+    """The checked ``--out`` folder of ``eots identify <command>`` (check it before the
+    work). A folder of an older eots (``identify-manifest.json``, no eots manifest) is
+    refused unless ``force``; with it, the old manifest is removed by the write."""
+    folder = OutputFolder(directory, f"eots identify {command}", force=force, shared=True)
+    if _legacy(folder) and not force:
+        raise OutputError(
+            f"{folder.option} {folder.path} was written by an older eots identify "
+            f"({LEGACY_MANIFEST}); give a new folder, or --force to write into it (files "
+            f"of the same name are replaced, the others kept, {LEGACY_MANIFEST} removed)")
+    folder.check()
+    return folder
 
 
-def _manifest(directory: Path) -> dict[str, str]:
-    """The {file: command} record of the folder's earlier identify runs ({} if none)."""
-    path = directory / MANIFEST
-    if not path.is_file():
-        return {}
-    try:
-        data = json.loads(path.read_text())
-        files = data["files"] if data.get("tool") == MANIFEST_TOOL else None
-    except (ValueError, KeyError, AttributeError, TypeError):
-        files = None
-    if not isinstance(files, dict):
-        raise ValueError(f"{path} is not an eots identify manifest; remove it or choose "
-                         "another folder")
-    return {str(k): str(v) for k, v in files.items()}
+def _legacy(folder: OutputFolder) -> bool:
+    return (folder.path / LEGACY_MANIFEST).is_file() and read_manifest(folder.path) is None
 
 
-def write_outputs(directory: Path | str, files: dict[str, bytes], command: str, *,
-                  force: bool = False) -> tuple[list[Path], list[Path]]:
-    """Write ``files`` (all or none) with the folder's manifest, then remove the files an
-    earlier run of ``command`` wrote there that this run did not; returns (written, removed).
-    A file of the same name that no eots identify wrote is not replaced unless ``force``.
-    """
-    directory = Path(directory)
-    earlier = _manifest(directory) if directory.is_dir() else {}
-    foreign = sorted(name for name in (*files, MANIFEST)
-                     if (directory / name).exists() and name not in earlier
-                     and not (name == MANIFEST and earlier))
-    if foreign and not force:
-        raise FileExistsError(f"{', '.join(foreign)} already there and not written by eots "
-                              "identify; nothing was written (--force replaces them)")
-    stale = [name for name, by in earlier.items() if by == command and name not in files]
-    record = {name: by for name, by in earlier.items() if name not in stale}
-    record |= dict.fromkeys(files, command)
-    manifest = dumps_finite({"tool": MANIFEST_TOOL, "files": record}, indent=2) + "\n"
-    written = write_files(directory, files | {MANIFEST: manifest.encode()})
-    removed = []
-    for name in stale:
-        path = directory / name
-        if path.is_file():
-            path.unlink()
-            removed.append(path)
-    return written[:-1], removed
+def write_outputs(folder: OutputFolder, files: dict[str, bytes]) -> tuple[list[Path], list[Path]]:
+    """Write ``files`` (name → bytes) into ``folder``, all or none; returns the paths
+    written and those of the command's earlier run that were removed."""
+    legacy = _legacy(folder)
+    with folder.staging() as tmp:
+        try:
+            for name, data in files.items():
+                (tmp / name).write_bytes(data)
+        except OSError as exc:
+            raise OutputError(f"{folder.option} {folder.path}: cannot write "
+                              f"({exc.strerror or exc})") from None
+    if legacy:
+        (folder.path / LEGACY_MANIFEST).unlink(missing_ok=True)
+    return ([folder.path / name for name in files],
+            [folder.path / name for name in folder.removed])

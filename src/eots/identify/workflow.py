@@ -2,7 +2,7 @@
 
 Nothing here touches the disk except reading the input CSV: every output is built in
 memory first (``Outcome.files``), so a caller writes all of them or none
-(``eots.identify.io.write_files``). An axis preset (``identified.toml``) is built only
+(``eots.identify.io.write_outputs``). An axis preset (``identified.toml``) is built only
 when every identified parameter is reliable, or when the caller accepts unreliable ones
 (``accept_unreliable``; the preset's description then names them).
 """

@@ -11,8 +11,10 @@
   folder, then moves them into place and writes ``eots-manifest.json`` (what was
   written, by which command and version, complete or not). It refuses a non-empty
   folder that has no eots manifest unless ``force``, and removes the files of an
-  earlier eots run in the same folder that the new run does not write again. A file
-  whose folder inside the output folder is a symlink leading out of it is refused.
+  earlier eots run in the same folder that the new run does not write again (with
+  ``shared``, only those its own command wrote: ``eots identify static`` then
+  ``presliding`` into one folder). A file whose folder inside the output folder is a
+  symlink leading out of it, or whose name there is a directory, is refused.
 
 Every failure is an :class:`OutputError` with a one-line message.
 """
@@ -148,16 +150,21 @@ class OutputFolder:
 
     While the files move into place the manifest says ``"complete": false``; a command
     killed at any point leaves either the previous complete set or a manifest saying
-    the folder is incomplete, never a mix that looks complete.
+    the folder is incomplete, never a mix that looks complete. The manifest's
+    ``written_by`` names the command of each file; with ``shared`` the files of other
+    commands stay (and stay listed), otherwise a run replaces the whole earlier set.
     """
 
     def __init__(self, path: str | Path, command: str, *, force: bool = False,
-                 option: str = "--out") -> None:
+                 option: str = "--out", shared: bool = False) -> None:
         self.path = Path(path)
         self.command = command
         self.force = force
         self.option = option
+        self.shared = shared
+        #: after the commit: the files this run wrote, and the earlier ones it removed
         self.files: list[str] = []
+        self.removed: list[str] = []
 
     def check(self) -> None:
         """Refuse a target that is a file, not writable, or a foreign non-empty folder."""
@@ -199,28 +206,48 @@ class OutputFolder:
             shutil.rmtree(tmp, ignore_errors=True)
 
     def _commit(self, tmp: Path) -> None:
-        previous = read_manifest(self.path)
+        earlier = _written_by(read_manifest(self.path))
         new = sorted(p.relative_to(tmp).as_posix() for p in tmp.rglob("*") if p.is_file())
         for name in new:
-            if not _inside(self.path, str(Path(name).parent)):
-                raise OutputError(f"{self.option} {self.path}: {Path(name).parent} is a symlink "
-                                  "leading out of the folder; remove it (eots writes only "
-                                  "inside the output folder)")
+            self._check_target(name)
+        kept = {name: by for name, by in earlier.items() if self.shared and by != self.command
+                and name not in new and (self.path / name).is_file()}
+        written_by = dict(sorted((kept | dict.fromkeys(new, self.command)).items()))
+        stale = [name for name in earlier if name not in written_by
+                 and _inside(self.path, name) and (self.path / name).is_file()]
         manifest = {"eots_manifest": 1, "command": self.command, "version": _version(),
-                    "started": _now(), "finished": None, "complete": False, "files": new}
+                    "started": _now(), "finished": None, "complete": False,
+                    "files": list(written_by), "written_by": written_by}
         try:
             _write_manifest(self.path, manifest)
             for name in new:
                 target = self.path / name
                 target.parent.mkdir(parents=True, exist_ok=True)
                 os.replace(tmp / name, target)
-            for name in (previous or {}).get("files", []):  # stale results of a run before
-                if name not in new and _inside(self.path, name):
-                    (self.path / name).unlink(missing_ok=True)
+            for name in stale:  # results of a run before that this one does not replace
+                (self.path / name).unlink(missing_ok=True)
             _write_manifest(self.path, manifest | {"finished": _now(), "complete": True})
         except OSError as exc:
             raise OutputError(f"{self.option} {self.path}: {_reason(exc)}") from None
-        self.files = new
+        self.files, self.removed = new, stale
+
+    def _check_target(self, name: str) -> None:
+        """Refuse, before anything moves, a file that cannot land at ``name``."""
+        where = f"{self.option} {self.path}"
+        if not _inside(self.path, str(Path(name).parent)):
+            raise OutputError(f"{where}: {Path(name).parent} is a symlink leading out of the "
+                              "folder; remove it (eots writes only inside the output folder)")
+        if (self.path / name).is_dir():
+            raise OutputError(f"{where}: {name} is a directory; remove it (nothing was written)")
+
+
+def _written_by(manifest: dict[str, Any] | None) -> dict[str, str]:
+    """{file: command} of an earlier manifest (files without an entry: its command)."""
+    if manifest is None or not isinstance(manifest.get("files"), list):
+        return {}
+    owners = manifest.get("written_by")
+    owners = owners if isinstance(owners, dict) else {}
+    return {str(name): str(owners.get(name, manifest.get("command"))) for name in manifest["files"]}
 
 
 def existing_parent(path: Path) -> Path:

@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import base64
 import datetime as dt
-import json
 import math
 import time
 import warnings
@@ -31,6 +30,7 @@ from eots.config.controllers import PIDGains
 from eots.config.plant import StribeckWarning
 from eots.config.presets import load_axis, load_scenario
 from eots.config.scenario import Scenario
+from eots.io.jsonout import dumps_finite
 from eots.report.frequency_templates import HTML, MARKDOWN, PROSE
 from eots.reproduction.plan import KINDS
 
@@ -158,7 +158,7 @@ def build(out: Path, plan: Plan = Plan(), *, command: str = "eots report frequen
     data = {ctl: {"tracking": [r.to_dict() for r in tracking[ctl]],
                   "rejection": [r.to_dict() for r in rejection[ctl]]}
             for ctl in plan.controllers}
-    written[2].write_text(json.dumps(data, indent=1))
+    written[2].write_text(dumps_finite(data, indent=1) + "\n")
     return written + [out / f["path"] for f in figures]
 
 

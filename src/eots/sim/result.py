@@ -109,13 +109,16 @@ class Result:
         file's metadata for Parquet. Each file is written under a temporary name and
         renamed when complete; a CSV and its sidecar are renamed together once both are
         written (:func:`eots.io.outputs.atomic_write_all`), so a failed save never leaves
-        a trace beside the sidecar of another run."""
+        a trace beside the sidecar of another run. A non-finite number in the scenario
+        or ``meta`` is refused before anything is written (``NonFiniteError`` naming its
+        key)."""
+        from eots.io.jsonout import dumps_finite
         from eots.io.outputs import atomic_write, atomic_write_all
 
         path = Path(path)
         frame = self.to_frame()
-        meta = json.dumps({"scenario": self.scenario, "meta": self.meta,
-                           "success": self.success, "message": self.message}, default=str)
+        meta = dumps_finite({"scenario": self.scenario, "meta": self.meta,
+                             "success": self.success, "message": self.message})
         if path.suffix == ".csv":
             with atomic_write_all([path, sidecar(path)]) as (trace, side):
                 frame.to_csv(trace, index=False, float_format="%.17g")
