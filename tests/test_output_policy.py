@@ -30,8 +30,6 @@ JSON_ALLOWED = {
     "campaigns/journal.py": "cases_key: a digest of the cases (hashed, never written)",
     "campaigns/tuning.py": "a round trip normalising the plan before comparing it with "
                            "the one optuna stored (tuples become lists)",
-    "report/stabilization.py": "pending: its owner switches its stabilization.json to "
-                               "dumps_finite(..., non_finite='null')",
 }
 
 

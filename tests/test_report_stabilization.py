@@ -86,7 +86,7 @@ def test_writes_the_page_and_a_complete_manifest(page) -> None:
     assert manifest["command"] == "eots report stabilization --quick"
     figures = sorted(p.relative_to(page).as_posix() for p in (page / "figures").iterdir())
     assert figures == sorted(f"figures/{s}-{kind}.png" for s in SCENARIOS
-                             for kind in ("los", "psd", "rate"))
+                             for kind in ("los", "psd", "rate", "rejection"))
     assert set(figures) <= set(manifest["files"])
 
 

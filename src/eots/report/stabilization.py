@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import base64
 import datetime as dt
-import json
 import math
 import multiprocessing
 import os
@@ -37,6 +36,7 @@ from eots.analysis.los import EXCITED_FRACTION
 from eots.analysis.metrics import summary
 from eots.config.gimbal_scenario import GimbalScenario
 from eots.config.presets import ConfigError, family_kinds, load_scenario, scenario_family
+from eots.io.jsonout import dumps_finite
 from eots.parallel import process_pool
 from eots.report import stabilization_budget as budget
 from eots.report import stabilization_figures as figures
@@ -318,7 +318,8 @@ def build(out: Path, plan: Plan = Plan(), *, command: str = "eots report stabili
             "table_columns": {h: list(p) for h, p in COLUMNS},
             "budget_sources": list(budget.SOURCES), "budget_metrics": {
                 t: list(p) for t, p in budget.METRICS.items()} if plan.budget else {}}
-    files[2].write_text(json.dumps({"meta": meta, "scenarios": data}, indent=1) + "\n")
+    files[2].write_text(dumps_finite({"meta": meta, "scenarios": data}, non_finite="null",
+                                     indent=1) + "\n")
     say("page written")
     figure_files = [out / f["path"] for s in sections for f in s["figures"]]
     return Page(files + figure_files, cases, time.perf_counter() - start)
