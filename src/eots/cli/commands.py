@@ -103,6 +103,9 @@ def run(
     exposure: Annotated[str | None, typer.Option(
         help="two-axis runs: exposure times of the exposure jitter, comma separated "
              "[default: 10ms,33ms]")] = None,
+    margins: Annotated[bool, typer.Option(
+        "--margins", help="two-axis runs: add each axis's loop margins at the drive input "
+                          "(linear part at the zero state; docs/frequency.md §10)")] = False,
 ) -> None:
     """Simulate one scenario with one controller and print its metrics.
 
@@ -123,6 +126,10 @@ def run(
         overrides = read_toml(config) if config else None
         sc = load_scenario(scenario, controller, gains=gains, overrides=overrides)
         exposures = None if exposure is None else check_exposure_option(exposure, sc)
+        if margins and not hasattr(sc, "axes"):
+            raise ValueError("--margins: the loop margins are a metric of two-axis runs; "
+                             f"{sc.name!r} is a single-axis scenario (see `eots freqresp` "
+                             "and docs/frequency.md §6 for one axis)")
         check_run_size(sc, allow_large=allow_large)  # before the input tables are sampled
         result = simulate(sc, throw=False, allow_large=allow_large)
     except (ConfigError, ValueError) as exc:
@@ -135,6 +142,10 @@ def run(
         interrupted = result.meta.get("status") == "interrupted"
         raise fail(result.message, code=130 if interrupted else EXIT_DIVERGED)
     metrics = summary(result, exposures=exposures)
+    if margins:
+        from eots.interop.axis_margins import scenario_margins
+
+        metrics["loop_margins"] = scenario_margins(sc)
     if as_json:
         from eots.io.jsonout import dumps_finite
 

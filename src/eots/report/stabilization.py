@@ -47,6 +47,7 @@ from eots.report.stabilization_templates import (
     HTML,
     INTRO,
     LEAD_EXPOSURE,
+    MARGINS_INTRO,
     MARKDOWN,
     findings,
     label,
@@ -132,6 +133,7 @@ class Case:
     elapsed_s: float = 0.0
     budget: dict[str, dict[str, float] | None] = field(default_factory=dict)
     rejection: dict[str, dict[str, Any]] = field(default_factory=dict)
+    margins: dict[str, dict[str, dict]] = field(default_factory=dict)
 
     @property
     def ok(self) -> bool:
@@ -194,12 +196,14 @@ def run_case(scenario_id: str, controller: str, quick: bool = False,
         scenario = load(scenario_id, controller, quick)
         result = simulate(scenario, throw=False)
         if result.success:
+            from eots.interop.axis_margins import scenario_margins
+
             metrics = summary(result)
             case = Case(scenario_id, controller, "ok", metrics=metrics,
                         signals={k: result.signals[k] for k in FIGURE_SIGNALS},
                         budget=budget.budget_runs(scenario, metrics) if with_budget else {},
                         rejection=rejection_curves(scenario, quick) if with_rejection
-                        else {})
+                        else {}, margins=scenario_margins(scenario))
         else:
             case = Case(scenario_id, controller, "diverged", message=result.message)
     case.warnings = sorted({f"{w.category.__name__}: {w.message}" for w in caught})
@@ -284,6 +288,7 @@ def build(out: Path, plan: Plan = Plan(), *, command: str = "eots report stabili
             "figures": _figures(out, sid, mine), "assumptions": rows,
             "warnings": sorted({w for c in mine for w in c.warnings}),
             "budget": _budget_tables(mine),
+            "margins": _margin_rows(mine),
             "budget_findings": budget.findings({c.controller: c.budget for c in mine
                                                 if c.budget}),
         }
@@ -295,6 +300,7 @@ def build(out: Path, plan: Plan = Plan(), *, command: str = "eots report stabili
                                     "elapsed_s": round(c.elapsed_s, 3)} for c in mine},
             "budget": budget.budget_json({c.controller: c.budget for c in mine if c.budget}),
             "rejection": {c.controller: c.rejection for c in mine if c.rejection},
+            "loop_margins": {c.controller: c.margins for c in mine if c.margins},
         }
     best = {s["id"]: _best(cases, s["id"]) for s in sections}
     elapsed = time.perf_counter() - start
@@ -304,7 +310,8 @@ def build(out: Path, plan: Plan = Plan(), *, command: str = "eots report stabili
                                      excited=EXCITED_FRACTION * 100),
                "overall": overall(best),
                "budget_intro": BUDGET_INTRO.format(sources=", ".join(budget.SOURCES)),
-               "header": HEADER, "scenarios": sections}
+               "margins_intro": MARGINS_INTRO,
+               "header": HEADER, "margin_header": MARGIN_HEADER, "scenarios": sections}
     files = [out / "stabilization.md", out / "stabilization.html", out / "stabilization.json"]
     files[0].write_text(render(MARKDOWN, context, html=False))
     for s in sections:
@@ -323,6 +330,30 @@ def build(out: Path, plan: Plan = Plan(), *, command: str = "eots report stabili
     say("page written")
     figure_files = [out / f["path"] for s in sections for f in s["figures"]]
     return Page(files + figure_files, cases, time.perf_counter() - start)
+
+
+MARGIN_HEADER = ["controller", "axis", "rig crossover [Hz]", "rig phase margin [°]",
+                 "rig gain margin [dB]", "rig gain-reduction margin [dB]",
+                 "ideal crossover [Hz]", "ideal phase margin [°]", "note"]
+
+
+def _margin_rows(cases: Sequence[Case]) -> list[list[str]]:
+    """The loop-margin table (:func:`eots.interop.axis_margins.axis_margins`): a row per
+    controller and gimbal axis; — where a margin is undefined."""
+    def num(x: float | None) -> str:
+        return "—" if x is None else sig(x, 3)
+
+    rows = []
+    for c in cases:
+        for axis, models in c.margins.items():
+            rig, ideal = models.get("rig", {}), models["ideal"]
+            rows.append([label(c.controller), axis,
+                         *(num(rig.get(k)) for k in ("crossover_hz", "phase_margin_deg",
+                                                     "gain_margin_db",
+                                                     "gain_reduction_margin_db")),
+                         num(ideal["crossover_hz"]), num(ideal["phase_margin_deg"]),
+                         rig.get("note") or ideal["note"] or ""])
+    return rows
 
 
 def _budget_tables(cases: Sequence[Case]) -> list[dict[str, Any]]:
