@@ -1,7 +1,10 @@
 """Write the regression gate's reference metrics:
 `python benchmarks/regression_metrics.py OUT.json`.
 
-Every paper scenario × controller id, shortened to 3 s, through `eots.analysis.metrics.summary`.
+Every paper scenario × controller id, shortened to 3 s, through `eots.analysis.metrics.summary`;
+the rig scenarios at a plant step of ``RIG_STEP`` (their presets' step on the reference
+commit), so that the gate checks the engine whatever step the presets choose
+(docs/numerics.md "The rig step").
 tests/test_regression_gate.py compares the current engine with the file this wrote on an
 older commit (the commit is recorded in the file).
 """
@@ -20,6 +23,7 @@ SCENARIOS = ("sim-sine", "step-ideal", "sine-ideal", "multisine-ideal", "step", 
              "multisine")
 CONTROLLERS = ("nftsm", "aibsm", "pid", "nftsm-nocomp", "nftsm-fixed")
 DURATION = "3 s"
+RIG_STEP = "1e-4 s"
 
 
 def metrics() -> dict[str, dict[str, dict[str, float]]]:
@@ -32,6 +36,9 @@ def metrics() -> dict[str, dict[str, dict[str, float]]]:
             out[s] = {}
             for c in CONTROLLERS:
                 sc = load_scenario(s, c, overrides={"duration": DURATION})
+                if sc.rig.mode == "rig":
+                    sc = load_scenario(s, c, overrides={"duration": DURATION,
+                                                        "solver": {"step": RIG_STEP}})
                 out[s][c] = {"mode": sc.rig.mode, **summary(simulate(sc))}
     return out
 

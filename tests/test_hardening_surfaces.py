@@ -204,15 +204,24 @@ def test_two_axis_input_tables_are_counted() -> None:
 
 
 def test_campaign_whose_runs_add_up_beyond_the_limit(tmp_path) -> None:
-    assert_error(invoke("campaign", "montecarlo", "step", "--runs", "200", "--duration",
-                        "1e4 s", "--out", tmp_path / "mc.csv"), 2,
-                 r"campaign: 200 runs need at least 2e\+10 plant steps in all \(limit 1e\+10\)")
+    assert_error(invoke("campaign", "montecarlo", "sine", "--runs", "200", "--duration",
+                        "6e4 s", "--out", tmp_path / "mc.csv"), 2,
+                 r"campaign: 200 runs need at least 1\.2e\+10 plant steps in all "
+                 r"\(limit 1e\+10\)")
     assert list(tmp_path.iterdir()) == []
 
 
 def test_campaign_with_one_run_beyond_the_limit() -> None:
     assert_error(invoke("campaign", "montecarlo", "step", "--runs", "2", "--duration",
-                        "1e5 s"), 2, r"needs 1e\+09 steps")
+                        "1e6 s"), 2, r"needs 1e\+09 steps")
+
+
+def test_step_campaign_counts_the_traces_it_keeps() -> None:
+    """A step's settling measures need its trace: 1e4 s at 1 ms logs 1e7 rows a run,
+    within the step limit but beyond the logs' (issue 22: found when the step went to
+    one sample; before, 200 such runs asked for 45 GiB at once)."""
+    assert_error(invoke("campaign", "montecarlo", "step", "--runs", "2", "--duration",
+                        "2e4 s"), 2, r"GiB of logs")
 
 
 def test_ten_thousand_frequencies_are_refused_with_an_estimate() -> None:

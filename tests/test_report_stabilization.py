@@ -70,6 +70,7 @@ def _tables(md: str) -> dict[str, list[dict[str, str]]]:
     tables = {}
     for section in re.split(r"^## ", md, flags=re.M)[1:]:
         sid = section.split(":", 1)[0]
+        section = section.split("\n### ", 1)[0]  # the results table, not the later ones
         lines = [ln for ln in section.splitlines() if ln.startswith("| controller |")
                  or ln.startswith(tuple(f"| {label} |" for label in CONTROLLERS))]
         header = [c.strip() for c in lines[0].strip("|").split("|")]
@@ -214,7 +215,7 @@ def test_a_diverged_run_is_kept_in_the_table_findings_and_figures(page, tmp_path
 def _budget_tables(md: str, sid: str) -> dict[str, dict[str, dict[str, str]]]:
     """Metric title -> source row -> controller label -> cell, from the Markdown."""
     section = md.split(f"## {sid}:", 1)[1].split("### Jitter budget", 1)[1]
-    section = section.split("### Assumptions", 1)[0]
+    section = section.split("\n### ", 1)[0]
     tables = {}
     for block in section.split(", contribution c of each source:")[1:]:
         title = section[:section.index(block)].rsplit("\n", 1)[-1].split(
@@ -268,8 +269,19 @@ def test_budget_floor_of_a_still_los_is_zero_and_the_json_adds_up(page) -> None:
             rss = math.sqrt(sum(c * c for c in parts.values()))
             assert entry["quadrature_ratio"][title] == pytest.approx(
                 rss / runs["all sources"][title], rel=1e-12)
-    assert "the sources" in md_section(page, "stab-ship")
+    section = (page / "stabilization.md").read_text().split("## stab-ship:", 1)[1]
+    assert "√(Σ c² + floor²) over the measured 10 ms exposure jitter total: " in section
 
 
-def md_section(page, sid: str) -> str:
-    return (page / "stabilization.md").read_text().split(f"## {sid}:", 1)[1].split("\n## ")[0]
+def test_loop_margins_are_printed_per_controller_and_axis(page) -> None:
+    """The margins table (issue 21 item 7): the rate loop has them, the laws without a
+    derivative at zero (NFTSM) say so; the JSON holds the same numbers."""
+    md = (page / "stabilization.md").read_text()
+    section = md.split("## stab-ship:", 1)[1].split("### Loop margins", 1)[1]
+    rows = {tuple(c.strip() for c in ln.strip("|").split("|")[:2]): ln
+            for ln in section.split("\n### ", 1)[0].splitlines() if ln.startswith("| ")}
+    data = json.loads((page / "stabilization.json").read_text())["scenarios"]["stab-ship"]
+    rig = data["loop_margins"]["rate-loop"]["elevation"]["rig"]
+    assert f"| {rig['crossover_hz']:.3g} | {rig['phase_margin_deg']:.3g} |" in \
+        rows["Rate loop", "elevation"]
+    assert "not differentiable" in rows["NFTSM", "azimuth"]

@@ -29,7 +29,6 @@ from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
-from scipy.integrate import trapezoid
 
 from eots.sim.result import Result
 
@@ -50,7 +49,7 @@ def rms(t: np.ndarray, x: np.ndarray) -> float:
     span = float(t[-1] - t[0])
     if span <= 0:
         raise ValueError("rms needs at least two distinct times")
-    return math.sqrt(trapezoid(np.square(x), t) / span)
+    return math.sqrt(np.trapezoid(np.square(x), t) / span)
 
 
 def peak_to_peak(x: np.ndarray) -> float:

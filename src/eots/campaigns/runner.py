@@ -39,6 +39,28 @@ def evaluate_recording(scenarios: Sequence[Scenario], threads: int = 1
     return runs, list(dict.fromkeys((w.category, str(w.message)) for w in caught))
 
 
+def trace_columns(scenario: Scenario) -> int | None:
+    """Logged columns of a run whose trace a campaign keeps (a step: its settling
+    measures need it, :func:`eots.campaigns.objective.evaluate_batch`), None otherwise."""
+    if scenario.reference.kind != "step":
+        return None
+    from eots.control.registry import controller_kind
+    from eots.sim.engine import N_LOG
+
+    return N_LOG + len(controller_kind(scenario.controller.kind).states)
+
+
+def chunk_size(scenarios: Sequence[Scenario], processes: int) -> int:
+    """Runs per batch call: :data:`RUNS_PER_THREAD` × ``processes``, fewer where the runs
+    keep traces that would exceed :data:`~eots.config.budget.MAX_LOG_BYTES` together
+    (at least one run)."""
+    from eots.config.budget import MAX_LOG_BYTES, run_size
+
+    size = RUNS_PER_THREAD * processes
+    kept = [run_size(s).log_bytes(n) for s in scenarios if (n := trace_columns(s))]
+    return max(1, min(size, int(MAX_LOG_BYTES // max(kept)))) if kept else size
+
+
 def chunks(todo: Sequence[int], size: int) -> list[list[int]]:
     """``todo`` cut into consecutive pieces of ``size`` (the last may be shorter)."""
     return [list(todo[i:i + size]) for i in range(0, len(todo), size)]
@@ -75,7 +97,8 @@ def run_cases(cases: Sequence[Case], *, client: Client | None = None, processes:
     if client is not None:
         _run_on(client.get_executor(pure=False), cases, chunks(todo, DASK_CHUNK), done)
     else:
-        for chunk in chunks(todo, RUNS_PER_THREAD * processes):
+        size = chunk_size([cases[i].scenario for i in todo], processes)
+        for chunk in chunks(todo, size):
             done(chunk, *evaluate_recording([cases[i].scenario for i in chunk], processes))
     rows = [{"case": i, **case.params, **runs[i]} for i, case in enumerate(cases)]
     return pd.DataFrame(rows)

@@ -291,10 +291,12 @@ def _run(cases, where: Where, command: str, *, per_point: bool) -> None:
 def _check_work(cases, allow_large: bool) -> None:
     """Refuse, before any run, a run or a campaign above the limits of
     :mod:`eots.config.budget`, with the estimate."""
+    from eots.campaigns.runner import trace_columns
     from eots.config.budget import check_run_size, check_total_work
 
-    try:
-        sizes = [check_run_size(c.scenario, allow_large=allow_large) for c in cases]
+    try:  # a step run's trace is kept for its settling measures: its logs count
+        sizes = [check_run_size(c.scenario, log_columns=trace_columns(c.scenario),
+                                allow_large=allow_large) for c in cases]
         check_total_work("campaign", len(cases), sum(s.steps for s in sizes),
                          allow_large=allow_large,
                          hint="use fewer runs or grid values, a shorter --duration, or "

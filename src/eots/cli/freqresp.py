@@ -84,8 +84,11 @@ def freqresp(
     plot: Annotated[Path | None, typer.Option(help="Bode plot file, .png/.pdf/.svg")] = None,
     jobs: Annotated[int, typer.Option(help="worker processes (≤ CPU count)")] = 1,
 ) -> None:
-    """Sine-stream frequency response of the closed loop, measured on the simulation; with
-    a base-motion input, the isolation of a two-axis scenario's LOS against one base rate."""
+    """Sine-stream frequency response of the closed loop, measured on the simulation.
+
+    With a base-motion input (base-roll, base-pitch, base-yaw) on a two-axis scenario:
+    the isolation of its LOS against one base rate (docs/frequency.md §9).
+    """
     from eots.analysis.freqresp import (
         FrequencyResponseError,
         SettleRule,
