@@ -1,15 +1,27 @@
-"""The speed targets of issue 13 in one table: `python benchmarks/bench_targets.py`
-(run by `make bench`; ~3 minutes on an idle 2-core machine).
+"""The speed targets in one table: `python benchmarks/bench_targets.py` (run by
+`make bench`; ~3 minutes on an idle 2-core machine).
+
+Issue 22's targets are ratios to the hand-written numba RK4 peer of
+`benchmarks/bench_peers.py` (the same PID + friction feed-forward loop, 60 s at
+h = 1e-4 s), timed in the same run:
 
 | target | limit |
 |---|---|
-| rig ``sine`` 60 s, NFTSM, one run, one thread | ≤ 20 ms |
-| ``eots campaign montecarlo sine --runs 1000 --processes 2``, wall incl. start-up | ≥ 100 runs/s |
+| rig ``sine`` 60 s, NFTSM, one run, one thread | ≤ 0.1 × peer |
+| rig ``stab-ship`` 60 s, AIBSM, one run | ≤ 0.2 × peer |
+| ``eots campaign montecarlo sine --runs 1000 --processes 2`` | ≥ 100 runs/s, ≤ 500 MB |
+
+and issue 13's ideal-mode targets in seconds:
+
+| target | limit |
+|---|---|
 | NFTSM ideal 60 s, docs/model.md §3 starting gains, ≤ 1e-6 rad RMS from h = 1e-5 s | ≤ 0.5 s |
 | PID + friction feed-forward ideal 60 s at ≤ 1e-6 rad | ≤ 20 ms |
 
-Times are medians of ``--runs`` warm runs through the public ``simulate``; the load average
-is printed before and after (other work on the machine inflates every wall time).
+The campaign's wall time includes its start-up; its memory is the peak RSS. Times are
+medians of ``--runs`` warm runs through the public ``simulate``; the load average
+is printed before and after (other work on the machine inflates every wall time). The
+warm `eots reproduce` has its own benchmark (`benchmarks/bench_reproduce.py`).
 """
 
 from __future__ import annotations
@@ -22,8 +34,9 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from bench_campaign import command_wall
+from bench_campaign import EOTS
 from bench_engine import PID_FF, REFERENCE_STEP, SPEC_NFTSM, Timing, rms, scenario
+from bench_peers import run_numba
 
 from eots import load_scenario, simulate
 
@@ -45,6 +58,19 @@ def ideal_row(name: str, gains, step: float, reference, runs: int, limit: float,
             "missed (deviation)"]
 
 
+def campaign(runs: int) -> tuple[float, float]:
+    """(wall s, peak RSS MB) of the campaign command in a fresh process, start-up included."""
+    import resource
+    import subprocess
+    import time
+
+    start = time.perf_counter()
+    subprocess.run([EOTS, "-q", "campaign", "montecarlo", "sine", "--runs", str(runs),
+                    "--processes", "2"], check=True, stdout=subprocess.DEVNULL)
+    wall = time.perf_counter() - start
+    return wall, resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--runs", type=int, default=5, help="warm runs per timing")
@@ -59,18 +85,27 @@ def main() -> None:
     rows.append(ideal_row("NFTSM ideal 60 s, refined", SPEC_NFTSM, 2e-4, with_nftsm, args.runs,
                           0.5, refine={"rate_error_below": "1e-8 rad/s", "substeps": 8}))
     rows.append(ideal_row("PID + FF ideal 60 s", PID_FF, 1e-3, with_pid, args.runs, 20e-3))
-    rig = load_scenario("sine", "nftsm")
-    simulate(rig)
-    timing = Timing(lambda: simulate(rig), args.runs)
-    rows.append(["rig sine 60 s, NFTSM", "preset (h = 1e-4 s, 1 kHz)", timing.median, 20e-3,
-                 float("nan"), "met" if timing.median <= 20e-3 else
-                 f"missed ({timing.median / 20e-3:.1f}x)"])
-    wall = command_wall(args.campaign_runs, "60 s", 2)
+    run_numba(1e-4, 60.0)  # compile the peer
+    peer = Timing(lambda: run_numba(1e-4, 60.0), args.runs).median
+    rows.append(["peer: numba RK4, PID + FF, 60 s", "h = 1e-4 s", peer, float("nan"),
+                 float("nan"), "(the ratios' unit)"])
+    for name, sid, controller, limit in (("rig sine 60 s, NFTSM", "sine", "nftsm", 0.1),
+                                         ("rig stab-ship 60 s, AIBSM", "stab-ship", "aibsm",
+                                          0.2)):
+        rig = load_scenario(sid, controller)
+        simulate(rig)
+        timing = Timing(lambda rig=rig: simulate(rig), args.runs)
+        ratio = timing.median / peer
+        rows.append([name, f"preset (h = {rig.solver.step:g} s)", timing.median,
+                     limit * peer, float("nan"),
+                     f"{ratio:.3f}x peer: " + ("met" if ratio <= limit else
+                                               f"missed ({ratio / limit:.1f}x)")])
+    wall, rss = campaign(args.campaign_runs)
     rate = args.campaign_runs / wall
+    verdict = "met" if rate >= 100 and rss <= 500 else "missed"
     rows.append([f"montecarlo sine, {args.campaign_runs} runs", "--processes 2",
                  wall / args.campaign_runs, 1 / 100, float("nan"),
-                 f"{rate:.1f} runs/s: " + ("met" if rate >= 100 else
-                                           f"missed ({100 / rate:.1f}x)")])
+                 f"{rate:.1f} runs/s, peak RSS {rss:.0f} MB: {verdict}"])
     print(f"\n{'target':34s} {'setting':28s} {'time [s]':>10s} {'limit [s]':>10s} "
           f"{'RMS dev [rad]':>13s}  verdict")
     for name, setting, seconds, limit, deviation, verdict in rows:

@@ -30,6 +30,7 @@ SCENARIOS = ("stab-ship", "stab-vehicle", "track-ship")
 CONTROLLERS = ("aibsm", "pid")
 IDEAL_DURATION = 10.0  # s
 STEPS = [1e-3, 5e-4, 2.5e-4, 2e-4, 1e-4, 5e-5]
+STEPS_QUICK = [1e-3, 2e-4]
 FINE = 1e-5
 SEEDS = 6
 
@@ -47,21 +48,24 @@ def scenario(name: str, controller: str, step: float, shift: int = 0,
         d["rig"] = {"mode": "ideal", "drive_limit": None}
         d["duration"] = IDEAL_DURATION
     for axis in d["axes"]:
-        axis["gyro"]["seed"] += 100 * shift
+        if axis["gyro"] is not None:
+            axis["gyro"]["seed"] += 100 * shift
         if axis["disturbance"].get("noise"):
             axis["disturbance"]["noise"]["seed"] += 100 * shift
     return GimbalScenario.model_validate(d)
 
 
 def run(sc: GimbalScenario):
-    """(Result, LOS RMS el, xel, total and peak total [µrad], isolation el, xel [dB])."""
+    """(Result, LOS RMS el, xel, total and peak total [µrad], isolation el, xel [dB],
+    10 ms exposure jitter and drift below 1 Hz, totals [µrad])."""
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         result = simulate(sc)
     m = gimbal_summary(result)
     rms, iso = m["los_rms_urad"], m["isolation_db"]
     return result, (rms["el"], rms["xel"], rms["total"], m["los_peak_urad"]["total"],
-                    _nan(iso["el"]), _nan(iso["xel"]))
+                    _nan(iso["el"]), _nan(iso["xel"]),
+                    m["jitter_urad"]["exposure"]["10 ms"]["total"], m["drift_urad"]["total"])
 
 
 def _nan(value: float | None) -> float:
@@ -95,7 +99,7 @@ def ideal_study(name: str, controller: str) -> None:
 
 
 HEAD = (f"{'RMS el':>9s} {'RMS xel':>9s} {'RMS total':>10s} {'peak':>9s} "
-        f"{'iso el':>7s} {'iso xel':>7s}  [µrad, dB]")
+        f"{'iso el':>7s} {'iso xel':>7s} {'jit 10ms':>9s} {'drift':>8s}  [µrad, dB]")
 
 
 def main() -> None:
@@ -104,9 +108,13 @@ def main() -> None:
                         help=f"comma-separated (default {','.join(SCENARIOS)})")
     parser.add_argument("--controllers", default=",".join(CONTROLLERS),
                         help=f"comma-separated (default {','.join(CONTROLLERS)})")
+    parser.add_argument("--quick", action="store_true",
+                        help=f"steps {STEPS_QUICK} only (and the fine run)")
     parser.add_argument("--ideal", action="store_true",
                         help=f"ideal mode, {IDEAL_DURATION:g} s, with the trace's deviation")
     args = parser.parse_args()
+    if args.quick:
+        STEPS[:] = STEPS_QUICK
     study = ideal_study if args.ideal else rig_study
     for name in args.scenarios.split(","):
         for controller in args.controllers.split(","):
@@ -122,8 +130,9 @@ def load_step(name: str) -> float:
 
 def row(values) -> str:
     """One table row of the six metrics."""
-    el, xel, total, peak, iso_el, iso_xel = values
-    return (f"{el:9.2f} {xel:9.2f} {total:10.2f} {peak:9.1f} {iso_el:7.2f} {iso_xel:7.2f}")
+    el, xel, total, peak, iso_el, iso_xel, jitter, drift = values
+    return (f"{el:9.2f} {xel:9.2f} {total:10.2f} {peak:9.1f} {iso_el:7.2f} {iso_xel:7.2f} "
+            f"{jitter:9.3f} {drift:8.2f}")
 
 
 if __name__ == "__main__":
