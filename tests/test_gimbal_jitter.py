@@ -107,10 +107,16 @@ def test_a_short_record_keeps_the_default_exposures_that_fit() -> None:
         jitter_metrics(t, e, e, exposures=(0.033,))
 
 
+ISSUE_STEP = "2e-4 s"
+"""The plant step of the issue's trace (the preset's until issue 22)."""
+
+
 @pytest.fixture(scope="module")
 def ship():
-    """The 60 s stab-ship AIBSM run (the issue's trace; same engine bits as 3d259e0)."""
-    return eots.simulate(eots.load_scenario("stab-ship", "aibsm"))
+    """The 60 s stab-ship AIBSM run at the 0.2 ms plant step the issue's numbers were
+    measured at (the preset steps at 1 ms since issue 22: docs/numerics.md)."""
+    return eots.simulate(eots.load_scenario("stab-ship", "aibsm",
+                                            overrides={"solver": {"step": ISSUE_STEP}}))
 
 
 @pytest.fixture(scope="module")
@@ -231,7 +237,9 @@ def test_run_json_carries_jitter_and_drift() -> None:
     assert done.exit_code == 0, done.output
     out = json.loads(done.stdout[done.stdout.index("{"):])
     assert set(out["jitter_urad"]["exposure"]) == {"5 ms", "10 ms"}
-    assert out["jitter_urad"]["exposure"]["10 ms"]["el"] == pytest.approx(28.9, abs=0.05)
+    # the preset at 1 ms: the issue's 28.9 µrad (0.2 ms) within the seed spread (0.1 µrad
+    # sd of the total, docs/numerics.md "Step convergence")
+    assert out["jitter_urad"]["exposure"]["10 ms"]["el"] == pytest.approx(28.9, abs=0.5)
     assert set(out["drift_urad"]) == {"el", "xel", "total"} and out["jitter_corner_hz"] == 1.0
     assert len(out["los_psd"]["frequency_hz"]) == len(out["los_psd"]["el_urad2_per_hz"])
 

@@ -138,11 +138,11 @@ def test_storage_that_is_a_fifo_is_refused_without_opening_it(tmp_path) -> None:
 @pytest.mark.parametrize("scenario,config,pattern", [
     ("stab-ship", '[base_motion]\nkind = "random"\nroll = "0.01 (deg/s)**2/Hz"\n'
      'high = "5 kHz"\n',
-     r"base_motion\.high: 5000 Hz is at or above the Nyquist rate 2500 Hz of the 0\.2 ms "
+     r"base_motion\.high: 5000 Hz is at or above the Nyquist rate 500 Hz of the 1 ms "
      r"plant step"),
     ("stab-ship", '[base_motion]\nkind = "sines"\nroll = [{amplitude = "1 deg/s", '
      'frequency = "3 kHz"}]\n', r"base_motion\.roll\[0\]\.frequency: 3000 Hz .*Nyquist rate "
-     r"2500 Hz"),
+     r"500 Hz"),
     ("step-ideal", '[disturbance]\nsines = [{amplitude = "0.1 N*m", frequency = "6 kHz"}]\n',
      r"disturbance\.sines\[0\]\.frequency: 6000 Hz .*Nyquist rate 5000 Hz of the 0\.1 ms "
      r"plant step \(solver\.step\)"),
@@ -166,7 +166,7 @@ def test_two_axis_noise_above_nyquist_names_the_axis() -> None:
     data = scenario_data("stab-ship", "pid")
     data["axes"][0]["disturbance"]["noise"]["bandwidth"] = "3 kHz"
     with pytest.raises(ConfigError, match=r"axes\.azimuth\.disturbance\.noise\.bandwidth: "
-                                          r"3000 Hz .*Nyquist rate 2500 Hz"):
+                                          r"3000 Hz .*Nyquist rate 500 Hz"):
         validate(GimbalScenario, data, "scenario stab-ship")
 
 
@@ -189,18 +189,18 @@ def test_freqresp_test_sine_above_the_plant_nyquist_on_an_ideal_loop(tmp_path) -
 def test_two_axis_run_of_1e7_s_is_refused_with_steps_and_memory(tmp_path) -> None:
     config = write(tmp_path / "c.toml", 'duration = "1e7 s"\n')
     assert_error(invoke("run", "stab-ship", "--controller", "pid", "--config", config), 2,
-                 r"duration = 1e\+07 s with solver\.step = 0\.0002 s .*needs 5e\+10 steps, "
+                 r"duration = 1e\+07 s with solver\.step = 0\.001 s .*needs 1e\+10 steps, "
                  r"[\d.]+ GiB of input tables \(limits: 1e\+08 steps")
 
 
 def test_two_axis_input_tables_are_counted() -> None:
-    sc = load("stab-ship", duration="1e5 s")
-    with pytest.raises(RunTooLarge, match=r"5e\+08 steps, 0\.82 GiB of input tables"):
+    sc = load("stab-ship", duration="1e6 s")
+    with pytest.raises(RunTooLarge, match=r"1e\+09 steps, 8\.2 GiB of input tables"):
         check_run_size(sc)
     size = check_run_size(sc, allow_large=True)
-    assert size.steps == pytest.approx(5e8, rel=1e-9)
+    assert size.steps == pytest.approx(1e9, rel=1e-9)
     # ship motion: 100 rows/s × 7 columns; two 5 Hz noise tables: 100 rows/s × 2 columns
-    assert size.table_bytes == pytest.approx(1e5 * 8 * (100 * 7 + 2 * 100 * 2), rel=1e-12)
+    assert size.table_bytes == pytest.approx(1e6 * 8 * (100 * 7 + 2 * 100 * 2), rel=1e-12)
 
 
 def test_campaign_whose_runs_add_up_beyond_the_limit(tmp_path) -> None:

@@ -35,6 +35,8 @@ COLUMN_KEYS = {
 }
 #: a cell printed to 4 significant digits is within half a unit of the 4th digit
 CELL_REL = 5e-4
+#: the budget's cells have 3 significant digits
+BUDGET_CELL_REL = 5e-3
 
 
 @pytest.fixture(scope="module")
@@ -243,7 +245,7 @@ def test_budget_is_printed_from_independent_runs(page, reference_metrics) -> Non
     sc = GimbalScenario.model_validate(sc.model_dump() | {"duration": QUICK_S})
     total = reference_metrics["stab-vehicle", "aibsm"]["jitter_urad"]["exposure"]["10 ms"]
     assert float(jitter["all sources (measured)"]["AIBSM"]) == pytest.approx(
-        total["total"], rel=CELL_REL)
+        total["total"], rel=BUDGET_CELL_REL)
     frictionless = load_axis("frictionless")
     hand = sc.model_copy(update={"axes": tuple(
         a.model_copy(update={"axis": frictionless}) for a in sc.axes)})
@@ -254,7 +256,7 @@ def test_budget_is_printed_from_independent_runs(page, reference_metrics) -> Non
                            for a in ("el", "xel")))
     c = math.copysign(math.sqrt(abs(total["total"] ** 2 - without**2)),
                       total["total"] - without)
-    assert float(jitter["friction (c)"]["AIBSM"]) == pytest.approx(c, rel=2e-3)
+    assert float(jitter["friction (c)"]["AIBSM"]) == pytest.approx(c, rel=BUDGET_CELL_REL)
 
 
 def test_budget_floor_of_a_still_los_is_zero_and_the_json_adds_up(page) -> None:
