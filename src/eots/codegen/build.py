@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from eots.codegen.render import GeneratedCode
-from eots.codegen.spec import STATE_FIELDS, CodegenError
+from eots.codegen.spec import CodegenError
 
 STRICT_FLAGS = ("-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic", "-O2",
                 "-Wdouble-promotion", "-Wconversion")
@@ -68,15 +68,16 @@ class CompiledController:
         self.code = code
         real = ctypes.c_double if code.precision == "double" else ctypes.c_float
         self._real = real
+        self._names = tuple(code.states)
         state_type = type("State", (ctypes.Structure,),
-                          {"_fields_": [(name, real) for name in STATE_FIELDS]})
+                          {"_fields_": [(name, real) for name in self._names]})
         self._lib = ctypes.CDLL(str(library))
         prefix = f"eots_{code.spec.symbol}"
         self._state = state_type()
         self._state_ref = ctypes.byref(self._state)
         self._state_view = np.ctypeslib.as_array(
             ctypes.cast(ctypes.pointer(self._state), ctypes.POINTER(real)),
-            shape=(len(STATE_FIELDS),))
+            shape=(len(self._names),))
         self._init = self._function(f"{prefix}_init", None, [ctypes.POINTER(state_type)])
         self._step = self._function(f"{prefix}_step", real,
                                     [ctypes.POINTER(state_type)] + [real] * 6)
@@ -122,13 +123,13 @@ class CompiledController:
 
     @property
     def state_vector(self) -> np.ndarray:
-        """A copy of the C state struct, ordered as :data:`STATE_FIELDS`."""
+        """A copy of the C state struct, ordered as ``code.states``."""
         return self._state_view.astype(float)
 
     @property
     def state(self) -> dict[str, float]:
         """The C state struct by name (the names of ``DigitalController.state``)."""
-        return {name: float(getattr(self._state, name)) for name in STATE_FIELDS}
+        return {name: float(getattr(self._state, name)) for name in self._names}
 
 
 def build(code: GeneratedCode, folder: Path, *, compiler: str | None = None

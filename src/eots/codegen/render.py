@@ -9,16 +9,8 @@ from dataclasses import dataclass
 import jinja2
 import numpy as np
 
-from eots.codegen.spec import (
-    PRECISIONS,
-    CodegenError,
-    ControllerSpec,
-    axis_constants,
-    estimation_constants,
-    initial_state,
-    law_constants,
-)
-from eots.config.controllers import AIBSMGains, NFTSMGains
+from eots.codegen.spec import PRECISIONS, CodegenError, ControllerSpec
+from eots.codegen.templates_common import PARTS
 from eots.config.rig import BackwardDifference, TrackingObserver
 from eots.control.registry import resolve_id
 
@@ -46,6 +38,8 @@ class GeneratedCode:
     source_name: str
     source: str
     rate_fields: tuple[RateField, ...]
+    #: the members of ``eots_<id>_state``, in order (``ControllerKind.states``)
+    states: tuple[str, ...]
 
 
 def c_literal(value: float | int, precision: str) -> str:
@@ -106,22 +100,28 @@ def _rate_constants(spec: ControllerSpec) -> list[tuple[str, float | int, str]]:
     return []
 
 
-def _groups(spec: ControllerSpec, precision: str) -> list[dict]:
-    """The header's constant groups, each titled with the source line it comes from."""
+def _groups(spec: ControllerSpec, precision: str, law_groups) -> list[dict]:
+    """The header's constant groups, each titled with the source line it comes from:
+    sample period and drive limit, the kind's ``law_groups``, the rate estimator."""
     prefix = f"EOTS_{spec.symbol.upper()}_"
     raw = [
         ("sample period and drive limit (source: sample, drive)",
          [("SAMPLE_PERIOD", spec.sample_period, "s"), ("DRIVE_LIMIT", spec.drive_limit, "V")]),
-        ("nominal axis model (source: axis model)", axis_constants(spec)),
-        ("law gains (source: gains)", law_constants(spec.gains)),
-        ("observer, adaptation, boundary layer, projection (source: gains; mu, nu "
-         "bounds and Z_BOUND: axis model)", estimation_constants(spec)),
+        *law_groups,
         ("rate estimator (source: rate estimator)", _rate_constants(spec)),
     ]
     return [{"title": title,
              "constants": [{"macro": prefix + name, "literal": _named_literal(
                  prefix + name, value, precision), "unit": unit} for name, value, unit in consts]}
             for title, consts in raw if consts]
+
+
+def _state_members(names: tuple[str, ...], docs: dict[str, str],
+                   units: dict[str, str]) -> list[dict]:
+    """The state struct's members, their comments aligned (default comment: the unit)."""
+    width = max(len(name) for name in names) + 1
+    return [{"name": name, "decl": f"{name};".ljust(width),
+             "doc": docs.get(name, units.get(name, ""))} for name in names]
 
 
 def _named_literal(macro: str, value: float, precision: str) -> str:
@@ -142,42 +142,44 @@ def render(spec: ControllerSpec, precision: str = "double", *,
     prov = {key: spec.provenance.get(key, "not recorded") for key in
             ("gains", "axis", "rig", "rate_estimator", "eots", "commit", "command")}
     prefix = f"eots_{spec.symbol}"
-    env = jinja2.Environment(trim_blocks=True, lstrip_blocks=True, keep_trailing_newline=True,
+    env = jinja2.Environment(loader=jinja2.DictLoader(PARTS), trim_blocks=True,
+                             lstrip_blocks=True, keep_trailing_newline=True,
                              undefined=jinja2.StrictUndefined, autoescape=False)
     fields = rate_fields(spec)
     est = spec.rate_estimator
     rate_kind = est.kind if est is not None else ""
-    g = spec.gains
-    template = resolve_id(spec.controller_id)[0].c_template
+    kind = resolve_id(spec.controller_id)[0]
+    template = kind.c_template
+    module = template.load()
     header_text, source_text = template.texts()
-    sliding = isinstance(g, NFTSMGains | AIBSMGains)
     sources = [("gains:", prov["gains"]), ("axis model:", prov["axis"]),
                ("sample, drive:", prov["rig"])]
     if est is not None:
         sources.append(("rate estimator:", prov["rate_estimator"]))
+    states = tuple(kind.states)
     context = {
         "source_lines": [line for label, text in sources
                          for line in textwrap.wrap(f"{label:16}{text}", 84,
                                                    subsequent_indent=" " * 16)],
         "notes": [line for note in notes for line in textwrap.wrap(note, 86)],
-        "prefix": prefix, "title": template.titles[spec.controller_id], "real": real, "R": real,
-        "guard": f"{prefix.upper()}_H", "prov": prov,
-        "groups": _groups(spec, precision),
+        "prefix": prefix, "P": prefix.upper(), "title": template.titles[spec.controller_id],
+        "real": real, "R": real, "guard": f"{prefix.upper()}_H", "prov": prov,
+        "groups": _groups(spec, precision, module.constant_groups(spec)),
         "rate": {"title": f"rate estimator: {rate_kind}",
                  "fields": [{"name": f.name, "count": f.count, "doc": f.doc,
                              "ctype": real if f.ctype == "real" else f.ctype}
                             for f in fields]} if fields else None,
         "kind": spec.kind,
-        "boundary": g.boundary_layer.kind if sliding else "none",
-        "estimator": spec.has_estimator,
-        "adaptation": spec.has_estimator and g.estimation.adaptation,
-        "projection": spec.has_estimator and g.estimation.projection,
-        "initial": list(initial_state(g).items()),
+        "states": _state_members(states, module.STATE_DOCS, kind.state_units),
+        "states_comment": module.STATES_COMMENT,
+        "initial": list(zip(states, map(float, kind.initial(spec.gains)), strict=True)),
         "rate_filtered": isinstance(est, BackwardDifference) and est.cutoff is not None,
         "L": lambda x: c_literal(float(x), precision),
         "M": lambda name: name if precision == "double" else name + "f",
+        **module.context(spec),
     }
     header = env.from_string(header_text).render(context)
     context["rate"] = rate_kind if fields else ""
     source = env.from_string(source_text).render(context)
-    return GeneratedCode(spec, precision, f"{prefix}.h", header, f"{prefix}.c", source, fields)
+    return GeneratedCode(spec, precision, f"{prefix}.h", header, f"{prefix}.c", source, fields,
+                         states)

@@ -51,16 +51,30 @@ BUILTIN_MODULES = ("eots.control.builtin",)
 
 @dataclass(frozen=True)
 class CTemplate:
-    """A kind's C code generator: ``module`` holds the jinja2 texts ``HEADER`` and
-    ``SOURCE`` of ``eots_<id>.h`` / ``.c`` (imported when rendered, by
-    :mod:`eots.codegen.render`); ``titles``: the header's title of each of its ids."""
+    """A kind's C code generator (``eots codegen``, docs/codegen.md). ``module`` is
+    imported when rendered (by :mod:`eots.codegen.render`) and holds
+
+    - ``HEADER``, ``SOURCE``: the jinja2 texts of ``eots_<id>.h`` / ``.c`` (the header is
+      usually :data:`eots.codegen.templates_common.HEADER`; the source may include that
+      module's parts);
+    - ``constant_groups(spec)``: the law's ``(title, [(name, value, unit), …])`` groups of
+      header constants, read from the spec's pydantic gains and nominal axis;
+    - ``context(spec)``: the template variables its texts branch on;
+    - ``STATES_COMMENT`` and ``STATE_DOCS`` (state name → comment): the state struct's
+      comments (the members are :attr:`ControllerKind.states`).
+
+    ``titles``: the header's title of each of the kind's ids."""
 
     module: str
     titles: Mapping[str, str]
 
+    def load(self):
+        """The template module."""
+        return importlib.import_module(self.module)
+
     def texts(self) -> tuple[str, str]:
         """(header, source) templates."""
-        module = importlib.import_module(self.module)
+        module = self.load()
         return module.HEADER, module.SOURCE
 
 
