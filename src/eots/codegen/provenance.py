@@ -63,7 +63,11 @@ def _tuning_line(family: str, controller_id: str) -> str:
         return "no [tuning] record"
     kind, changes = resolve_id(controller_id)
     base = kind.name
-    result = info.get("results", {}).get(base, {})
+    results = info.get("results", {})
+    if results and base not in results:  # the study tuned other kinds of the family
+        return (f"[{base}] not tuned: the family's [tuning] results cover "
+                f"{', '.join(results)} only")
+    result = results.get(base, {})
     parts = [f"tuning {info.get('status', 'status not recorded')}"]
     for key in ("study", "date", "trials", "seed"):
         if key in result:

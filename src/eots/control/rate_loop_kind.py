@@ -14,7 +14,7 @@ from typing import Any
 
 from eots.config.controllers import RateLoopGains
 from eots.control.rate_loop import STATES, UNITS, initial_state, rate_loop_law
-from eots.control.registry import ControllerKind, register
+from eots.control.registry import ControllerKind, CTemplate, register
 from eots.control.search_space import Param, SearchSpace
 
 
@@ -33,6 +33,8 @@ RATE_LOOP = register(ControllerKind(
                  "lead_pole", "notch_on", "notch_omega", "notch_zeta_pole", "notch_zeta_zero",
                  "friction_ff", "ff_width"),
     states=STATES, state_units=UNITS, initial_state=initial_state,
+    c_template=CTemplate("eots.codegen.templates_rate_loop",
+                         {"rate-loop": "rate-loop stabilizer (docs/rate_loop.md §1)"}),
     search_space=SearchSpace(
         params=(Param("kp_rate", 30.0, 600.0), Param("ki_rate_ratio", 0.01, 0.5),
                 Param("k_theta_ratio", 0.01, 0.3), Param("ki_theta_ratio", 1e-3, 0.3)),
