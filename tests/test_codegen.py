@@ -7,6 +7,7 @@ comparison is in ``test_codegen_sil.py``.
 
 from __future__ import annotations
 
+import math
 import re
 import warnings
 
@@ -75,6 +76,58 @@ def test_ablations_generate_only_what_they_run() -> None:
     assert "SIGMA0" not in nocomp.header and "estimate(" not in nocomp.source
     assert "GAMMA" in fixed.header and "ETA1" not in fixed.header
     assert "s->muhat += " not in fixed.source and "s->muhat = clamp" in fixed.source
+
+
+RATE_LOOP_FILTERS = {"lead": {"zero": "20 Hz", "pole": "60 Hz"},
+                     "notch": {"frequency": "70 Hz", "damping": 0.7, "depth": 0.1},
+                     "friction_ff": True}
+
+
+def test_rate_loop_generates_its_constants_and_only_the_parts_it_runs() -> None:
+    """Constants exactly as the gains and nominal axis give them (the decays with the
+    sample period's exp); filters, feed-forward and zero-gain integrators not generated
+    when off; the struct's members are the kind's states."""
+    plain = render(spec_from_scenario(_scenario(controller="rate-loop"), "rate-loop"))
+    d = {k.removeprefix("EOTS_RATE_LOOP_"): v for k, v in _defines(plain.header).items()}
+    assert not [k for k in d if k.startswith(("LEAD", "NOTCH")) or k in ("FC", "SIGMA2",
+                                                                          "FF_WIDTH")]
+    for absent in ("d_lead", "d_q2", "s->notch_position +=", "tanh(", "v_lead", "v_notch"):
+        assert absent not in plain.source, absent
+    assert "s->angle_integral += " in plain.source and "s->rate_integral += " in plain.source
+    assert plain.states == ("angle_integral", "rate_integral", "lead", "notch_position",
+                            "notch_rate")
+    assert all(f"double {name};" in plain.header for name in plain.states)
+
+    sc = _scenario(controller="rate-loop", overrides={"controller": RATE_LOOP_FILTERS})
+    code = render(spec_from_scenario(sc, "rate-loop"))
+    d = {k.removeprefix("EOTS_RATE_LOOP_"): float(v) for k, v in _defines(code.header).items()}
+    g, f, ts = sc.controller, sc.controller_model.friction, sc.rig.sample_period
+    expected = {"K_THETA": g.k_theta, "KI_THETA": g.ki_theta, "KP_RATE": g.kp_rate,
+                "KI_RATE": g.ki_rate, "FF_WIDTH": g.ff_width, "FC": f.coulomb,
+                "SIGMA2": f.sigma2, "LEAD_ZERO": 2 * math.pi * 20.0,
+                "LEAD_POLE": 2 * math.pi * 60.0, "LEAD_DECAY": math.exp(-g.lead_pole * ts),
+                "NOTCH_OMEGA": 2 * math.pi * 70.0, "NOTCH_ZETA_POLE": 0.7,
+                "NOTCH_ZETA_ZERO": 0.1 * 0.7,
+                "NOTCH_DECAY": math.exp(-2.0 * 0.7 * g.notch_omega * ts)}
+    for name, value in expected.items():
+        assert d[name] == value, name
+    for present in ("s->lead = EOTS_RATE_LOOP_LEAD_DECAY * s->lead", "s->notch_position += ",
+                    "s->notch_rate = EOTS_RATE_LOOP_NOTCH_DECAY * q2", "tanh(omega /",
+                    "(yd_accel + v_notch)"):
+        assert present in code.source, present
+
+    bare = _scenario(controller="rate-loop", overrides={"controller": {
+        "ki_theta": 0.0, "ki_rate": 0.0}})
+    code = render(spec_from_scenario(bare, "rate-loop"), "float")
+    assert "KI_THETA" not in code.header and "KI_RATE" not in code.header
+    assert "integrator_rate" not in code.source and "(void)s;" in code.source
+
+
+def test_provenance_says_when_the_family_did_not_tune_the_kind() -> None:
+    sc, prov = load_with_provenance("sine", "rate-loop")
+    header = render(spec_from_scenario(sc, "rate-loop", provenance=prov)).header
+    assert "[rate-loop] not tuned: the family's [tuning] results cover" in " ".join(
+        header.replace("\n *", " ").split())
 
 
 def test_provenance_names_family_tuning_version_and_commit() -> None:
@@ -148,6 +201,19 @@ def test_cli_writes_both_files_and_checks_they_compile(tmp_path) -> None:
                                                      "eots_nftsm_nocomp.h"]
     header = (out / "eots_nftsm_nocomp.h").read_text()
     assert "gains family 'step'" in header and "--scenario step" in header
+    if find_compiler() is not None:
+        assert "compiled cleanly" in result.output
+
+
+def test_cli_generates_the_rate_loop_with_filters_from_a_config_file(tmp_path) -> None:
+    config = tmp_path / "filters.toml"
+    config.write_text('[controller]\nlead = { zero = "20 Hz", pole = "60 Hz" }\n'
+                      'notch = { frequency = "70 Hz", damping = 0.7, depth = 0.1 }\n')
+    out = tmp_path / "gen"
+    result = _codegen("--controller", "rate-loop", "--config", str(config), "--out", str(out))
+    assert result.exit_code == 0, result.output
+    header = (out / "eots_rate_loop.h").read_text()
+    assert "EOTS_RATE_LOOP_NOTCH_DECAY" in header and "--config" in header
     if find_compiler() is not None:
         assert "compiled cleanly" in result.output
 

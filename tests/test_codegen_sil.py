@@ -47,10 +47,38 @@ RTOL = 1e-12  # issue 11: double within 1e-12 relative ...
 ATOL_V = 1e-12  # ... or 1e-12 V absolute near zero
 
 
-def _load(name: str, controller: str, rate_estimator=None):
+#: --config overrides of the rate loop's gains: both filters and the friction
+#: feed-forward; a P rate loop without integrators and a notch; a lag, no outer integral
+RATE_LOOP_FILTERS = """[controller]
+lead = { zero = "20 Hz", pole = "60 Hz" }
+notch = { frequency = "70 Hz", damping = 0.7, depth = 0.1 }
+friction_ff = true
+"""
+RATE_LOOP_P_NOTCH = """[controller]
+ki_theta = 0.0
+ki_rate = 0.0
+notch = { frequency = "40 Hz", damping = 0.5 }
+"""
+RATE_LOOP_LAG = """[controller]
+ki_theta = 0.0
+lead = { zero = "60 Hz", pole = "30 Hz" }
+"""
+
+
+def _config_file(text: str | None, folder):
+    """``text`` written as a --config TOML in ``folder`` (None: no file)."""
+    if text is None:
+        return None
+    path = folder / "override.toml"
+    path.write_text(text)
+    return path
+
+
+def _load(name: str, controller: str, rate_estimator=None, *, gains=None, config=None):
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", StribeckWarning)
-        return load_with_provenance(name, controller, rate_estimator=rate_estimator)
+        return load_with_provenance(name, controller, rate_estimator=rate_estimator,
+                                    gains=gains, config=config)
 
 
 def _simulate(sc):
@@ -129,9 +157,11 @@ def test_closed_loop_harness_reproduces_the_engine(tmp_path) -> None:
     np.testing.assert_allclose(run.voltage, r.voltage, rtol=RTOL, atol=ATOL_V)
 
 
-def test_float_study_reports_a_closed_loop_that_tracks(tmp_path) -> None:
-    sc, prov = _load("step", "nftsm")
-    spec = spec_from_scenario(sc, "nftsm", provenance=prov)
+@pytest.mark.parametrize(("controller", "config"), [("nftsm", None),
+                                                  ("rate-loop", RATE_LOOP_FILTERS)])
+def test_float_study_reports_a_closed_loop_that_tracks(controller, config, tmp_path) -> None:
+    sc, prov = _load("step", controller, config=_config_file(config, tmp_path))
+    spec = spec_from_scenario(sc, controller, provenance=prov)
     result = precision_study(sc, spec, tmp_path)
     print(result)
     assert result.float_diverged_at is None
@@ -150,10 +180,13 @@ def test_float_study_reports_a_closed_loop_that_tracks(tmp_path) -> None:
     assert all(" ".join(note.split()) in comment for note in result.header_notes())
 
 
+@pytest.mark.parametrize(("controller", "config"), [("aibsm", None),
+                                                  ("rate-loop", RATE_LOOP_FILTERS)])
 @pytest.mark.parametrize("precision", ["double", "float"])
-def test_no_global_state_and_only_math_and_stdint(precision, tmp_path) -> None:
-    sc, prov = _load("sine", "aibsm")
-    code = render(spec_from_scenario(sc, "aibsm", provenance=prov), precision)
+def test_no_global_state_and_only_math_and_stdint(controller, config, precision,
+                                                  tmp_path) -> None:
+    sc, prov = _load("sine", controller, config=_config_file(config, tmp_path))
+    code = render(spec_from_scenario(sc, controller, provenance=prov), precision)
     includes = {line for line in (code.header + code.source).splitlines()
                 if line.startswith("#include")}
     assert includes == {"#include <math.h>", "#include <stdint.h>",
@@ -178,19 +211,23 @@ def test_no_global_state_and_only_math_and_stdint(precision, tmp_path) -> None:
     assert not kinds & set("BbDdCGgSs"), symbols  # no data or bss: no mutable globals
 
 
-def _variant(name: str):
+def _variant(name: str, folder):
     """Configurations beyond the rig presets: the paper's sgn law without projection (a
     full-drive limit cycle on the rig: saturation and anti-windup at work), a sat boundary
-    layer, AIBSM without compensation, PID without integrator, the ESO without model."""
+    layer, AIBSM without compensation, PID without integrator, the ESO without model; the
+    rate loop with lead, notch and friction feed-forward, P-only with a notch, with a lag
+    (--config files; the step saturates the drive at its start)."""
     from eots.config.controllers import BoundaryLayer
     from eots.config.rig import TrackingObserver
 
-    controller, gains = {"paper-nftsm": ("nftsm", "paper"), "paper-aibsm": ("aibsm", "paper"),
-                         "paper-pid": ("pid", "paper"), "sat-nftsm": ("nftsm", None),
-                         "sat-aibsm-nocomp": ("aibsm", None), "pd": ("pid", None)}[name]
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", StribeckWarning)
-        sc, _ = load_with_provenance("step", controller, gains=gains)
+    controller, gains, config = {
+        "paper-nftsm": ("nftsm", "paper", None), "paper-aibsm": ("aibsm", "paper", None),
+        "paper-pid": ("pid", "paper", None), "sat-nftsm": ("nftsm", None, None),
+        "sat-aibsm-nocomp": ("aibsm", None, None), "pd": ("pid", None, None),
+        "rate-loop-filters": ("rate-loop", None, RATE_LOOP_FILTERS),
+        "rate-loop-p-notch": ("rate-loop", None, RATE_LOOP_P_NOTCH),
+        "rate-loop-lag": ("rate-loop", None, RATE_LOOP_LAG)}[name]
+    sc, _ = _load("step", controller, gains=gains, config=_config_file(config, folder))
     g = sc.controller
     if name.startswith("sat"):
         est = g.estimation.model_copy(update={"compensation": "nocomp" not in name})
@@ -205,9 +242,10 @@ def _variant(name: str):
 
 
 @pytest.mark.parametrize("name", ["paper-nftsm", "paper-aibsm", "paper-pid", "sat-nftsm",
-                                  "sat-aibsm-nocomp", "pd"])
+                                  "sat-aibsm-nocomp", "pd", "rate-loop-filters",
+                                  "rate-loop-p-notch", "rate-loop-lag"])
 def test_other_configurations_match_every_sample(name, tmp_path) -> None:
-    controller, sc = _variant(name)
+    controller, sc = _variant(name, tmp_path)
     r = _simulate(sc)
     ctl = build(render(spec_from_scenario(sc, controller), "double"), tmp_path)
     u_py, u_c, x_py, x_c, rate_c = _replay(sc, r, ctl)
