@@ -11,9 +11,9 @@ rate. The same sequence is what the closed loop saw: the engine's applied voltag
 the Python U one sample late. Every C file is compiled with the system compiler under
 ``-std=c99 -Wall -Wextra -Werror -pedantic -O2 -Wdouble-promotion -Wconversion``.
 
-The whole module runs in well under 60 s on 2 cores once the engine's kernels are in
-the numba cache (15 runs of 6–60 s, ~1 s each); without a C compiler it is skipped with
-the reason, never passed.
+The whole module runs in about 30 s on 2 cores once the engine's kernels are in
+the numba cache (18 runs of 6–60 s, ~1 s each, nine 2 s variants, two float studies);
+without a C compiler it is skipped with the reason, never passed.
 """
 
 from __future__ import annotations
