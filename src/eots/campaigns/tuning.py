@@ -34,12 +34,21 @@ from optuna.trial import TrialState
 
 from eots.campaigns.objective import Objective, evaluate
 from eots.campaigns.spaces import SPACES, tunable
+from eots.campaigns.stabilization_objective import (
+    AXES,
+    MEASURE_NAMES,
+    StabilizationObjective,
+    evaluate_all,
+)
 from eots.campaigns.storage import open_storage
+from eots.config.gimbal_presets import is_gimbal_data
+from eots.config.gimbal_scenario import GimbalScenario
 from eots.config.presets import (
     ConfigError,
     load_scenario,
     preset_root,
     read_toml,
+    resolve_preset,
     scenario_names,
     tuning_info,
 )
@@ -58,6 +67,10 @@ PLAN_KEYS = ("scenario", "duration", "error_measure", "chatter_weight", "trials"
              "projection", "boundary_layer")
 CHECK_KEYS = ("rig_max_late_saturation", "rig_max_late_rms_error",
               "rig_max_late_control_variation")
+#: a two-axis plan's keys (``duration`` optional: absent, each scenario runs its own length)
+AZEL_PLAN_KEYS = ("scenarios", "error_measure", "exposure", "drift_weight", "max_rms_voltage",
+                  "max_control_variation", "trials", "seed", "projection", "boundary_layer")
+AZEL_MEASURE = "exposure_jitter"
 
 
 @dataclass(frozen=True)
@@ -67,8 +80,8 @@ class Plan:
     family: str
     scenario: str
     check_scenario: str | None
-    duration: str
-    objective: Objective
+    duration: str | None
+    objective: Objective | StabilizationObjective
     trials: int
     seed: int
     fixed: dict[str, Any]
@@ -76,19 +89,31 @@ class Plan:
     rig_max_late_rms_error: float = 0.0
     rig_max_late_control_variation: float = 0.0
     validation: tuple[str, ...] = ()
+    #: two-axis plans: the scenarios the objective sums over (``scenario`` is the first)
+    scenarios: tuple[str, ...] = ()
+    max_rms_voltage: float = 0.0
+    max_control_variation: float = 0.0
+
+    @property
+    def two_axis(self) -> bool:
+        return bool(self.scenarios)
 
     @classmethod
     def from_preset(cls, family: str, *, trials: int | None = None,
                     seed: int | None = None) -> Plan:
         """The plan of ``family``; ``trials`` and ``seed`` may override the preset's."""
         info = tuning_info(family)
+        if "scenarios" in info:
+            return cls._two_axis(family, info, trials, seed)
         needed = PLAN_KEYS + (CHECK_KEYS if "check_scenario" in info else ())
         missing = [k for k in needed if k not in info]
         if missing:
             raise ConfigError(f"gains family {family!r}: [tuning] lacks {', '.join(missing)}")
-        trials = info["trials"] if trials is None else trials
-        if trials < 1:
-            raise ValueError(f"trials must be ≥ 1; got {trials}")
+        if _is_two_axis(info["scenario"]):
+            raise ConfigError(f"gains family {family!r}: [tuning] scenario "
+                              f"{info['scenario']!r} is a two-axis scenario; name two-axis "
+                              f"scenarios in 'scenarios' with error_measure = {AZEL_MEASURE!r}")
+        trials = _trials(info, trials)
         return cls(family=family, scenario=info["scenario"],
                    check_scenario=info.get("check_scenario"), duration=info["duration"],
                    objective=Objective(info["error_measure"], float(info["chatter_weight"])),
@@ -98,8 +123,111 @@ class Plan:
                    validation=tuple(info.get("validation_scenarios", family_scenarios(family))),
                    **{k: float(info[k]) for k in CHECK_KEYS if k in info})
 
-    def scenario_for(self, controller: str, scenario_id: str) -> Scenario:
-        return load_scenario(scenario_id, controller, overrides={"duration": self.duration})
+    @classmethod
+    def _two_axis(cls, family: str, info: dict[str, Any], trials: int | None,
+                  seed: int | None) -> Plan:
+        """A two-axis plan (module docstring), its keys checked."""
+        def bad(text: str) -> ConfigError:
+            return ConfigError(f"gains family {family!r}: [tuning] {text}")
+
+        missing = [k for k in AZEL_PLAN_KEYS if k not in info]
+        if missing:
+            raise bad(f"lacks {', '.join(missing)}")
+        for key in ("scenario", "check_scenario", *CHECK_KEYS):
+            if key in info:
+                raise bad(f"has both 'scenarios' (a two-axis plan) and {key!r} (a one-axis "
+                          "plan's); a two-axis plan has no rig check: its runs are rig runs")
+        if info["error_measure"] != AZEL_MEASURE:
+            raise bad(f"error_measure must be {AZEL_MEASURE!r} for two-axis scenarios; got "
+                      f"{info['error_measure']!r}")
+        names = info["scenarios"]
+        if not isinstance(names, list) or not names or not all(isinstance(n, str)
+                                                                for n in names):
+            raise bad("scenarios must be a non-empty list of two-axis scenario names")
+        if len(set(names)) != len(names):
+            raise bad(f"scenarios lists one twice: {', '.join(names)}")
+        for name in names:
+            if not _is_two_axis(name):
+                raise bad(f"scenarios: {name!r} is a one-axis scenario; a two-axis plan sums "
+                          "over two-axis scenarios (give a one-axis one as 'scenario')")
+        try:
+            exposure = _seconds(info["exposure"], "exposure")
+            duration = info.get("duration")
+            if duration is not None:
+                _seconds(duration, "duration")
+            objective = StabilizationObjective(exposure, float(info["drift_weight"]),
+                                               tuple(names))
+        except ValueError as exc:
+            raise bad(str(exc)) from None
+        limits = {k: float(info[k]) for k in ("max_rms_voltage", "max_control_variation")}
+        for key, value in limits.items():
+            if not (math.isfinite(value) and value > 0):
+                raise bad(f"{key} must be > 0; got {value}")
+        plan = cls(family=family, scenario=names[0], check_scenario=None, duration=duration,
+                   objective=objective, trials=_trials(info, trials),
+                   seed=int(info["seed"] if seed is None else seed),
+                   fixed={"projection": info["projection"],
+                          "boundary_layer": info["boundary_layer"]},
+                   validation=tuple(info.get("validation_scenarios", dict.fromkeys(
+                       [*names, *family_scenarios(family)]))),
+                   scenarios=tuple(names), **limits)
+        plan.check_exposure()
+        return plan
+
+    def check_exposure(self) -> None:
+        """ConfigError if the exposure does not fit a scenario's measured record."""
+        from eots.analysis.gimbal_metrics import measured_record_s
+
+        for name in self.scenarios:
+            scenario = self.scenario_for(None, name)
+            record = measured_record_s(scenario.duration)
+            if self.objective.exposure > record:
+                raise ConfigError(
+                    f"gains family {self.family!r}: [tuning] exposure "
+                    f"{self.objective.exposure:g} s is longer than {name!r}'s measured record "
+                    f"({record:g} s: the run less its start-up transient)")
+
+    def scenario_for(self, controller: str | None, scenario_id: str
+                     ) -> Scenario | GimbalScenario:
+        overrides = {} if self.duration is None else {"duration": self.duration}
+        return load_scenario(scenario_id, controller, overrides=overrides)
+
+
+def _is_two_axis(scenario_id: str) -> bool:
+    return is_gimbal_data(read_toml(resolve_preset("scenarios", scenario_id)))
+
+
+def _trials(info: dict[str, Any], trials: int | None) -> int:
+    trials = info["trials"] if trials is None else trials
+    if trials < 1:
+        raise ValueError(f"trials must be ≥ 1; got {trials}")
+    return int(trials)
+
+
+def _seconds(text: Any, what: str) -> float:
+    from eots.units import to_si
+
+    if not isinstance(text, str):
+        raise ValueError(f"{what} needs a unit, e.g. \"10 ms\"; got {text!r}")
+    return to_si(text, "s", what=what)
+
+
+def with_gains(scenario: Scenario | GimbalScenario, gains: dict[str, Any]
+               ) -> Scenario | GimbalScenario:
+    """``scenario`` with ``gains`` as its controller (on both axes of a two-axis one)."""
+    if isinstance(scenario, GimbalScenario):
+        data = scenario.model_dump()
+        data["axes"] = [dict(axis, controller=gains) for axis in data["axes"]]
+        return GimbalScenario.model_validate(data)
+    return scenario.with_(controller=gains)
+
+
+def _kind_and_nominal(scenario: Scenario | GimbalScenario):
+    """The controller kind of ``scenario`` and the axis its controller believes in (the
+    azimuth's on two axes: both are the paper's axis in the presets)."""
+    if isinstance(scenario, GimbalScenario):
+        return scenario.azimuth.controller.kind, scenario.azimuth.controller_model
+    return scenario.controller.kind, scenario.controller_model
 
 
 @dataclass
@@ -137,7 +265,14 @@ class NoFeasibleTrial(RuntimeError):
 
 def plan_record(plan: Plan, controller: str) -> dict[str, Any]:
     """What makes two studies the same search (everything but the budget ``trials``)."""
-    space = SPACES[plan.scenario_for(controller, plan.scenario).controller.kind]
+    space = SPACES[_kind_and_nominal(plan.scenario_for(controller, plan.scenario))[0]]
+    if plan.two_axis:
+        return {"family": plan.family, "controller": controller,
+                "scenarios": list(plan.scenarios), "duration": plan.duration,
+                "objective": plan.objective.describe(), "seed": plan.seed, "fixed": plan.fixed,
+                "max_rms_voltage": plan.max_rms_voltage,
+                "max_control_variation": plan.max_control_variation,
+                "space": [[p.name, p.low, p.high] for p in space.params]}
     return {"family": plan.family, "controller": controller, "scenario": plan.scenario,
             "check_scenario": plan.check_scenario, "duration": plan.duration,
             "objective": plan.objective.describe(), "seed": plan.seed, "fixed": plan.fixed,
@@ -188,8 +323,9 @@ def tune(plan: Plan, controller: str, storage: Path | optuna.storages.BaseStorag
                          f"nftsm gains); tunable: {', '.join(tunable())}")
     scored = plan.scenario_for(controller, plan.scenario)
     rig = plan.scenario_for(controller, plan.check_scenario) if plan.check_scenario else None
-    space = SPACES[scored.controller.kind]
-    nominal = scored.controller_model
+    kind, nominal = _kind_and_nominal(scored)
+    space = SPACES[kind]
+    two_axis = {name: plan.scenario_for(controller, name) for name in plan.scenarios}
     if not isinstance(storage, optuna.storages.BaseStorage):
         storage = open_storage(Path(storage))
     name = study_name(plan.family, controller)
@@ -202,13 +338,21 @@ def tune(plan: Plan, controller: str, storage: Path | optuna.storages.BaseStorag
     if "plan" not in study.user_attrs:  # a new study
         study.set_user_attr("plan", plan_record(plan, controller))
         study.set_user_attr("objective", plan.objective.describe())
-        study.set_user_attr("scenario", f"{plan.scenario} ({plan.duration})")
+        study.set_user_attr("scenario", f"{', '.join(plan.scenarios or (plan.scenario,))} "
+                                        f"({plan.duration or 'preset lengths'})")
         study.set_user_attr("check_scenario", plan.check_scenario)
         study.enqueue_trial(space.start)
 
     def objective(trial: optuna.Trial) -> float:
         gains = space.build(space.suggest(trial), plan.fixed, nominal)
         trial.set_user_attr("gains", gains)
+        if plan.two_axis:
+            runs = evaluate_all({name: with_gains(sc, gains) for name, sc in two_axis.items()},
+                                plan.objective.exposure)
+            trial.set_user_attr("run", runs)
+            for key, value in _azel_violations(plan, runs).items():
+                trial.set_constraint(key, value)
+            return plan.objective(runs)
         run = evaluate(scored.with_(controller=gains))
         trial.set_user_attr("run", run)
         if rig is None or run["diverged"]:
@@ -253,6 +397,18 @@ def _violations(plan: Plan, run: dict[str, Any], check: dict[str, Any] | None,
     return out
 
 
+def _azel_violations(plan: Plan, runs: dict[str, Any]) -> dict[str, float]:
+    """A two-axis plan's constraint values (feasible iff all ≤ 0): divergence, and the
+    largest RMS voltage and TV(U)/T over the scenarios and axes against their bounds."""
+    if runs["diverged"]:
+        return {"diverged": 1.0, "rms_voltage": 1.0, "control_variation": 1.0}
+    measured = [runs[name] for name in plan.scenarios]
+    volts = max(m[f"rms_control_V_{a}"] for m in measured for a in AXES)
+    variation = max(m[f"control_variation_V_per_s_{a}"] for m in measured for a in AXES)
+    return {"diverged": 0.0, "rms_voltage": volts - plan.max_rms_voltage,
+            "control_variation": variation / plan.max_control_variation - 1}
+
+
 def _outcome(plan: Plan, controller: str, study: optuna.Study, url: str) -> Outcome:
     trials = study.get_trials(deepcopy=False)
     feasible = [t for t in trials if t.value is not None and math.isfinite(t.value)
@@ -280,6 +436,17 @@ def validate(plan: Plan, outcome: Outcome) -> dict[str, dict[str, Any]]:
     """Run the tuned gains on the plan's validation scenarios at full length (default:
     every preset scenario whose gains come from the family)."""
     out = {}
+    if plan.two_axis:
+        for name in plan.validation:
+            if plan.duration is None and name in outcome.run:  # the scored run, full length
+                run = outcome.run[name]
+            else:
+                base = load_scenario(name, outcome.controller)
+                run = evaluate_all({name: with_gains(base, outcome.gains)},
+                                   plan.objective.exposure)[name]
+            out[name] = {k: run[k] for k in ("diverged", *MEASURE_NAMES)}
+        outcome.validation = out
+        return out
     for name in plan.validation:
         base = load_scenario(name, outcome.controller)
         run = evaluate(base.with_(controller=outcome.gains))

@@ -16,7 +16,7 @@ def tune(
         help="gains family to tune (see `eots list`), or 'all' for every tunable family")]
     = None,
     controller: Annotated[str | None, typer.Option(
-        help="nftsm, aibsm or pid (default: all three)")] = None,
+        help="a tunable controller: nftsm, aibsm, pid, rate-loop (default: all)")] = None,
     trials: Annotated[int | None, typer.Option(
         help="trials per controller (default: the budget in the family's tuning table)")] = None,
     seed: Annotated[int | None, typer.Option(help="sampler seed (default: the family's)")] = None,
@@ -45,8 +45,9 @@ def tune(
     from eots.campaigns.tuning import tune as run_tuning
     from eots.config.presets import ConfigError, gains_families, tuning_info
 
-    # tunable families name the scenario their objective runs on ('paper' does not)
-    families = [f for f in gains_families() if "scenario" in tuning_info(f)]
+    # tunable families name the scenario(s) their objective runs on ('paper' does not)
+    families = [f for f in gains_families()
+                if {"scenario", "scenarios"} & set(tuning_info(f))]
     if family is None:
         raise fail(f"give --family: one of {', '.join(families)}, or 'all' to tune every "
                    f"family ({len(families) * len(TUNABLE)} studies)")
@@ -82,10 +83,17 @@ def tune(
                TextColumn("best {task.fields[best]}"), TimeElapsedColumn())
     failed: list[str] = []
     for plan in plans:
-        console.print(f"[bold]{plan.family}[/]: {escape(plan.objective.describe())} on "
-                      f"{plan.scenario} "
-                      f"({plan.duration}), rig check {plan.check_scenario or '—'}, "
-                      f"{plan.trials} trials, seed {plan.seed}")
+        if plan.two_axis:
+            console.print(f"[bold]{plan.family}[/]: {escape(plan.objective.describe())} "
+                          f"({plan.duration or 'preset lengths'}); constraints: no divergence, "
+                          f"RMS U ≤ {plan.max_rms_voltage:g} V and TV(U)/T ≤ "
+                          f"{plan.max_control_variation:g} V/s per axis; "
+                          f"{plan.trials} trials, seed {plan.seed}")
+        else:
+            console.print(f"[bold]{plan.family}[/]: {escape(plan.objective.describe())} on "
+                          f"{plan.scenario} "
+                          f"({plan.duration}), rig check {plan.check_scenario or '—'}, "
+                          f"{plan.trials} trials, seed {plan.seed}")
         outcomes, lost = [], []
         with Progress(*columns, console=console) as progress, \
                 warnings.catch_warnings(record=True) as caught:
@@ -152,6 +160,14 @@ def _print_outcome(console, outcome) -> None:
                   f"{outcome.trial}; {outcome.feasible}/{outcome.trials} feasible, "
                   f"{outcome.diverged} diverged)")
     for name, run in outcome.validation.items():
+        if "exposure_jitter_el_urad" in run:  # a two-axis run
+            shown = "diverged" if run["diverged"] else (
+                f"exposure jitter el/xel {run['exposure_jitter_el_urad']:.3g}/"
+                f"{run['exposure_jitter_xel_urad']:.3g} µrad, drift el/xel "
+                f"{run['drift_el_urad']:.3g}/{run['drift_xel_urad']:.3g} µrad, RMS U az/el "
+                f"{run['rms_control_V_az']:.3g}/{run['rms_control_V_el']:.3g} V")
+            console.print(f"         {name:16s} {shown}")
+            continue
         shown = "diverged" if run["diverged"] else (
             f"RMS e {run['rms_error_deg']:.4g}°, max |e| {run['max_error_deg']:.4g}°, "
             f"ITAE {run['itae_deg']:.4g}°, "
