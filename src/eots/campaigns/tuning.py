@@ -71,6 +71,7 @@ CHECK_KEYS = ("rig_max_late_saturation", "rig_max_late_rms_error",
 AZEL_PLAN_KEYS = ("scenarios", "error_measure", "exposure", "drift_weight", "max_rms_voltage",
                   "max_control_variation", "trials", "seed", "projection", "boundary_layer")
 AZEL_MEASURE = "exposure_jitter"
+MARGIN_KEYS = ("min_phase_margin", "min_gain_margin")  # optional in a two-axis plan
 
 
 @dataclass(frozen=True)
@@ -93,6 +94,8 @@ class Plan:
     scenarios: tuple[str, ...] = ()
     max_rms_voltage: float = 0.0
     max_control_variation: float = 0.0
+    min_phase_margin: float | None = None
+    min_gain_margin: float | None = None
 
     @property
     def two_axis(self) -> bool:
@@ -159,7 +162,8 @@ class Plan:
                                                tuple(names))
         except ValueError as exc:
             raise bad(str(exc)) from None
-        limits = {k: float(info[k]) for k in ("max_rms_voltage", "max_control_variation")}
+        limits = {k: float(info[k]) for k in ("max_rms_voltage", "max_control_variation",
+                                              *MARGIN_KEYS) if k in info}
         for key, value in limits.items():
             if not (math.isfinite(value) and value > 0):
                 raise bad(f"{key} must be > 0; got {value}")
@@ -267,12 +271,15 @@ def plan_record(plan: Plan, controller: str) -> dict[str, Any]:
     """What makes two studies the same search (everything but the budget ``trials``)."""
     space = SPACES[_kind_and_nominal(plan.scenario_for(controller, plan.scenario))[0]]
     if plan.two_axis:
-        return {"family": plan.family, "controller": controller,
-                "scenarios": list(plan.scenarios), "duration": plan.duration,
-                "objective": plan.objective.describe(), "seed": plan.seed, "fixed": plan.fixed,
-                "max_rms_voltage": plan.max_rms_voltage,
-                "max_control_variation": plan.max_control_variation,
-                "space": [[p.name, p.low, p.high] for p in space.params]}
+        record = {"family": plan.family, "controller": controller,
+                  "scenarios": list(plan.scenarios), "duration": plan.duration,
+                  "objective": plan.objective.describe(), "seed": plan.seed,
+                  "fixed": plan.fixed, "max_rms_voltage": plan.max_rms_voltage,
+                  "max_control_variation": plan.max_control_variation,
+                  "space": [[p.name, p.low, p.high] for p in space.params]}
+        if _margin_checked(plan, controller):  # a bound the others' search does not see
+            record |= {k: getattr(plan, k) for k in MARGIN_KEYS}
+        return record
     return {"family": plan.family, "controller": controller, "scenario": plan.scenario,
             "check_scenario": plan.check_scenario, "duration": plan.duration,
             "objective": plan.objective.describe(), "seed": plan.seed, "fixed": plan.fixed,
@@ -347,10 +354,18 @@ def tune(plan: Plan, controller: str, storage: Path | optuna.storages.BaseStorag
         gains = space.build(space.suggest(trial), plan.fixed, nominal)
         trial.set_user_attr("gains", gains)
         if plan.two_axis:
-            runs = evaluate_all({name: with_gains(sc, gains) for name, sc in two_axis.items()},
-                                plan.objective.exposure)
+            tuned = {name: with_gains(sc, gains) for name, sc in two_axis.items()}
+            short = _margin_violations(plan, controller, tuned)
+            if short and any(v > 0 for v in short.values()):  # not worth running
+                trial.set_user_attr("run", {"diverged": False, "skipped": "margins"})
+                # not run: no divergence to report; the run limits count as unmet
+                for key, value in (short | {"diverged": 0.0, "rms_voltage": 1.0,
+                                            "control_variation": 1.0}).items():
+                    trial.set_constraint(key, value)
+                return math.inf
+            runs = evaluate_all(tuned, plan.objective.exposure)
             trial.set_user_attr("run", runs)
-            for key, value in _azel_violations(plan, runs).items():
+            for key, value in (_azel_violations(plan, runs) | short).items():
                 trial.set_constraint(key, value)
             return plan.objective(runs)
         run = evaluate(scored.with_(controller=gains))
@@ -394,6 +409,34 @@ def _violations(plan: Plan, run: dict[str, Any], check: dict[str, Any] | None,
                                          - plan.rig_max_late_rms_error)
             out["rig_late_control_variation"] = (check["late_control_variation_V_per_s"]
                                                  / plan.rig_max_late_control_variation - 1)
+    return out
+
+
+def _margin_checked(plan: Plan, controller: str) -> bool:
+    from eots.control.loop_margins import LINEAR_KINDS
+
+    return controller in LINEAR_KINDS and any(
+        getattr(plan, k) is not None for k in MARGIN_KEYS)
+
+
+def _margin_violations(plan: Plan, controller: str,
+                       scenarios: dict[str, GimbalScenario]) -> dict[str, float]:
+    """Relative shortfall of the smallest phase and gain margins over the scenarios
+    (feasible iff ≤ 0); {} where the plan or the law has none."""
+    if not _margin_checked(plan, controller):
+        return {}
+    from eots.control.loop_margins import scenario_margins
+
+    found = [m for m in map(scenario_margins, scenarios.values()) if m is not None]
+    if not found:
+        return {}
+    out = {}
+    if plan.min_phase_margin is not None:
+        pm = min(m.phase_margin_deg for m in found)
+        out["phase_margin"] = 1 - pm / plan.min_phase_margin
+    if plan.min_gain_margin is not None:
+        gm = min(m.gain_margin_db for m in found)
+        out["gain_margin"] = 1 - gm / plan.min_gain_margin
     return out
 
 

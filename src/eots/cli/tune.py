@@ -87,8 +87,8 @@ def tune(
             console.print(f"[bold]{plan.family}[/]: {escape(plan.objective.describe())} "
                           f"({plan.duration or 'preset lengths'}); constraints: no divergence, "
                           f"RMS U ≤ {plan.max_rms_voltage:g} V and TV(U)/T ≤ "
-                          f"{plan.max_control_variation:g} V/s per axis; "
-                          f"{plan.trials} trials, seed {plan.seed}")
+                          f"{plan.max_control_variation:g} V/s per axis"
+                          + _margin_text(plan) + f"; {plan.trials} trials, seed {plan.seed}")
         else:
             console.print(f"[bold]{plan.family}[/]: {escape(plan.objective.describe())} on "
                           f"{plan.scenario} "
@@ -135,6 +135,13 @@ def tune(
         raise fail(f"no feasible trial for {len(failed)} controller(s): "
                    + "; ".join(t.split(":")[0] for t in failed)
                    + "; the others are summarised above", code=EXIT_PARTIAL)
+
+
+def _margin_text(plan) -> str:
+    parts = [f"{what} ≥ {value:g} {unit}" for what, value, unit in (
+        ("phase margin", plan.min_phase_margin, "°"), ("gain margin", plan.min_gain_margin, "dB"))
+        if value is not None]
+    return f", and for the linear laws {' and '.join(parts)}" if parts else ""
 
 
 def _storage_errors() -> tuple[type[BaseException], ...]:

@@ -12,7 +12,7 @@ import math
 
 from eots.config.gimbal import Gyro, PrincipalInertias
 from eots.config.gimbal_scenario import GimbalScenario
-from eots.config.presets import preset_root, read_toml
+from eots.config.presets import ConfigError, preset_root, read_toml, tuning_info
 from eots.report.assumptions import (
     describe_disturbance,
     describe_rate_estimator,
@@ -91,6 +91,24 @@ def describe_rig(scenario: GimbalScenario) -> str:
     return ", ".join(parts)
 
 
+def describe_gains_family(family: str | None) -> str:
+    """The gains family's name and how its gains were chosen (its ``[tuning]`` table)."""
+    if family is None:
+        return "per-axis [axes.controller] tables"
+    try:
+        info = tuning_info(family)
+    except ConfigError:
+        return family
+    where = info.get("scenarios", info.get("scenario"))
+    parts = [str(info.get("status", "no [tuning] record"))]
+    if where:
+        parts.append("objective on " + (" + ".join(where) if isinstance(where, list)
+                                        else str(where)))
+    if "trials" in info:
+        parts.append(f"{info['trials']} trials, seed {info.get('seed')}")
+    return f"{family}: " + ", ".join(parts) + " (docs/gains.md)"
+
+
 def assumption_rows(scenario_id: str, scenario: GimbalScenario,
                     quick_from: float | None = None) -> list[list[str]]:
     """[what, value] rows of one scenario; ``quick_from``: the preset duration before
@@ -115,7 +133,7 @@ def assumption_rows(scenario_id: str, scenario: GimbalScenario,
             [f"{axis.name} gyro", describe_gyro(axis.gyro)],
         ]
     rows += [["sensors", describe_sensors(scenario)], ["rig", describe_rig(scenario)],
-             ["gains family", str(raw.get("gains", "per-axis [axes.controller] tables"))],
+             ["gains family", describe_gains_family(raw.get("gains"))],
              ["solver", f"step {scenario.solver.step * 1e3:g} ms, log every "
                         f"{scenario.solver.log_period * 1e3:g} ms"]]
     return rows
