@@ -1,7 +1,8 @@
 """How far the two-axis runs of this tree are from another tree's: `python
 benchmarks/azel_deviation.py OTHER_SRC` (e.g. a `git archive 3d259e0 src` extracted).
 
-Runs the three two-axis presets x NFTSM, AIBSM, PID (60 s, as shipped) here and, in a
+Runs the three two-axis presets x NFTSM, AIBSM, PID (60 s, with the tracking gains they
+shipped with before the stabilization family) here and, in a
 subprocess, with ``PYTHONPATH=OTHER_SRC``; prints max |Δ| of the LOS errors and the total
 LOS RMS of each (docs/numerics.md "One engine", the table of the base-motion rounding).
 """
@@ -24,7 +25,7 @@ from eots import load_scenario, simulate
 out = {}
 for name in ("stab-ship", "stab-vehicle", "track-ship"):
     for c in ("nftsm", "aibsm", "pid"):
-        r = simulate(load_scenario(name, c), throw=False)
+        r = simulate(load_scenario(name, c, gains="tracking"), throw=False)
         out[f"{name}/{c}/el"], out[f"{name}/{c}/xel"] = r.signals["los_el"], r.signals["los_xel"]
 np.savez(sys.argv[1], **out)
 """

@@ -26,6 +26,7 @@ ONE_AXIS = ("sim-sine", "step-ideal", "sine-ideal", "multisine-ideal", "step", "
             "multisine")
 TWO_AXES = ("stab-ship", "stab-vehicle", "track-ship")
 CONTROLLERS = ("nftsm", "aibsm", "pid", "nftsm-nocomp", "nftsm-fixed")
+TWO_AXIS_GAINS = "tracking"
 
 
 def _digests(result) -> dict[str, str]:
@@ -50,10 +51,14 @@ def digests(duration: str) -> dict[str, dict[str, str]]:
         warnings.simplefilter("ignore")
         for name in (*ONE_AXIS, *TWO_AXES):
             controllers = CONTROLLERS if name in ONE_AXIS else CONTROLLERS[:3]
+            # the two-axis presets with the tracking gains they had before the stabilization
+            # family (issue 21 item 4), so that older commits compare bit for bit
+            gains = None if name in ONE_AXIS else TWO_AXIS_GAINS
             for c in controllers:
-                base = load_scenario(name, c, overrides={"duration": duration})
+                base = load_scenario(name, c, gains=gains, overrides={"duration": duration})
                 for label, extra in (("own", {}), ("other", _other_mode(base.rig.mode))):
-                    sc = load_scenario(name, c, overrides={"duration": duration, **extra})
+                    sc = load_scenario(name, c, gains=gains,
+                                       overrides={"duration": duration, **extra})
                     out[f"{name}/{c}/{label}:{sc.rig.mode}"] = _digests(simulate(sc, throw=False))
         refined = load_scenario("sim-sine", "nftsm", overrides={
             "duration": duration, "solver": {"refine": {"rate_error_below": "1e-3 rad/s",

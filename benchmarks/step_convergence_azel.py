@@ -1,10 +1,12 @@
 """Step-size convergence of the two-axis scenarios (docs/numerics.md, "Step convergence"):
 `python benchmarks/step_convergence_azel.py`.
 
-For ``stab-ship``, ``stab-vehicle`` and ``track-ship`` (rig mode, as the presets run) with
-AIBSM and PID, runs the preset at decreasing plant steps and prints the LOS metrics of
-each run next to a 1e-5 s run, then the spread of the same metrics over six noise seeds
-(disturbance noise, gyros and the rig's seed moved together) at the preset's step. As on
+For ``stab-ship``, ``stab-vehicle`` and ``track-ship`` (rig mode, as the presets run, with
+the tracking gains docs/numerics.md measured them with, before the presets took the
+stabilization family) with AIBSM and PID, runs the preset at decreasing plant steps and
+prints the LOS metrics of each run next to a 1e-5 s run, then the spread of the same
+metrics over six noise seeds (disturbance noise, gyros and the rig's seed moved together)
+at the preset's step. As on
 the single-axis rig the quantiser makes the loop a discontinuous map, so the trajectory
 does not converge pointwise: a step is good enough when its metrics sit within the seed
 spread of the fine run's. About a minute once numba's cache is warm.
@@ -27,6 +29,7 @@ from eots.analysis.gimbal_metrics import gimbal_summary
 from eots.config.gimbal_scenario import GimbalScenario
 
 SCENARIOS = ("stab-ship", "stab-vehicle", "track-ship")
+GAINS = "tracking"
 CONTROLLERS = ("aibsm", "pid")
 IDEAL_DURATION = 10.0  # s
 STEPS = [1e-3, 5e-4, 2.5e-4, 2e-4, 1e-4, 5e-5]
@@ -40,7 +43,7 @@ def scenario(name: str, controller: str, step: float, shift: int = 0,
     ``ideal``, in ideal mode for :data:`IDEAL_DURATION`."""
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        d = load_scenario(name, controller).model_dump()
+        d = load_scenario(name, controller, gains=GAINS).model_dump()
     d["solver"]["step"] = step
     d["rig"]["seed"] += shift
     if ideal:

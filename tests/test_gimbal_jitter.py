@@ -1,6 +1,7 @@
 """Jitter, drift, exposure jitter, LOS PSD and the isolation headline (issue 21 items 1, 2,
 8; docs/gimbal.md §7), each against a computation written here independently: on
-synthetic signals, and on the 60 s `stab-ship` AIBSM run (rig, 1 kHz logs)."""
+synthetic signals, and on the 60 s `stab-ship` AIBSM run with the tracking gains (rig, 1 kHz
+logs; the issue's trace)."""
 
 from __future__ import annotations
 
@@ -109,8 +110,9 @@ def test_a_short_record_keeps_the_default_exposures_that_fit() -> None:
 
 @pytest.fixture(scope="module")
 def ship():
-    """The 60 s stab-ship AIBSM run (the issue's trace; same engine bits as 3d259e0)."""
-    return eots.simulate(eots.load_scenario("stab-ship", "aibsm"))
+    """The 60 s stab-ship AIBSM run with the tracking gains (the issue's trace; same engine
+    bits as 3d259e0; the preset has run the tuned stabilization gains since)."""
+    return eots.simulate(eots.load_scenario("stab-ship", "aibsm", gains="tracking"))
 
 
 @pytest.fixture(scope="module")
@@ -227,7 +229,7 @@ def test_api_refuses_an_exposure_the_run_cannot_hold(ship) -> None:
 def test_run_json_carries_jitter_and_drift() -> None:
     """``eots run --json --exposure``: the new fields, for exposures given on the line."""
     done = CliRunner().invoke(app, ["run", "stab-ship", "--controller", "aibsm", "--json",
-                                    "--exposure", "5ms, 10 ms"])
+                                    "--gains", "tracking", "--exposure", "5ms, 10 ms"])
     assert done.exit_code == 0, done.output
     out = json.loads(done.stdout[done.stdout.index("{"):])
     assert set(out["jitter_urad"]["exposure"]) == {"5 ms", "10 ms"}

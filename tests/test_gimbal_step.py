@@ -1,6 +1,8 @@
 """The two-axis presets' plant step (2e-4 s, 5 steps per 1 ms sample; docs/numerics.md,
 "Step convergence") keeps their LOS metrics: AIBSM on ``stab-ship`` and ``track-ship``,
-60 s on the rig, at the preset step against a 5e-5 s run with the same seeds.
+60 s on the rig, at the preset step against a 5e-5 s run with the same seeds, with the
+tracking gains the numbers below were measured with (the presets run the stabilization
+family since issue 21 item 4).
 
 The rig loop is a discontinuous map (the encoder quantiser), so only metrics converge.
 Measured (``python benchmarks/step_convergence_azel.py``): total LOS RMS 87.48 µrad at
@@ -31,7 +33,7 @@ def los_rms_total(name: str, step: float | None) -> float:
     overrides = None if step is None else {"solver": {"step": f"{step} s"}}
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        sc = load_scenario(name, "aibsm", overrides=overrides)
+        sc = load_scenario(name, "aibsm", gains="tracking", overrides=overrides)
         return gimbal_summary(simulate(sc))["los_rms_urad"]["total"]
 
 

@@ -233,3 +233,16 @@ def test_margins_rank_the_shipped_rate_loop_and_refuse_a_bad_bound(tmp_path) -> 
     path.write_text(PLAN + "min_phase_margin = -5.0\n")
     with pytest.raises(ConfigError, match="min_phase_margin must be > 0"):
         Plan.from_preset(str(path))
+
+
+def test_the_two_axis_presets_run_the_tuned_family_and_the_report_names_it() -> None:
+    from eots.report.stabilization_assumptions import assumption_rows
+
+    for name in SCENARIOS:
+        sc = load_scenario(name, "aibsm")
+        assert sc.azimuth.controller == sc.elevation.controller
+        assert sc.elevation.controller.c2 == gains_data("stabilization", "aibsm")["c2"]
+        rows = dict(assumption_rows(name, sc))
+        assert rows["gains family"] == ("stabilization: tuned, objective on stab-ship + "
+                                        "stab-vehicle + track-ship, 300 trials, seed 2019 "
+                                        "(docs/gains.md)")
