@@ -20,7 +20,7 @@ from eots.campaigns.stabilization_objective import (
     evaluate_all,
     gimbal_measures,
 )
-from eots.campaigns.tuning import Plan, _azel_violations, with_gains
+from eots.campaigns.tuning import Plan, _azel_violations, _margin_violations, with_gains
 from eots.cli.main import app
 from eots.config.presets import ConfigError, gains_data, load_scenario, tuning_info
 from eots.sim.simulate import simulate
@@ -84,6 +84,7 @@ def test_the_stabilization_plan_sums_over_the_three_two_axis_scenarios() -> None
     ({"check_scenario": '"stab-ship"'}, "has no rig check"),
     ({"scenario": '"stab-ship"'}, "has both 'scenarios'"),
     ({"max_rms_voltage": None}, "lacks max_rms_voltage"),
+    ({"validation_scenarios": '["sine"]'}, "validation_scenarios: 'sine' is a one-axis"),
 ])
 def test_two_axis_plan_refuses(tmp_path, change, message) -> None:
     lines = [line for line in PLAN.splitlines()
@@ -200,6 +201,10 @@ def test_stored_stabilization_gains_reproduce_their_recorded_objective(controlle
                          for n in plan.scenarios}, plan.objective.exposure)
     assert plan.objective(runs) == pytest.approx(record["objective"], rel=0.05)
     assert all(v <= 0 for v in _azel_violations(plan, runs).values())
+    tuned = {n: with_gains(plan.scenario_for(controller, n), gains) for n in plan.scenarios}
+    margins = _margin_violations(plan, controller, tuned)
+    assert bool(margins) == (controller in ("pid", "rate-loop"))  # the linear laws
+    assert all(v <= 0 for v in margins.values()), margins
 
 
 def test_loop_margins_of_a_pure_rate_feedback_match_the_closed_form() -> None:

@@ -167,6 +167,10 @@ class Plan:
         for key, value in limits.items():
             if not (math.isfinite(value) and value > 0):
                 raise bad(f"{key} must be > 0; got {value}")
+        for name in info.get("validation_scenarios", ()):
+            if not _is_two_axis(name):
+                raise bad(f"validation_scenarios: {name!r} is a one-axis scenario; a two-axis "
+                          "plan validates on two-axis scenarios")
         plan = cls(family=family, scenario=names[0], check_scenario=None, duration=duration,
                    objective=objective, trials=_trials(info, trials),
                    seed=int(info["seed"] if seed is None else seed),
