@@ -379,9 +379,10 @@ def _rejection_figure(out: Path, scenario: str, cases: Sequence[Case],
     return [{"path": path, "caption": (
         f"{scenario}: isolation of the LOS in elevation and cross-elevation against a sine "
         f"base rate of {math.degrees(REJECTION_AMPLITUDE):g} °/s about the base axis that "
-        "moves it most (in brackets), the other base rates off, the references held and "
+        "moves it most (named above each panel), the other base rates off, the references "
+        "held and "
         "only the constant disturbance kept; measured per frequency by a sine stream "
-        "(docs/frequency.md §8). Higher is better; 0 dB is a locked gimbal; hollow points "
+        "(docs/frequency.md §9). Higher is better; 0 dB is a locked gimbal; hollow points "
         "did not settle.")}]
 
 

@@ -167,19 +167,21 @@ def rejection_figure(title: str, curves: Curves, labels: Mapping[str, str]):
     frequency, one line per controller; points that did not settle hollow."""
     fig, axes = plt.subplots(2, 1, sharex=True, figsize=(9, 5.6))
     for ax, axis in zip(axes, ("el", "xel"), strict=True):
+        inputs = set()
         for i, (controller, by_axis) in enumerate(curves.items()):
             if axis not in by_axis:
                 continue
             c = by_axis[axis]
+            inputs.add(c["input"])
             f = np.asarray(c["frequency_hz"], float)
             iso = np.array([np.nan if v is None else v for v in c["isolation_db"]], float)
             ok = np.asarray(c["settled"], bool)
-            ax.semilogx(f, iso, "-", lw=1.1, color=f"C{i}",
-                        label=f"{labels[controller]} ({c['input']})")
+            ax.semilogx(f, iso, "-", lw=1.1, color=f"C{i}", label=labels[controller])
             ax.plot(f[ok], iso[ok], "o", ms=3.5, color=f"C{i}")
             ax.plot(f[~ok], iso[~ok], "o", ms=5, mfc="none", color=f"C{i}")
         ax.axhline(0.0, color="k", lw=0.8)
         ax.set_ylabel(f"isolation {axis} [dB]", fontsize=8)
-        ax.set_title(AXIS_NAMES[axis], fontsize=8)
+        ax.set_title(f"{AXIS_NAMES[axis]}, against the base rate {', '.join(sorted(inputs))}",
+                     fontsize=8)
         ax.grid(alpha=0.3, which="both")
     return _finish(fig, axes, curves, title, "frequency of the base rate [Hz]", "lower left")

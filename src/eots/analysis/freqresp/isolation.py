@@ -1,4 +1,4 @@
-"""The base-motion rejection curve of a two-axis scenario (issue 21 item 6; docs/frequency.md §8).
+"""The base-motion rejection curve of a two-axis scenario (issue 21 item 6; docs/frequency.md §9).
 
 A sine stream of one base rate, ω_B,k(t) = A sin(2π f t) about the base's roll, pitch or
 yaw axis, the other base rates off. At each frequency the run is measured as the one-axis
@@ -53,7 +53,7 @@ def locked_share(scenario: GimbalScenario, input: str, output: str) -> float:
 def check_isolation_sweep(scenario: Any, input: str, output: str,
                           frequencies: Sequence[float], amplitudes: Sequence[float],
                           rule: SettleRule) -> None:
-    """One-line errors for a base-motion sweep that cannot be run (docs/frequency.md §8)."""
+    """One-line errors for a base-motion sweep that cannot be run (docs/frequency.md §9)."""
     if input not in BASE_INPUTS:
         raise FrequencyResponseError(f"unknown base-motion input {input!r}; valid: "
                                      f"{', '.join(BASE_INPUTS)}")
