@@ -39,12 +39,12 @@ def _loaded(scenario: str, tmp_path) -> list[str]:
 
 
 def test_a_one_axis_run_loads_only_what_it_uses(tmp_path) -> None:
-    """None of SciPy's integrate package, pandas, matplotlib, Optuna, rich or
-    python-control; `sim-sine`, without noise, not scipy.signal either (`sine` filters
-    its disturbance noise with SciPy's Butterworth and sosfiltfilt, which bring
-    scipy.stats; pint, which converts the presets' units, imports dask where installed:
-    docs/numerics.md says why eots keeps both)."""
-    never = {"scipy.integrate", "pandas", "matplotlib", "optuna", "rich", "control"}
+    """None of pandas, matplotlib, Optuna, rich or python-control; `sim-sine`, without
+    noise, not SciPy's signal, stats or integrate packages either (`sine` filters its
+    disturbance noise with SciPy's Butterworth and sosfiltfilt, and scipy.signal brings
+    scipy.stats and with it scipy.integrate; pint, which converts the presets' units,
+    imports dask where installed: docs/numerics.md says why eots keeps both)."""
+    never = {"pandas", "matplotlib", "optuna", "rich", "control"}
     sine, quiet = _loaded("sine", tmp_path), _loaded("sim-sine", tmp_path)
     assert not never & set(sine) and "scipy.signal" in sine
-    assert not (never | {"scipy.signal", "scipy.stats"}) & set(quiet)
+    assert not (never | {"scipy.signal", "scipy.stats", "scipy.integrate"}) & set(quiet)
