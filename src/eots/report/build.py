@@ -29,7 +29,14 @@ from eots.reproduction.collect import (
     metrics_frame,
     write_metrics,
 )
-from eots.reproduction.plan import CONTROLLERS, PROPOSED, QUICK_DURATION_S, SCENARIOS
+from eots.reproduction.plan import (
+    CONTROLLERS,
+    PROPOSED,
+    QUICK_DURATION_S,
+    SCENARIO_BY_ID,
+    SCENARIOS,
+    PaperScenario,
+)
 from eots.reproduction.runner import Outcome, run_matrix
 from eots.reproduction.scorecard import Score, scorecard
 from eots.reproduction.scorecard import headline as scorecard_headline
@@ -75,12 +82,24 @@ def reproduce(out: Path, *, quick: bool = False, jobs: int | None = None,
     presets = _load_presets()
     modes = {sid: sc.rig.mode for sid, sc in presets.items()}
     pairs = [(s.id, c) for s in SCENARIOS for c in CONTROLLERS]
-    outcomes = run_matrix(pairs, quick=quick, jobs=jobs, modes=modes,
-                          on_done=lambda o: step(f"{o.scenario} / {o.controller}: {o.status}"))
+    ran: dict[str, list[Outcome]] = {}
+    drawn: dict[str, list[dict[str, str]]] = {}
+
+    def finished(outcome: Outcome) -> None:
+        # a scenario's figures are drawn here, in the parent, as soon as its last run
+        # is in, while the workers go on with the other scenarios' runs
+        step(f"{outcome.scenario} / {outcome.controller}: {outcome.status}")
+        runs = ran.setdefault(outcome.scenario, [])
+        runs.append(outcome)
+        if len(runs) == len(CONTROLLERS):
+            scenario = SCENARIO_BY_ID[outcome.scenario]
+            drawn[scenario.id] = _write_figures(out, scenario, modes[scenario.id], runs, step)
+
+    outcomes = run_matrix(pairs, quick=quick, jobs=jobs, modes=modes, on_done=finished)
     runs_done = time.perf_counter()
     metrics = metrics_by_scenario(outcomes)
     verdicts = evaluate_all(metrics, modes)
-    figure_entries = _write_figures(out, outcomes, modes, metrics, step)
+    figure_entries = [entry for s in SCENARIOS for entry in drawn[s.id]]
     elapsed = time.perf_counter() - start
     phases = {"runs_s": round(runs_done - start, 2),
               "figures_s": round(elapsed - (runs_done - start), 2)}
@@ -115,19 +134,22 @@ def _commit() -> str | None:
     return done.stdout.strip() or None
 
 
-def _write_figures(out: Path, outcomes: Sequence[Outcome], modes: dict[str, str], metrics,
+def _write_figures(out: Path, scenario: PaperScenario, mode: str, runs: Sequence[Outcome],
                    step: Callable[[str], None]) -> list[dict[str, str]]:
+    """The paper-like and the errors figure of ``scenario`` from its ``runs`` (any order:
+    the curves, legends and panels follow ``CONTROLLERS``)."""
+    runs = sorted(runs, key=lambda o: CONTROLLERS.index(o.controller))
+    results = {o.controller: o.result for o in runs if o.ok}
+    metrics = metrics_by_scenario(runs).get(scenario.id, {})
     entries = []
-    for s in SCENARIOS:
-        results = {o.controller: o.result for o in outcomes if o.scenario == s.id and o.ok}
-        for name, build, title in (
-                (figures.figure_name(s), figures.paper_figure, figures.paper_title),
-                (figures.errors_name(s), figures.errors_figure, figures.errors_title)):
-            path = figures.save(build(s, modes[s.id], results, metrics.get(s.id, {})),
-                                out / "figures" / name)
-            entries.append({"path": f"figures/{name}", "caption": title(s, modes[s.id]),
-                            "base64": base64.b64encode(path.read_bytes()).decode("ascii")})
-            step(f"figure {name}")
+    for name, build, title in (
+            (figures.figure_name(scenario), figures.paper_figure, figures.paper_title),
+            (figures.errors_name(scenario), figures.errors_figure, figures.errors_title)):
+        data = figures.png(build(scenario, mode, results, metrics))
+        (out / "figures" / name).write_bytes(data)
+        entries.append({"path": f"figures/{name}", "caption": title(scenario, mode),
+                        "base64": base64.b64encode(data).decode("ascii")})
+        step(f"figure {name}")
     return entries
 
 

@@ -12,12 +12,14 @@ stated on the axis). Angles in degrees; every line and band is labelled.
 
 from __future__ import annotations
 
+import io
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
 import matplotlib.pyplot as plt
 import numpy as np
+from matplotlib.mathtext import MathTextParser
 
 from eots.control.registry import color as color_of
 from eots.report.plotting import envelope, window_label
@@ -32,6 +34,13 @@ from eots.reproduction.plan import (
 from eots.sim.result import Result
 
 DPI = 110
+"""Figures are created at the DPI they are saved at, so the layout pass and the saved
+drawing share one renderer and its text-size caches (issue 22 item 4)."""
+PNG_COMPRESS_LEVEL = 3
+"""zlib level of the PNGs: as small as the default 6 on these line plots, and faster."""
+_MATHTEXT = MathTextParser("path")
+"""One mathtext parser for every figure: the log axes' tick labels ($10^{-3}$, …) are
+parsed once per process instead of once per figure (a renderer has its own parser)."""
 LEGEND_LOC = "upper right"  # "best" costs ~1 s per figure on 60 000-sample signals
 START_UP = 0.05
 """Sines: voltage and F̂ − F axes are scaled to t ≥ START_UP × duration (the start-up
@@ -68,8 +77,15 @@ def _label(controller: str) -> str:
     return CONTROLLER_LABELS.get(controller, controller)
 
 
+def _subplots(*args, **kwargs):
+    """``plt.subplots`` at ``DPI``, its renderer sharing ``_MATHTEXT``."""
+    fig, axes = plt.subplots(*args, dpi=DPI, **kwargs)
+    fig.canvas.get_renderer().mathtext_parser = _MATHTEXT
+    return fig, axes
+
+
 def _empty(title: str):
-    fig, ax = plt.subplots(figsize=(8, 2))
+    fig, ax = _subplots(figsize=(8, 2))
     ax.text(0.5, 0.5, "every run of this scenario diverged", ha="center", va="center")
     ax.set_axis_off()
     fig.suptitle(title, fontsize=9)
@@ -180,7 +196,7 @@ def paper_figure(scenario: PaperScenario, mode: str, results: Mapping[str, Resul
         return _empty(title)
     fig3 = scenario.figure == "Fig. 3"
     rows = 5 if fig3 else 4
-    fig, axes = plt.subplots(rows, 1, sharex=True, figsize=(9, 2.0 * rows + 0.9))
+    fig, axes = _subplots(rows, 1, sharex=True, figsize=(9, 2.0 * rows + 0.9))
     _angle_panel(axes[0], shown)
     _abs_error_panel(axes[1], scenario, shown, metrics or {})
     clip = not scenario.is_step
@@ -207,8 +223,8 @@ def errors_figure(scenario: PaperScenario, mode: str, results: Mapping[str, Resu
     groups = ([c for c in results if c not in ABLATIONS],
               [c for c in results if c in ABLATIONS or c == PROPOSED])
     groups = [g for g in groups if g]
-    fig, axes = plt.subplots(len(groups), 1, sharex=True, figsize=(9, 2.6 * len(groups) + 0.9),
-                             squeeze=False)
+    fig, axes = _subplots(len(groups), 1, sharex=True, figsize=(9, 2.6 * len(groups) + 0.9),
+                          squeeze=False)
     for ax, group in zip(axes[:, 0], groups, strict=True):
         _abs_error_panel(ax, scenario, {c: results[c] for c in group}, metrics or {})
     axes[-1, 0].set_xlabel("time [s]")
@@ -217,7 +233,15 @@ def errors_figure(scenario: PaperScenario, mode: str, results: Mapping[str, Resu
     return fig
 
 
-def save(fig, path: Path) -> Path:
-    fig.savefig(path, dpi=DPI)
+def png(fig) -> bytes:
+    """``fig`` as PNG bytes at ``DPI``; closes the figure."""
+    buffer = io.BytesIO()
+    fig.savefig(buffer, format="png", dpi=DPI,
+                pil_kwargs={"compress_level": PNG_COMPRESS_LEVEL})
     plt.close(fig)
+    return buffer.getvalue()
+
+
+def save(fig, path: Path) -> Path:
+    path.write_bytes(png(fig))
     return path
