@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import base64
 import datetime as dt
+import functools
 import os
 import re
 import subprocess
@@ -37,7 +38,7 @@ from eots.reproduction.plan import (
     SCENARIOS,
     PaperScenario,
 )
-from eots.reproduction.runner import Outcome, run_matrix
+from eots.reproduction.runner import FollowUp, Outcome, run_matrix
 from eots.reproduction.scorecard import Score, scorecard
 from eots.reproduction.scorecard import headline as scorecard_headline
 from eots.reproduction.verdicts import MARGIN, METRIC_NAMES, TOLERANCE, Verdict, evaluate_all
@@ -83,26 +84,36 @@ def reproduce(out: Path, *, quick: bool = False, jobs: int | None = None,
     modes = {sid: sc.rig.mode for sid, sc in presets.items()}
     pairs = [(s.id, c) for s in SCENARIOS for c in CONTROLLERS]
     ran: dict[str, list[Outcome]] = {}
-    drawn: dict[str, list[dict[str, str]]] = {}
+    drawn: dict[tuple[str, str], dict[str, str]] = {}
+    last_run = [start]
 
-    def finished(outcome: Outcome) -> None:
-        # a scenario's figures are drawn here, in the parent, as soon as its last run
-        # is in, while the workers go on with the other scenarios' runs
+    def finished(outcome: Outcome) -> list[FollowUp]:
+        # a scenario's two figures are drawn in the pool as soon as its last run is in,
+        # beside the other scenarios' runs
         step(f"{outcome.scenario} / {outcome.controller}: {outcome.status}")
         runs = ran.setdefault(outcome.scenario, [])
         runs.append(outcome)
-        if len(runs) == len(CONTROLLERS):
-            scenario = SCENARIO_BY_ID[outcome.scenario]
-            drawn[scenario.id] = _write_figures(out, scenario, modes[scenario.id], runs, step)
+        if len(runs) < len(CONTROLLERS):
+            return []
+        scenario = SCENARIO_BY_ID[outcome.scenario]
+        last_run[0] = time.perf_counter()
+        return [(figures.scenario_png,
+                 (scenario.id, modes[scenario.id], kind,
+                  [o for o in runs if o.controller in figures.KINDS[kind][3]]),
+                 functools.partial(_write_figure, out, scenario, modes[scenario.id], kind,
+                                   drawn, step))
+                for kind in figures.KINDS]
 
     outcomes = run_matrix(pairs, quick=quick, jobs=jobs, modes=modes, on_done=finished)
-    runs_done = time.perf_counter()
+    # every figure is in: its follow-up ran before the pool closed
     metrics = metrics_by_scenario(outcomes)
     verdicts = evaluate_all(metrics, modes)
-    figure_entries = [entry for s in SCENARIOS for entry in drawn[s.id]]
+    figure_entries = [drawn[(s.id, kind)] for s in SCENARIOS for kind in figures.KINDS]
     elapsed = time.perf_counter() - start
-    phases = {"runs_s": round(runs_done - start, 2),
-              "figures_s": round(elapsed - (runs_done - start), 2)}
+    # runs_s: until the last scenario's runs were in (figures of the others drawn
+    # meanwhile); figures_s: the rest, the figures of the last scenarios
+    phases = {"runs_s": round(last_run[0] - start, 2),
+              "figures_s": round(elapsed - (last_run[0] - start), 2)}
     meta = {"eots_version": version("eots"), "commit": _commit(), "quick": quick,
             "quick_duration_s": QUICK_DURATION_S if quick else None, "jobs": jobs,
             "elapsed_s": round(elapsed, 2), "phases": phases,
@@ -134,23 +145,16 @@ def _commit() -> str | None:
     return done.stdout.strip() or None
 
 
-def _write_figures(out: Path, scenario: PaperScenario, mode: str, runs: Sequence[Outcome],
-                   step: Callable[[str], None]) -> list[dict[str, str]]:
-    """The paper-like and the errors figure of ``scenario`` from its ``runs`` (any order:
-    the curves, legends and panels follow ``CONTROLLERS``)."""
-    runs = sorted(runs, key=lambda o: CONTROLLERS.index(o.controller))
-    results = {o.controller: o.result for o in runs if o.ok}
-    metrics = metrics_by_scenario(runs).get(scenario.id, {})
-    entries = []
-    for name, build, title in (
-            (figures.figure_name(scenario), figures.paper_figure, figures.paper_title),
-            (figures.errors_name(scenario), figures.errors_figure, figures.errors_title)):
-        data = figures.png(build(scenario, mode, results, metrics))
-        (out / "figures" / name).write_bytes(data)
-        entries.append({"path": f"figures/{name}", "caption": title(scenario, mode),
-                        "base64": base64.b64encode(data).decode("ascii")})
-        step(f"figure {name}")
-    return entries
+def _write_figure(out: Path, scenario: PaperScenario, mode: str, kind: str,
+                  drawn: dict[tuple[str, str], dict[str, str]], step: Callable[[str], None],
+                  data: bytes) -> None:
+    """Write the PNG ``data`` of one figure and keep its report entry in ``drawn``."""
+    name_of, _, title, _ = figures.KINDS[kind]
+    name = name_of(scenario)
+    (out / "figures" / name).write_bytes(data)
+    drawn[(scenario.id, kind)] = {"path": f"figures/{name}", "caption": title(scenario, mode),
+                                  "base64": base64.b64encode(data).decode("ascii")}
+    step(f"figure {name}")
 
 
 def headline(metrics, modes: dict[str, str]) -> str:

@@ -13,7 +13,7 @@ stated on the axis). Angles in degrees; every line and band is labelled.
 from __future__ import annotations
 
 import io
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -28,7 +28,9 @@ from eots.reproduction.plan import (
     ABLATIONS,
     COMPARED,
     CONTROLLER_LABELS,
+    CONTROLLERS,
     PROPOSED,
+    SCENARIO_BY_ID,
     PaperScenario,
 )
 from eots.sim.result import Result
@@ -245,3 +247,20 @@ def png(fig) -> bytes:
 def save(fig, path: Path) -> Path:
     path.write_bytes(png(fig))
     return path
+
+
+KINDS = {"paper": (figure_name, paper_figure, paper_title, COMPARED),
+         "errors": (errors_name, errors_figure, errors_title, tuple(CONTROLLER_LABELS))}
+"""The two figures of a scenario: file name, builder, caption title and the controllers
+whose runs it draws."""
+
+
+def scenario_png(scenario_id: str, mode: str, kind: str, runs: Sequence[Any]) -> bytes:
+    """The ``kind`` figure of a scenario from its runs (``Outcome``s, in any order: the
+    curves, legends and panels follow ``CONTROLLERS``) as PNG bytes. Module level, so a
+    worker process of ``eots reproduce`` can draw it."""
+    runs = sorted(runs, key=lambda o: CONTROLLERS.index(o.controller))
+    results = {o.controller: o.result for o in runs if o.ok}
+    metrics = {o.controller: o.metrics if o.ok else None for o in runs}
+    _, build, _, _ = KINDS[kind]
+    return png(build(SCENARIO_BY_ID[scenario_id], mode, results, metrics))

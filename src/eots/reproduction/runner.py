@@ -11,7 +11,7 @@ import multiprocessing
 import time
 import warnings
 from collections.abc import Callable, Iterable, Mapping, Sequence
-from concurrent.futures import as_completed
+from concurrent.futures import FIRST_COMPLETED, Future, wait
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -75,37 +75,60 @@ def one_per_mode(pairs: Sequence[tuple[str, str]],
     return list({modes[s]: (s, c) for s, c in reversed(pairs)}.values())
 
 
+FollowUp = tuple[Callable[..., Any], tuple[Any, ...], Callable[[Any], None]]
+"""Work that ``on_done`` can hand back: (function, arguments, called with its result)."""
+
+
 def run_matrix(pairs: Iterable[tuple[str, str]], *, quick: bool = False, jobs: int = 1,
                modes: Mapping[str, str] | None = None,
-               on_done: Callable[[Outcome], None] | None = None) -> list[Outcome]:
+               on_done: Callable[[Outcome], Iterable[FollowUp] | None] | None = None,
+               ) -> list[Outcome]:
     """Run every (scenario, controller) pair; ``jobs > 1`` uses that many processes.
 
     ``modes`` (scenario → "ideal" | "rig") lets a parallel run compile each kernel once
     first (:func:`one_per_mode`). Returns the outcomes in the order of ``pairs``;
-    ``on_done`` is called as each ends.
+    ``on_done`` is called as each ends and may return follow-up work (:data:`FollowUp`,
+    e.g. the figures of a scenario whose runs are all in), which runs in the same pool,
+    queued behind the runs already submitted (in this process when ``jobs == 1``).
     """
     pairs = list(pairs)
     if jobs < 1:
         raise ValueError(f"jobs must be ≥ 1; got {jobs}")
     done: dict[tuple[str, str], Outcome] = {}
 
-    def finish(outcome: Outcome) -> None:
+    def finish(outcome: Outcome) -> list[FollowUp]:
         done[(outcome.scenario, outcome.controller)] = outcome
-        if on_done is not None:
-            on_done(outcome)
+        return list((on_done(outcome) or ()) if on_done is not None else ())
 
     if jobs == 1:
         for scenario, controller in pairs:
-            finish(run_one(scenario, controller, quick))
+            for fn, args, then in finish(run_one(scenario, controller, quick)):
+                then(fn(*args))
     else:
         first = one_per_mode(pairs, modes) if modes is not None else []
         context = multiprocessing.get_context("spawn")
         with process_pool(jobs, mp_context=context) as pool:  # workers die with us
+            follow: dict[Future, Callable[[Any], None]] = {}
+
+            def submit(work: list[FollowUp]) -> None:
+                for fn, args, then in work:
+                    follow[pool.submit(fn, *args)] = then
+
+            later: list[FollowUp] = []
             for outcome in pool.map(run_one, *zip(*first, strict=True),
                                     [quick] * len(first)):
-                finish(outcome)
-            futures = [pool.submit(run_one, s, c, quick) for s, c in pairs
-                       if (s, c) not in done]
-            for future in as_completed(futures):
-                finish(future.result())
+                later += finish(outcome)
+            pending = {pool.submit(run_one, s, c, quick) for s, c in pairs
+                       if (s, c) not in done}
+            submit(later)
+            pending |= set(follow)
+            while pending:
+                finished, pending = wait(pending, return_when=FIRST_COMPLETED)
+                for future in finished:
+                    if future in follow:
+                        follow.pop(future)(future.result())
+                        continue
+                    before = set(follow)
+                    submit(finish(future.result()))
+                    pending |= set(follow) - before
     return [done[p] for p in pairs]
