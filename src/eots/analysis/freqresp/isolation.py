@@ -31,10 +31,9 @@ from eots.analysis.freqresp.excitation import (
     plant_step,
 )
 from eots.analysis.freqresp.point import Point, _windows, agree
-from eots.analysis.freqresp.sweep import MAX_RUNS, FrequencyResponse
+from eots.analysis.freqresp.sweep import MAX_RUNS, FrequencyResponse, check_test_sines
 from eots.analysis.los import EXCITED_FRACTION
 from eots.config.gimbal_scenario import GimbalScenario
-from eots.config.sampling import check_below_nyquist
 from eots.model.gimbal import los_rates
 
 DEFAULT_AMPLITUDE = "1 deg/s"
@@ -65,19 +64,7 @@ def check_isolation_sweep(scenario: Any, input: str, output: str,
     if output not in LOS_OUTPUTS:
         raise FrequencyResponseError(f"--output {output!r}: a base-motion input is measured "
                                      f"on the LOS rate; valid: {', '.join(LOS_OUTPUTS)}")
-    if not frequencies or not amplitudes:
-        raise FrequencyResponseError("need at least one frequency and one amplitude")
-    for f in frequencies:
-        if not (math.isfinite(f) and f > 0):
-            raise FrequencyResponseError(f"frequencies must be finite and > 0 Hz; got {f:g}")
-    for a in amplitudes:
-        if not (math.isfinite(a) and a > 0):
-            raise FrequencyResponseError(f"amplitudes must be > 0 rad/s; got {a:g}")
-    if scenario.rig.mode == "rig":
-        step, sampler = scenario.rig.sample_period, "controller sample period (rig.sample_period)"
-    else:
-        step, sampler = scenario.solver.step, "plant step (solver.step)"
-    check_below_nyquist("test sine", max(frequencies), step, sampler, FrequencyResponseError)
+    check_test_sines(scenario, frequencies, amplitudes, "rad/s")
     if (runs := len(frequencies) * len(amplitudes)) > MAX_RUNS:
         raise FrequencyResponseError(f"{runs} runs (limit {MAX_RUNS}); give fewer frequencies")
     share = locked_share(scenario, input, output)

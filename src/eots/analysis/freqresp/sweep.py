@@ -154,6 +154,26 @@ def sweep_work(scenario: Scenario, frequencies: Sequence[float], amplitudes: Seq
     return len(amplitudes) * sum(rule.shortest_run(f) for f in frequencies) / step
 
 
+def check_test_sines(scenario: Any, frequencies: Sequence[float],
+                     amplitudes: Sequence[float], unit: str) -> None:
+    """One-line errors for test sines that cannot be run: none given, a frequency or an
+    amplitude (in ``unit``) not finite and > 0, a frequency at or above the Nyquist rate
+    of what samples it (the controller on the rig, the plant step ideal)."""
+    if len(frequencies) == 0 or len(amplitudes) == 0:
+        raise FrequencyResponseError("need at least one frequency and one amplitude")
+    for f in frequencies:
+        if not (math.isfinite(f) and f > 0):
+            raise FrequencyResponseError(f"frequencies must be finite and > 0 Hz; got {f:g}")
+    for a in amplitudes:
+        if not (math.isfinite(a) and a > 0):
+            raise FrequencyResponseError(f"amplitudes must be > 0 {unit}; got {a:g}")
+    if scenario.rig.mode == "rig":
+        step, sampler = scenario.rig.sample_period, "controller sample period (rig.sample_period)"
+    else:
+        step, sampler = scenario.solver.step, "plant step (solver.step)"
+    check_below_nyquist("test sine", max(frequencies), step, sampler, FrequencyResponseError)
+
+
 def check_sweep(scenario: Scenario, input: str, output: str, frequencies: Sequence[float],
                 amplitudes: Sequence[float], rule: SettleRule) -> None:
     """One-line errors for a sweep that cannot be run (docs/frequency.md §4)."""
@@ -165,20 +185,7 @@ def check_sweep(scenario: Scenario, input: str, output: str, frequencies: Sequen
         raise FrequencyResponseError(
             f"the frequency response is measured on one-axis scenarios only; "
             f"{getattr(scenario, 'name', '?')!r} is a two-axis scenario")
-    if len(frequencies) == 0 or len(amplitudes) == 0:
-        raise FrequencyResponseError("need at least one frequency and one amplitude")
-    for f in frequencies:
-        if not (math.isfinite(f) and f > 0):
-            raise FrequencyResponseError(f"frequencies must be finite and > 0 Hz; got {f:g}")
-    for a in amplitudes:
-        if not (math.isfinite(a) and a > 0):
-            raise FrequencyResponseError(
-                f"amplitudes must be > 0 {INPUT_UNITS[input]}; got {a:g}")
-    if scenario.rig.mode == "rig":
-        step, sampler = scenario.rig.sample_period, "controller sample period (rig.sample_period)"
-    else:
-        step, sampler = scenario.solver.step, "plant step (solver.step)"
-    check_below_nyquist("test sine", max(frequencies), step, sampler, FrequencyResponseError)
+    check_test_sines(scenario, frequencies, amplitudes, INPUT_UNITS[input])
     runs = len(frequencies) * len(amplitudes)
     work = sweep_work(scenario, frequencies, amplitudes, rule)
     if runs > MAX_RUNS:
