@@ -47,3 +47,20 @@ def test_a_bad_initial_value_names_its_field(tmp_path, field, value, message) ->
     with pytest.raises(ConfigError, match=message) as info:
         _started(tmp_path, **{field: value})
     assert "\n" not in str(info.value)
+
+
+def test_an_override_changes_one_axis_by_name() -> None:
+    """`--config` with `[[axes]]` merges each table into the scenario's axis of the same
+    name (docs/configuration.md): one axis's gains and gyro change, the rest stays."""
+    base = load_scenario("stab-ship", "rate-loop")
+    sc = load_scenario("stab-ship", "rate-loop", overrides={"axes": [
+        {"name": "elevation", "controller": {"kp_rate": 200.0},
+         "gyro": {"bandwidth": "150 Hz"}}]})
+    assert sc.elevation.controller.kp_rate == 200.0
+    assert sc.elevation.controller.ki_rate == base.elevation.controller.ki_rate
+    assert sc.elevation.gyro.bandwidth == 150.0
+    assert sc.elevation.gyro.noise_density == base.elevation.gyro.noise_density
+    assert sc.azimuth == base.azimuth and sc.elevation.axis == base.elevation.axis
+    with pytest.raises(ConfigError, match=r"axes\[0\]: an override's axis names the axis it "
+                                          r"changes; name = 'roll' is not one of"):
+        load_scenario("stab-ship", "rate-loop", overrides={"axes": [{"name": "roll"}]})

@@ -247,12 +247,32 @@ def preset_names(data: dict[str, Any]) -> dict[str, Any]:
 
 def _merge(a: dict[str, Any], b: dict[str, Any]) -> dict[str, Any]:
     """``b`` merged into ``a`` table by table; a table of another ``kind`` (a table base
-    motion over sines) replaces the old one instead of mixing their keys."""
+    motion over sines) replaces the old one instead of mixing their keys; a two-axis
+    scenario's ``[[axes]]`` merge by ``name`` (:func:`_merge_axes`)."""
     out = dict(a)
     for k, v in b.items():
         old = out.get(k)
+        if k == "axes" and isinstance(v, list) and isinstance(old, list):
+            out[k] = _merge_axes(old, v)
+            continue
         same = isinstance(v, dict) and isinstance(old, dict) and v.get("kind", old.get("kind")) \
             == old.get("kind")
         out[k] = _merge(old, v) if same else v
+    return out
+
+
+def _merge_axes(old: list[Any], new: list[Any]) -> list[Any]:
+    """Each ``[[axes]]`` table of an override merged into the scenario's axis of the same
+    ``name``, so that ``--config`` can change one axis's gains or gyro alone; ConfigError
+    for an override axis without a known name."""
+    where = {a.get("name"): i for i, a in enumerate(old) if isinstance(a, dict)}
+    out = list(old)
+    for i, axis in enumerate(new):
+        name = axis.get("name") if isinstance(axis, dict) else None
+        if name not in where:
+            raise ConfigError(f"axes[{i}]: an override's axis names the axis it changes; "
+                              f"name = {name!r} is not one of "
+                              f"{', '.join(repr(n) for n in where)}")
+        out[where[name]] = _merge(out[where[name]], axis)
     return out
 
