@@ -123,28 +123,36 @@ def _measurement(scenario: GimbalScenario, axis: GimbalAxis) -> control.StateSpa
     return control.ss(control.append(control.ss(angle), control.ss(lag)))
 
 
-def axis_margins(scenario: GimbalScenario, axis_name: str, model: str = "rig") -> Margins:
-    """The :class:`Margins` of one gimbal axis (``"azimuth"``/``"elevation"``), ``model``
-    ``"ideal"`` or ``"rig"`` (module docstring)."""
+def axis_loop(scenario: GimbalScenario, axis_name: str, model: str = "rig"
+              ) -> control.StateSpace:
+    """The open loop L(s) of one gimbal axis (``"azimuth"``/``"elevation"``) at the zero
+    state, broken at the drive input, as a python-control system (module docstring);
+    ``model`` ``"ideal"`` or ``"rig"``. :class:`NotLinearisable` for a law without a
+    derivative there, ValueError for a rig model without a gyro rate."""
     axis = {a.name: a for a in scenario.axes}[axis_name]
     if model not in ("ideal", "rig"):
         raise ValueError(f"model: 'ideal' or 'rig'; got {model!r}")
-    try:
-        law = law_system(axis, scenario.rig.sample_period)
-    except NotLinearisable as exc:
-        return Margins(model, None, None, None, None, None, None, str(exc))
+    law = law_system(axis, scenario.rig.sample_period)
     path = plant_system(scenario, axis)
     if model == "rig":
         if scenario.sensors.rate_source != "gyro" or axis.gyro is None:
-            return Margins(model, None, None, None, None, None, None,
-                           f"rig margins model the gyro rate only; sensors.rate_source is "
-                           f"{scenario.sensors.rate_source!r}")
+            raise ValueError(f"rig margins model the gyro rate only; sensors.rate_source is "
+                             f"{scenario.sensors.rate_source!r}")
         path = control.series(path, _measurement(scenario, axis))
         ts = scenario.rig.sample_period
         delay = ts / 2 + (ts if scenario.rig.computation_delay else 0.0)
         num, den = control.pade(delay, PADE_ORDER)
         path = control.series(control.ss(control.tf(num, den)), path)
-    loop = -control.series(path, law)
+    return -control.series(path, law)
+
+
+def axis_margins(scenario: GimbalScenario, axis_name: str, model: str = "rig") -> Margins:
+    """The :class:`Margins` of :func:`axis_loop` (``note`` says why where there are
+    none)."""
+    try:
+        loop = axis_loop(scenario, axis_name, model)
+    except ValueError as exc:  # NotLinearisable included
+        return Margins(model, None, None, None, None, None, None, str(exc))
     with np.errstate(invalid="ignore"):
         gms, pms, _, wpcs, wgcs, _ = (np.atleast_1d(v) for v in
                                       control.stability_margins(loop, returnall=True))
