@@ -73,6 +73,10 @@ def test_run_margins_in_json_and_refused_on_one_axis() -> None:
     doc = json.loads(done.stdout)
     rig = doc["loop_margins"]["elevation"]["rig"]
     assert rig["phase_margin_deg"] > 30 and rig["closed_loop_stable"] is True
+    text = runner.invoke(app, ["run", "stab-ship", "--controller", "rate-loop", "--margins"])
+    assert text.exit_code == 0, text.output
+    assert (f"elevation rig: crossover {rig['crossover_hz']:.3g} Hz, phase margin "
+            f"{rig['phase_margin_deg']:.3g}°") in text.stdout
     one = runner.invoke(app, ["run", "sine", "--margins"])
     assert one.exit_code == 2
     assert "--margins: the loop margins are a metric of two-axis runs" in one.stderr

@@ -194,9 +194,26 @@ def _write(result, save: Path | None, plot: Path | None) -> None:
         typer.echo(f"wrote {plot}: {span}", err=True)
 
 
+def _margins_shown(margins: dict[str, dict[str, dict[str, Any]]]) -> str:
+    """``loop_margins`` on one line per axis and model (docs/frequency.md §10)."""
+    def one(m: dict[str, Any]) -> str:
+        if m["crossover_hz"] is None:
+            return m["note"] or "no gain crossover"
+        gm = "∞" if m["gain_margin_db"] is None else f"{m['gain_margin_db']:.3g} dB"
+        return (f"crossover {m['crossover_hz']:.3g} Hz, phase margin "
+                f"{m['phase_margin_deg']:.3g}°, gain margin {gm}")
+    lines = [f"{axis} {model}: {one(m)}" for axis, models in margins.items()
+             for model, m in models.items()]
+    return ("\n" + " " * 29).join(lines)
+
+
 def _shown(value: Any) -> str:
     if isinstance(value, dict) and "frequency_hz" in value:  # a spectrum: too long for a line
         return f"{len(value['frequency_hz'])} frequencies (see --json)"
+    if isinstance(value, dict) and value and all(
+            isinstance(v, dict) and all(isinstance(m, dict) and "crossover_hz" in m
+                                        for m in v.values()) for v in value.values()):
+        return _margins_shown(value)
     if value is None or (isinstance(value, float) and math.isnan(value)):
         return "—"
     return f"{value:.6g}" if isinstance(value, float) else str(value)
