@@ -27,6 +27,10 @@ ONE_AXIS = ("sim-sine", "step-ideal", "sine-ideal", "multisine-ideal", "step", "
 TWO_AXES = ("stab-ship", "stab-vehicle", "track-ship")
 CONTROLLERS = ("nftsm", "aibsm", "pid", "nftsm-nocomp", "nftsm-fixed")
 TWO_AXIS_GAINS = "tracking"
+#: ``--pin-steps``: the plant steps the rig presets had before issue 22 moved them to one
+#: step per 1 ms sample, so that the engine compares bit for bit with older commits
+OLD_RIG_STEPS = {"step": "1e-4 s", "sine": "1e-4 s", "multisine": "1e-4 s",
+                 "stab-ship": "2e-4 s", "stab-vehicle": "2e-4 s", "track-ship": "2e-4 s"}
 
 
 def _digests(result) -> dict[str, str]:
@@ -42,7 +46,7 @@ def _other_mode(mode: str) -> dict:
     return {"rig": {"mode": "rig"}}
 
 
-def digests(duration: str) -> dict[str, dict[str, str]]:
+def digests(duration: str, pin_steps: bool = False) -> dict[str, dict[str, str]]:
     from eots.sim.batch import simulate_batch
     from eots.sim.simulate import simulate
 
@@ -54,17 +58,20 @@ def digests(duration: str) -> dict[str, dict[str, str]]:
             # the two-axis presets with the tracking gains they had before the stabilization
             # family (issue 21 item 4), so that older commits compare bit for bit
             gains = None if name in ONE_AXIS else TWO_AXIS_GAINS
+            pinned = {"solver": {"step": OLD_RIG_STEPS[name]}} \
+                if pin_steps and name in OLD_RIG_STEPS else {}
             for c in controllers:
                 base = load_scenario(name, c, gains=gains, overrides={"duration": duration})
                 for label, extra in (("own", {}), ("other", _other_mode(base.rig.mode))):
                     sc = load_scenario(name, c, gains=gains,
-                                       overrides={"duration": duration, **extra})
+                                       overrides={"duration": duration, **pinned, **extra})
                     out[f"{name}/{c}/{label}:{sc.rig.mode}"] = _digests(simulate(sc, throw=False))
         refined = load_scenario("sim-sine", "nftsm", overrides={
             "duration": duration, "solver": {"refine": {"rate_error_below": "1e-3 rad/s",
                                                         "substeps": 8}}})
         out["sim-sine/nftsm/refined"] = _digests(simulate(refined))
-        batch = [load_scenario(n, c, overrides={"duration": duration})
+        batch = [load_scenario(n, c, overrides={"duration": duration} | (
+                     {"solver": {"step": OLD_RIG_STEPS[n]}} if pin_steps else {}))
                  for n in ("step", "sine", "multisine") for c in ("nftsm", "pid")]
         for i, r in enumerate(simulate_batch(batch, traces=True)):
             out[f"batch/{i}"] = _digests(r.result)
@@ -76,10 +83,13 @@ def main() -> int:
     parser.add_argument("out")
     parser.add_argument("--duration", default="3 s")
     parser.add_argument("--compare", help="a file an earlier run wrote")
+    parser.add_argument("--pin-steps", action="store_true",
+                        help="run the rig presets at their plant steps before issue 22")
     args = parser.parse_args()
     commit = subprocess.run(["git", "rev-parse", "HEAD"], capture_output=True, text=True,
                             check=False).stdout.strip()
-    doc = {"commit": commit, "duration": args.duration, "runs": digests(args.duration)}
+    doc = {"commit": commit, "duration": args.duration,
+           "runs": digests(args.duration, args.pin_steps)}
     with open(args.out, "w") as fh:
         json.dump(doc, fh, indent=1, sort_keys=True)
     if args.compare is None:

@@ -50,15 +50,13 @@ def trace_columns(scenario: Scenario) -> int | None:
     return N_LOG + len(controller_kind(scenario.controller.kind).states)
 
 
-def chunk_size(scenarios: Sequence[Scenario], processes: int) -> int:
-    """Runs per batch call: :data:`RUNS_PER_THREAD` × ``processes``, fewer where the runs
-    keep traces that would exceed :data:`~eots.config.budget.MAX_LOG_BYTES` together
-    (at least one run)."""
+def chunk_size(scenarios: Sequence[Scenario], runs: int) -> int:
+    """Runs per batch call: ``runs``, fewer where the runs keep traces that would exceed
+    :data:`~eots.config.budget.MAX_LOG_BYTES` together (at least one run)."""
     from eots.config.budget import MAX_LOG_BYTES, run_size
 
-    size = RUNS_PER_THREAD * processes
     kept = [run_size(s).log_bytes(n) for s in scenarios if (n := trace_columns(s))]
-    return max(1, min(size, int(MAX_LOG_BYTES // max(kept)))) if kept else size
+    return max(1, min(runs, int(MAX_LOG_BYTES // max(kept)))) if kept else runs
 
 
 def chunks(todo: Sequence[int], size: int) -> list[list[int]]:
@@ -94,11 +92,12 @@ def run_cases(cases: Sequence[Case], *, client: Client | None = None, processes:
             if on_done:
                 on_done()
 
-    if client is not None:
-        _run_on(client.get_executor(pure=False), cases, chunks(todo, DASK_CHUNK), done)
+    scenarios = [cases[i].scenario for i in todo]
+    if client is not None:  # a chunk per Dask task, each held by one worker
+        _run_on(client.get_executor(pure=False), cases,
+                chunks(todo, chunk_size(scenarios, DASK_CHUNK)), done)
     else:
-        size = chunk_size([cases[i].scenario for i in todo], processes)
-        for chunk in chunks(todo, size):
+        for chunk in chunks(todo, chunk_size(scenarios, RUNS_PER_THREAD * processes)):
             done(chunk, *evaluate_recording([cases[i].scenario for i in chunk], processes))
     rows = [{"case": i, **case.params, **runs[i]} for i, case in enumerate(cases)]
     return pd.DataFrame(rows)

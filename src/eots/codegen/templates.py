@@ -193,17 +193,7 @@ static void estimate({{ prefix }}_state *s, {{ R }} omega, {{ R }} a, {{ R }} q)
 {% include "integrator_rate" %}
 {% endif %}
 
-void {{ prefix }}_init({{ prefix }}_state *s)
-{
-{% for name, value in initial %}
-    s->{{ name }} = {{ L(value) }};
-{% endfor %}
-}
-
-{{ R }} {{ prefix }}_step({{ prefix }}_state *s, {{ R }} t, {{ R }} angle_meas,
-    {{ R }} rate_meas, {{ R }} yd, {{ R }} yd_rate, {{ R }} yd_accel)
-{
-    const {{ R }} omega = rate_meas;
+{% include "init_and_step" %}
     const {{ R }} e1 = angle_meas - yd;
 {% if kind == "nftsm" %}
     /* surface (eq. 24), rho, and the corrected law (eq. 36), docs/model.md §2-3 */

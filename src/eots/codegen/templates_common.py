@@ -1,8 +1,9 @@
 """The parts of the generated C every controller kind shares (C99, no allocation, no
 globals): the header (constants, state struct, the ABI, the rate estimator's struct),
 and the source's prelude, anti-windup and rate estimators, which a kind's ``SOURCE``
-takes with ``{% include "prelude" %}``, ``{% include "integrator_rate" %}`` and
-``{% include "rate_estimator" %}`` (:func:`eots.codegen.render.render` loads them).
+takes with ``{% include "prelude" %}``, ``{% include "integrator_rate" %}``,
+``{% include "init_and_step" %}`` and ``{% include "rate_estimator" %}``
+(:func:`eots.codegen.render.render` loads them).
 
 Context of every template (:mod:`eots.codegen.render`): ``prefix`` (``eots_<id>``),
 ``P`` (its macro prefix), ``title``, ``real`` / ``R`` (the real type), ``groups`` (the
@@ -185,5 +186,22 @@ void {{ prefix }}_rate_init({{ prefix }}_rate_state *r)
 {% endif %}
 """
 
+INIT_AND_STEP = """\
+void {{ prefix }}_init({{ prefix }}_state *s)
+{
+{% for name, value in initial %}
+    s->{{ name }} = {{ L(value) }};
+{% endfor %}
+}
+
+{{ R }} {{ prefix }}_step({{ prefix }}_state *s, {{ R }} t, {{ R }} angle_meas,
+    {{ R }} rate_meas, {{ R }} yd, {{ R }} yd_rate, {{ R }} yd_accel)
+{
+    const {{ R }} omega = rate_meas;
+"""
+"""The state's initialisation and the opening of the sample step, the same for every kind:
+the step's body follows the include."""
+
 #: the parts a kind's SOURCE may include, by name
-PARTS = {"prelude": PRELUDE, "integrator_rate": INTEGRATOR_RATE, "rate_estimator": RATE_ESTIMATOR}
+PARTS = {"prelude": PRELUDE, "integrator_rate": INTEGRATOR_RATE,
+         "rate_estimator": RATE_ESTIMATOR, "init_and_step": INIT_AND_STEP}

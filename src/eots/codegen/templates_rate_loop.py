@@ -84,17 +84,7 @@ SOURCE = """\
 {% include "integrator_rate" %}
 {% endif %}
 
-void {{ prefix }}_init({{ prefix }}_state *s)
-{
-{% for name, value in initial %}
-    s->{{ name }} = {{ L(value) }};
-{% endfor %}
-}
-
-{{ R }} {{ prefix }}_step({{ prefix }}_state *s, {{ R }} t, {{ R }} angle_meas,
-    {{ R }} rate_meas, {{ R }} yd, {{ R }} yd_rate, {{ R }} yd_accel)
-{
-    const {{ R }} omega = rate_meas;
+{% include "init_and_step" %}
     /* outer angle loop: held-angle error and rate command (R1), rate error (R2) */
     const {{ R }} e_theta = angle_meas - yd;
 {% if angle_integral %}
