@@ -1,7 +1,7 @@
 """Does a lockstep SIMD batch pay (issue 22 item 3)? `python benchmarks/bench_lockstep.py`.
 
-A self-contained prototype of the one-axis rig plant step (``engine._start_plant``,
-``engine._advance_plant``, ``engine._check``: ETDRK4 in (θ, p, z) with z's relaxation
+A self-contained prototype of the one-axis rig plant step (``engine._plant_start``,
+``engine._plant_advance``, ``engine._check``: ETDRK4 in (θ, p, z) with z's relaxation
 exact, the same operations in the same order) in two layouts:
 
 - ``aos``: one run after another, each run a loop over its steps on scalars, the way
@@ -68,8 +68,8 @@ from eots.sim.running_metrics import NO_MEASURES
 from eots.sim.waveforms import table_at
 
 EXP_UNDERFLOW = 746.0  # as eots.model.friction._EXP_UNDERFLOW
-SERIES_BELOW = 0.5  # as engine._SERIES_BELOW
-PHI3 = tuple(1.0 / math.factorial(j + 3) for j in range(13))  # engine._PHI3_COEFFS
+SERIES_BELOW = 0.5  # as etdrk4._SERIES_BELOW
+PHI3 = tuple(1.0 / math.factorial(j + 3) for j in range(13))  # etdrk4._PHI3_COEFFS
 OK, NONFINITE, TOO_FAST = 0, 1, 2
 
 # rows of the SoA work array S[row, run]
@@ -109,7 +109,7 @@ def make_kernels(exp, expm1, fastmath=False, lane_sin=False):
 
     @njit(inline="always", fastmath=fastmath)
     def series(z):
-        """(φ1, φ2, φ3)(z) by the φ3 Taylor series (engine._phi below |z| = 1/2)."""
+        """(φ1, φ2, φ3)(z) by the φ3 Taylor series (etdrk4.phi below |z| = 1/2)."""
         p3 = 0.0
         for j in range(len(PHI3) - 1, -1, -1):
             p3 = p3 * z + PHI3[j]
@@ -175,12 +175,12 @@ def make_kernels(exp, expm1, fastmath=False, lane_sin=False):
             for k in range(n):
                 t = k * h
                 u = useq[k] * scale[i]
-                # _start_plant
+                # _plant_start
                 y0, y1, y2 = th, J * om + mu * s1 * z, z
                 delta = d_cache if dt_cache == t else disturbance(dc[i], da[i], w, ph, tt,
                                                                       col, t)
                 f0, f1, f2, lz = rates(y1, y2, u, delta, prm)
-                # _advance_plant
+                # _plant_advance
                 ez, e2z, p1z, fuz, fabz, fcz = weights(lz, h)
                 k10, k11, k12 = f0 + 0.0 * y0, f1 + 0.0 * y1, f2 + lz * y2
                 a0, a1, a2 = e2 * y0 + p1 * k10, e2 * y1 + p1 * k11, e2z * y2 + p1z * k12
@@ -278,7 +278,7 @@ def make_kernels(exp, expm1, fastmath=False, lane_sin=False):
                 break
             t = k * h
             uk = useq[k]
-            for i in range(m):  # _start_plant: Y, U
+            for i in range(m):  # _plant_start: Y, U
                 S[Y0 * G + i] = S[TH * G + i]
                 S[Y1 * G + i] = J * S[OM * G + i] + mu * s1 * S[Z * G + i]
                 S[Y2 * G + i] = S[Z * G + i]
@@ -402,21 +402,20 @@ def make_kernels(exp, expm1, fastmath=False, lane_sin=False):
 
 @njit(error_model="numpy")
 def engine_batch(X, P, useq, scale, dps, tables, h, n, max_rate, status):
-    """The engine's own _start_plant, _advance_plant, _check, one run after another."""
-    W = np.zeros((engine._W_ROWS, N_PLANT))
-    out = np.zeros(engine._OUT_SIZE)
+    """The engine's own _plant_start, _plant_advance, _check, one run after another."""
     rp = np.zeros(1)
     rt = np.zeros((0, 2))
     for i in range(X.shape[0]):
         sig = Signals(0, rp, rt, dps[i], tables[i])
-        W[:] = 0.0
+        ctx = (P, sig)
+        t_sig, inputs = math.nan, engine._axis_inputs(ctx, 0.0)
         x = X[i]
         st = engine.OK
         for k in range(n):
             t = k * h
             u = useq[k] * scale[i]
-            engine._start_plant(x, t, u, P, sig, W, out)
-            engine._advance_plant(x, t, h, u, P, sig, W)
+            start = engine._plant_start(x, t, u, ctx, t_sig, inputs)
+            t_sig, inputs = engine._plant_advance(x, t, h, start, u, ctx)
             st = engine._check(x, max_rate)
             if st != engine.OK:
                 break

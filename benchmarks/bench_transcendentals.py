@@ -2,7 +2,7 @@
 
 Times, in numba loops of 2 000 000 calls (docs/numerics.md "Cost of a plant step"):
 - exp, expm1, sin, cos, tanh, pow (x ** 0.5, x ** 1.2), a division and the engine's
-  φ3 series (``engine._phi`` below |z| = 1/2: 13 Horner terms): throughput
+  φ3 series (``etdrk4.phi`` below |z| = 1/2: 13 Horner terms): throughput
   (independent arguments, the calls can overlap) and latency (each argument depends on
   the previous result, as along the engine's stage chain);
 - ``np.searchsorted`` on a 6 002-row column (the ``sine`` preset's disturbance table,
@@ -20,7 +20,7 @@ import time
 import numpy as np
 from numba import njit
 
-from eots.sim.engine import _phi
+from eots.sim.etdrk4 import phi
 
 N = 2_000_000
 
@@ -56,7 +56,7 @@ OPS = {
     "x ** 0.5": (njit(inline="always")(lambda x: x ** 0.5), 0.3, 1e-9),
     "x ** 1.2": (njit(inline="always")(lambda x: x ** 1.2), 0.3, 1e-9),
     "division": (njit(inline="always")(lambda x: 1.0 / x), 0.3, 1e-9),
-    "phi series (13 terms)": (njit(inline="always")(lambda x: _phi(-x)[2]), 1e-2, 1e-9),
+    "phi series (13 terms)": (njit(inline="always")(lambda x: phi(-x)[2]), 1e-2, 1e-9),
     "add (loop overhead)": (njit(inline="always")(lambda x: x + 1.0), 0.3, 1e-9),
 }
 

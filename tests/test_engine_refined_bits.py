@@ -1,6 +1,5 @@
 """The refined ideal loop (docs/numerics.md "NFTSM ideal: refinement at e2 = 0") gives the
-bits it gave before its stages became one loop (docs/numerics.md "Compile time"), and the
-one-step functions ``_start`` / ``_advance`` in ideal mode step as the loop does.
+bits it gave before its stages became one loop (docs/numerics.md "Compile time").
 
 Values of main at c68be5e (the ideal step as ``_start`` + ``_advance`` and a separate
 ``_refined_step``): 2 s of sim-sine with the docs/model.md §3 starting gains, h = 1e-4 s,
@@ -10,15 +9,10 @@ refined steps.
 
 from __future__ import annotations
 
-import numpy as np
 import pytest
 from test_refinement import ROWS, sim_sine
 
-from eots import load_scenario, simulate
-from eots.sim import engine as kernels
-from eots.sim.engine import _OUT_SIZE, _W_ROWS, N_LOG, N_PLANT
-from eots.sim.packing import pack, pack_steps
-from eots.sim.running_metrics import NO_MEASURES
+from eots import simulate
 
 BEFORE = {
     # a few steps refined, 4 substeps each
@@ -58,27 +52,3 @@ def test_refined_run_keeps_its_bits(below: str, substeps: int) -> None:
     for name, expected in values.items():
         assert [float(getattr(result, name)[i]).hex() for i in ROWS] == expected, name
     assert result.meta["refined_steps"] == count
-
-
-def test_start_and_advance_step_as_the_ideal_loop() -> None:
-    """50 steps of ``_start`` + ``_advance`` (ideal mode, then the projection) from Python
-    end in the state ``run_ideal`` reaches, bit for bit (PID, step-ideal, h = 1e-4 s)."""
-    scenario = load_scenario("step-ideal", "pid")
-    k = pack(scenario)
-    h, n = 1e-4, 50
-    X0 = np.zeros(N_PLANT + k.state0.size)
-    X0[N_PLANT:] = k.state0
-    X = X0.copy()
-    logs = np.empty((N_LOG + k.state0.size, n + 1))
-    kernels.run_ideal(X, k.plant, k.controller, k.signals,
-                      pack_steps(h, n, 1, scenario.solver.max_rate), logs, NO_MEASURES)
-    Y, W = X0.copy(), np.zeros((_W_ROWS, X0.size))
-    work = [np.zeros(k.state0.size) for _ in range(3)]
-    out, tmp = np.zeros(_OUT_SIZE), np.zeros(_OUT_SIZE)
-    for i in range(n):
-        kernels._start(Y, i * h, True, 0.0, k.plant, k.controller, k.signals, W, *work, out)
-        kernels._advance(Y, i * h, h, True, 0.0, k.plant, k.controller, k.signals, W, *work,
-                         tmp)
-        kernels._clamp(k.controller, Y, work[0])
-    assert not np.array_equal(X, X0)
-    assert [float(v).hex() for v in Y] == [float(v).hex() for v in X]

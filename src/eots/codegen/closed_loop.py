@@ -54,7 +54,6 @@ def close_loop(scenario: Scenario, ctl: CompiledController) -> LoopRun:
     r = pack_rig(scenario.rig, scenario.controller_model, substeps, n)
     memory = np.zeros(MEMORY)
     sig = k.signals
-    W, out = np.zeros((engine._W_ROWS, engine.N_PLANT)), np.zeros(engine._OUT_SIZE)
     X = np.array([scenario.initial_angle, scenario.initial_rate, 0.0])
     t_log, yd_log, angle_log, u_log = (np.empty(n) for _ in range(4))
     ctl.reset()
@@ -77,7 +76,7 @@ def close_loop(scenario: Scenario, ctl: CompiledController) -> LoopRun:
         else:
             u_apply = u_new
         u_log[i] = u_apply
-        status, t_end = engine.advance_sample(X, t, h, substeps, u_apply, k.plant, sig, W, out,
+        status, t_end = engine.advance_sample(X, t, h, substeps, u_apply, k.plant, sig,
                                               solver.max_rate)
         if status != engine.OK:
             m = i + 1

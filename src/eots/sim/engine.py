@@ -54,6 +54,7 @@ from eots.control.common import saturate
 from eots.control.discrete import clamp, exponential_euler
 from eots.control.params import UMAX
 from eots.model.axis import momentum, momentum_rates, rate_from_momentum
+from eots.sim import etdrk4 as etd
 from eots.sim.inputs import ControllerInputs, RigInputs, Signals, Steps
 from eots.sim.law_call import call_law
 from eots.sim.rate_estimators import MEMORY, estimate_rate
@@ -72,39 +73,9 @@ OK, NONFINITE, TOO_FAST, INTERRUPTED = 0, 1, 2, 3
 STOP_EVERY_STEPS, STOP_EVERY_SAMPLES = 4096, 256
 STATUS_NAMES = ("ok", "diverged", "diverged", "interrupted")
 
-# rows of the work array W (all in Y = [θ, p, z, …]): rates, relaxation rates, frozen
-# relaxation L0, exp(−L0 h), exp(−L0 h/2), the ETD weights (h/2)φ1(z/2), f_u, f_ab, f_c,
-# the stage slopes N1..N3, the stage-2 state, the stage state, the start-of-step state
-_F, _RL, _L0, _E, _E2, _P1, _FU, _FAB, _FC, _K1, _K2, _K3, _A, _XS, _Y = range(15)
-_W_ROWS = 15
-# in rig mode (_start_plant, _advance_plant) the stage rows are unused and this one holds
-# [t, Δ(t), 1.0 once set] of the last stage-4 disturbance
-_DELTA = _K1
-# below |z| = 1/2, φ3(z) = Σ_j z^j/(j+3)! by its Taylor series (the closed forms cancel
-# there); 13 terms leave a remainder below 0.5**13 / 16! ≈ 6e-18
-_SERIES_BELOW = 0.5
-_PHI3_COEFFS = tuple(1.0 / math.factorial(j + 3) for j in range(13))
 # out = [U, F_f, Δ, s, F̂, yd, yd', yd'']
 _OUT_SIZE = 8
 _NO_SIG = (0.0, 0.0, 0.0, 0.0)  # (yd, yd', yd'', Δ) not evaluated yet (at time NaN)
-
-
-@njit(cache=True, inline="always")
-def _phi(z):
-    """(φ1, φ2, φ3)(z) of exponential integrators, φ_k(z) = Σ_j z^j/(j+k)!, for z ≤ 0.
-
-    φ1 = (e^z − 1)/z, φ2 = (φ1 − 1)/z, φ3 = (φ2 − 1/2)/z where these do not cancel;
-    nearer 0, φ3 from its series and φ2 = 1/2 + z φ3, φ1 = 1 + z φ2.
-    """
-    if -z < _SERIES_BELOW:
-        p3 = 0.0
-        for j in range(len(_PHI3_COEFFS) - 1, -1, -1):
-            p3 = p3 * z + _PHI3_COEFFS[j]
-        p2 = 0.5 + z * p3
-        return 1.0 + z * p2, p2, p3
-    p1 = math.expm1(z) / z
-    p2 = (p1 - 1.0) / z
-    return p1, p2, (p2 - 0.5) / z
 
 
 @njit(cache=True, inline="always")
@@ -157,35 +128,35 @@ def sample_update(cp, x, theta, omega, yd, yd1, yd2, ts, dx, relax):
 
 @njit(cache=True, inline="always")
 def _law(W, offset, cp, theta, omega, sig, xc, dxc, rlc):
-    """The controller in ideal mode at a stage: its states from W[_XS] at ``offset`` (a
-    copy into ``xc`` for the law to read), their rates into W[_F], W[_RL]; ``sig`` = (yd,
+    """The controller in ideal mode at a stage: its states from W[etd.XS] at ``offset`` (a
+    copy into ``xc`` for the law to read), their rates into W[etd.F], W[etd.RL]; ``sig`` = (yd,
     yd', yd'', Δ). Returns (U saturated, s, F̂). The two-axis engine calls it per axis."""
     yd, yd1, yd2, _ = sig
     for i in range(xc.size):
-        xc[i] = W[_XS, offset + i]
+        xc[i] = W[etd.XS, offset + i]
     u, _, s, f_hat = _evaluate(cp, xc, theta, omega, yd, yd1, yd2, dxc, rlc)
     for i in range(xc.size):
-        W[_F, offset + i] = dxc[i]
-        W[_RL, offset + i] = rlc[i]
+        W[etd.F, offset + i] = dxc[i]
+        W[etd.RL, offset + i] = rlc[i]
     return u, s, f_hat
 
 
 @njit(cache=True, inline="always")
 def _rates(W, P, cp, sig, xc, dxc, rlc, out):
-    """W[_F] = Y', W[_RL] = relaxation rates at Y = W[_XS] (ideal mode: the law at the
+    """W[etd.F] = Y', W[etd.RL] = relaxation rates at Y = W[etd.XS] (ideal mode: the law at the
     stage); out = [U, F_f, Δ, s, F̂, yd, …].
 
     ``sig`` = (yd, yd', yd'', Δ) at the stage time; ``xc`` receives a copy of the
     controller states for the law to read.
     """
     yd, yd1, yd2, delta = sig
-    theta, z = W[_XS, 0], W[_XS, 2]
-    omega = rate_from_momentum(W[_XS, 1], z, P)
+    theta, z = W[etd.XS, 0], W[etd.XS, 2]
+    omega = rate_from_momentum(W[etd.XS, 1], z, P)
     u, s, f_hat = _law(W, N_PLANT, cp, theta, omega, sig, xc, dxc, rlc)
     out[3], out[4] = s, f_hat
     dp, dz, ff, a = momentum_rates(z, omega, u, delta, P)
-    W[_F, 0], W[_F, 1], W[_F, 2] = omega, dp, dz
-    W[_RL, 0], W[_RL, 1], W[_RL, 2] = 0.0, 0.0, a
+    W[etd.F, 0], W[etd.F, 1], W[etd.F, 2] = omega, dp, dz
+    W[etd.RL, 0], W[etd.RL, 1], W[etd.RL, 2] = 0.0, 0.0, a
     out[0], out[1], out[2], out[5], out[6], out[7] = u, ff, delta, yd, yd1, yd2
 
 
@@ -196,211 +167,101 @@ def _rates(W, P, cp, sig, xc, dxc, rlc, out):
 # more than half the run time. They must not allocate (the compiler refuses if they do);
 # run_ideal / run_rig allocate the work arrays and call the loops.
 @njit(cache=True, inline="always")
-def _start(X, t, ideal, u_hold, P, cp, signals, W, xc, dxc, rlc, out):
-    """Stage 1 of a step: Y = X with p for ω into W[_Y], rates at (t, Y), start-of-step
-    values into ``out``. X is the whole state (ideal, :func:`_stages`) or the plant's
-    alone (rig, :func:`_start_plant`). The engine's loops call those two directly; this
-    and :func:`_advance` are one step for callers from outside (a rig sample loop
-    outside the engine calls :func:`advance_sample`)."""
-    if ideal:
-        _stages(X, t, 0.0, 1, 1, P, cp, signals, W, xc, dxc, rlc, out, math.nan, _NO_SIG)
-    else:
-        _start_plant(X, t, u_hold, P, signals, W, out)
-
-
-@njit(cache=True, inline="always")
 def _load_start(X, W, P):
-    """Y = X with p for ω into W[_Y] and into the stage state W[_XS] (stage 1)."""
+    """Y = X with p for ω into W[Y] and into the stage state W[XS] (stage 1)."""
     n = X.size
     for i in range(n):
-        W[_Y, i] = X[i]
-    W[_Y, 1] = momentum(X[1], X[2], P)
+        W[etd.Y, i] = X[i]
+    W[etd.Y, 1] = momentum(X[1], X[2], P)
     for i in range(n):
-        W[_XS, i] = W[_Y, i]
-
-
-@njit(cache=True, inline="always")
-def _start_plant(X, t, u, P, signals, W, out):
-    """:func:`_start` in rig mode in scalars, the same operations: W[_Y] and the rates
-    W[_F], W[_RL, 2] of the plant alone. Δ(t) is taken from W[_DELTA] when the step
-    before ended at this very t (the same number; about 70 % of the steps at 1e-4 s)."""
-    theta, p, z = X[0], momentum(X[1], X[2], P), X[2]
-    W[_Y, 0], W[_Y, 1], W[_Y, 2] = theta, p, z
-    if W[_DELTA, 2] == 1.0 and W[_DELTA, 0] == t:
-        delta = W[_DELTA, 1]
-    else:
-        delta = _signals_at(False, signals, t)[3]
-    omega = rate_from_momentum(p, z, P)
-    dp, dz, ff, a = momentum_rates(z, omega, u, delta, P)
-    W[_F, 0], W[_F, 1], W[_F, 2] = omega, dp, dz
-    W[_RL, 0], W[_RL, 1], W[_RL, 2] = 0.0, 0.0, a
-    out[0], out[1], out[2], out[5], out[6], out[7] = u, ff, delta, 0.0, 0.0, 0.0
-
-
-@njit(cache=True, inline="always")
-def _weights(L0, h):
-    """ETDRK4 weights for z = −L0 h: (e^z, e^(z/2), (h/2)φ1(z/2), f_u, f_ab, f_c).
-
-    With L0 = 0 they are classical RK4's (1, 1, h/2, h/6, h/3, h/6), exactly.
-    """
-    if L0 == 0.0:
-        return 1.0, 1.0, 0.5 * h, h / 6.0, h / 3.0, h / 6.0
-    z = -L0 * h
-    E2 = math.exp(0.5 * z)
-    half, _, _ = _phi(0.5 * z)
-    p1, p2, p3 = _phi(z)
-    return (E2 * E2, E2, 0.5 * h * half, h * (p1 - 3.0 * p2 + 4.0 * p3),
-            h * (2.0 * p2 - 4.0 * p3), h * (4.0 * p3 - p2))
-
-
-@njit(cache=True, inline="always")
-def _etd_weights(W, i, h):
-    """The :func:`_weights` of state i, for its relaxation rate W[_RL, i], into W."""
-    L0 = W[_RL, i]
-    W[_L0, i] = L0
-    W[_E, i], W[_E2, i], W[_P1, i], W[_FU, i], W[_FAB, i], W[_FC, i] = _weights(L0, h)
-
-
-@njit(cache=True, inline="always")
-def _advance(X, t, h, ideal, u_hold, P, cp, signals, W, xc, dxc, rlc, tmp):
-    """Finish the ETDRK4 step of size h begun by :func:`_start`: stages 2–4, then X
-    (:func:`_stages` in ideal mode, :func:`_advance_plant` in rig mode)."""
-    if ideal:
-        _stages(X, t, h, 2, 4, P, cp, signals, W, xc, dxc, rlc, tmp, math.nan, _NO_SIG)
-    else:
-        _advance_plant(X, t, h, u_hold, P, signals, W)
-
-
-@njit(cache=True, inline="always")
-def _stage_time(stage, t, h):
-    """The time of ETDRK4 stage 1, 2, 3 or 4 of the step of size h from t."""
-    if stage == 1:
-        return t
-    if stage < 4:
-        return t + 0.5 * h
-    return t + h
+        W[etd.XS, i] = W[etd.Y, i]
 
 
 @njit(cache=True, inline="always")
 def _stages(X, t, h, first, last, P, cp, signals, W, xc, dxc, rlc, out, t_sig, sig):
-    """Stages ``first``..``last`` of the ideal mode's ETDRK4 step of size h from t:
-    1..1 (the step's start: Y from X, its rates and values into ``out``) or 2..4 (the
-    rest of the step, X then the new state); callers pass them as constants. Returns the time and
-    values (yd, yd', yd'', Δ) of its last stage's signals, which it was given as
-    (``t_sig``, ``sig``) from the call before: a stage at that very time takes them
-    instead of evaluating them again (the same numbers): stage 3 those of stage 2, and
-    stage 1 those of the step before's stage 4 where k h = (k − 1) h + h in floating
-    point.
-
-    Cox & Matthews' exponential time differencing RK4 (J. Comput. Phys. 176, 2002) with
-    the diagonal linear part −L0·Y frozen at the step's start and N = Y' + L0·Y:
-
-        a = e^(z/2) Y + (h/2)φ1(z/2) N(Y, t)
-        b = e^(z/2) Y + (h/2)φ1(z/2) N(a, t + h/2)
-        c = e^(z/2) a + (h/2)φ1(z/2) (2 N(b, t + h/2) − N(Y, t))
-        Y ← e^z Y + f_u N(Y) + f_ab (N(a) + N(b)) + f_c N(c)
-
-    f_u = h(φ1 − 3φ2 + 4φ3), f_ab = h(2φ2 − 4φ3), f_c = h(4φ3 − φ2) at z = −L0 h. Unlike
-    the Lawson (integrating-factor) form it is exact for a constant forcing, so the
-    bristle deflection settles at g(ω) sgn(ω) at any a h. Where L0 = 0 it is classical
-    RK4. In rig mode :func:`_advance_plant` does the same arithmetic in scalars.
+    """Stages ``first``..``last`` of the ideal mode's ETDRK4 step (:mod:`eots.sim.etdrk4`,
+    array layout) of size h from t: 1..1 (the step's start: Y from X, its rates and
+    values into ``out``) or 2..4 (the rest of the step, X then the new state); callers
+    pass them as constants. Returns the time and values (yd, yd', yd'', Δ) of its last
+    stage's signals, which it was given as (``t_sig``, ``sig``) from the call before: a
+    stage at that very time takes them instead of evaluating them again (the same
+    numbers): stage 3 those of stage 2, and stage 1 those of the step before's stage 4
+    where k h = (k − 1) h + h in floating point.
 
     The four stages are one loop around one call of :func:`_rates`, so that the law is
     compiled (inlined) once per call site of this function (docs/numerics.md "Compile
     time").
     """
     n = X.size
-    for stage in range(first, last + 1):
-        if stage == 1:
+    for k in range(first, last + 1):
+        if k == 1:
             _load_start(X, W, P)
-        elif stage == 2:
-            etd_first_stage(W, n, h)
-        ts = _stage_time(stage, t, h)
+        elif k == 2:
+            etd.first_stage(W, n, h)
+        ts = etd.stage_time(k, t, h)
         if ts != t_sig:  # one call site: the reference is compiled once too
             t_sig, sig = ts, _signals_at(True, signals, ts)
         _rates(W, P, cp, sig, xc, dxc, rlc, out)
-        if stage > 1:
-            etd_stage(W, n, stage, X)
+        if k > 1:
+            etd.stage(W, n, k, X)
     if last == 4:
         X[1] = rate_from_momentum(X[1], X[2], P)
     return t_sig, sig
 
 
+# The one-axis plant (θ, ω, z) as an instance of etdrk4's plant interface, for the rig
+# mode's plant step on tuples; ctx = (P, signals). Y = (θ, p, z): θ and p do not relax
+# (L0 = 0, classical RK4), z at a = |ω|/g(ω).
 @njit(cache=True, inline="always")
-def _plant_rates(theta, p, z, u, delta, P):
-    """(θ', p', z', a) of the plant alone at (θ, p, z) under U = u: :func:`_rates` in rig
-    mode (θ is not read: the rates do not depend on it)."""
-    omega = rate_from_momentum(p, z, P)
-    dp, dz, _, a = momentum_rates(z, omega, u, delta, P)
-    return omega, dp, dz, a
-
-
-@njit(cache=True, inline="always")
-def _advance_plant(X, t, h, u, P, signals, W):
-    """:func:`_advance` in rig mode, where X is the plant's (θ, ω, z) alone: the same
-    operations in the same order (bit-identical), on scalars instead of W's rows, so that
-    the stage chain stays in registers (docs/numerics.md "Cost of a plant step").
-
-    θ and p relax at L0 = 0 (classical RK4), z at L0 = a from :func:`_start`'s W[_RL, 2].
-    """
-    y0, y1, y2 = W[_Y, 0], W[_Y, 1], W[_Y, 2]
-    f0, f1, f2, lz = W[_F, 0], W[_F, 1], W[_F, 2], W[_RL, 2]
-    e, e2, p1, fu, fab, fc = _weights(0.0, h)  # θ and p
-    ez, e2z, p1z, fuz, fabz, fcz = _weights(lz, h)  # z
-    # stage 1: N(Y) and a
-    k10, k11, k12 = f0 + 0.0 * y0, f1 + 0.0 * y1, f2 + lz * y2
-    a0, a1, a2 = e2 * y0 + p1 * k10, e2 * y1 + p1 * k11, e2z * y2 + p1z * k12
-    s0, s1, s2 = a0, a1, a2  # the stage's state: a, b, c
-    k20 = k21 = k22 = k30 = k31 = k32 = k40 = k41 = k42 = 0.0
-    delta = 0.0
-    for stage in range(2, 5):  # one call site of the plant rates: compiled once
-        if stage != 3:  # stages 2 and 3 share t + h/2
-            delta = _signals_at(False, signals, t + 0.5 * h if stage == 2 else t + h)[3]
-        if stage == 4:  # Δ(t + h) kept for the next step's _start_plant
-            W[_DELTA, 0], W[_DELTA, 1], W[_DELTA, 2] = t + h, delta, 1.0
-        g0, g1, g2, _ = _plant_rates(s0, s1, s2, u, delta, P)
-        n0, n1, n2 = g0 + 0.0 * s0, g1 + 0.0 * s1, g2 + lz * s2
-        if stage == 2:  # N(a) and b
-            k20, k21, k22 = n0, n1, n2
-            s0, s1, s2 = e2 * y0 + p1 * n0, e2 * y1 + p1 * n1, e2z * y2 + p1z * n2
-        elif stage == 3:  # N(b) and c
-            k30, k31, k32 = n0, n1, n2
-            s0 = e2 * a0 + p1 * (2.0 * n0 - k10)
-            s1 = e2 * a1 + p1 * (2.0 * n1 - k11)
-            s2 = e2z * a2 + p1z * (2.0 * n2 - k12)
-        else:  # N(c)
-            k40, k41, k42 = n0, n1, n2
-    X[0] = e * y0 + fu * k10 + fab * (k20 + k30) + fc * k40
-    X[1] = e * y1 + fu * k11 + fab * (k21 + k31) + fc * k41
-    X[2] = ez * y2 + fuz * k12 + fabz * (k22 + k32) + fcz * k42
-    X[1] = rate_from_momentum(X[1], X[2], P)
+def _axis_inputs(ctx, t):
+    """(Δ,) at t: the disturbance torque."""
+    return (_signals_at(False, ctx[1], t)[3],)
 
 
 @njit(cache=True, inline="always")
-def etd_first_stage(W, n, h):
-    """The ETD weights of each state and the stage-2 state a (rates at Y in W[_F])."""
-    for i in range(n):
-        _etd_weights(W, i, h)
-        W[_K1, i] = W[_F, i] + W[_L0, i] * W[_Y, i]
-        W[_A, i] = W[_E2, i] * W[_Y, i] + W[_P1, i] * W[_K1, i]
-        W[_XS, i] = W[_A, i]
+def _axis_load(ctx, X, aux):
+    """Y = (θ, p, z) from X = (θ, ω, z)."""
+    return X[0], momentum(X[1], X[2], ctx[0]), X[2]
 
 
 @njit(cache=True, inline="always")
-def etd_stage(W, n, stage, X):
-    """With the rates of stage ``stage`` (2, 3, 4) in W[_F]: the next stage state, or the
-    new state in X[:n] after stage 4 (in Y's variables: momenta where the rates are)."""
-    for i in range(n):
-        slope = W[_F, i] + W[_L0, i] * W[_XS, i]
-        if stage == 2:
-            W[_K2, i] = slope
-            W[_XS, i] = W[_E2, i] * W[_Y, i] + W[_P1, i] * slope
-        elif stage == 3:
-            W[_K3, i] = slope
-            W[_XS, i] = W[_E2, i] * W[_A, i] + W[_P1, i] * (2.0 * slope - W[_K1, i])
-        else:
-            X[i] = (W[_E, i] * W[_Y, i] + W[_FU, i] * W[_K1, i]
-                    + W[_FAB, i] * (W[_K2, i] + W[_K3, i]) + W[_FC, i] * slope)
+def _axis_prepare(ctx, y):
+    """Nothing to compute once per stage."""
+    return 0.0
+
+
+@njit(cache=True, inline="always")
+def _axis_rates(ctx, y, aux, sig, u):
+    """(θ', p', z'), L0 = (0, 0, a), and (F_f,) at Y under U = u (θ is not read: the rates
+    do not depend on it)."""
+    P = ctx[0]
+    omega = rate_from_momentum(y[1], y[2], P)
+    dp, dz, ff, a = momentum_rates(y[2], omega, u, sig[0], P)
+    return (omega, dp, dz), (0.0, 0.0, a), (ff,)
+
+
+@njit(cache=True, inline="always")
+def _axis_store(ctx, X, x):
+    """X = (θ, ω, z) from Y's variables x."""
+    X[0], X[1], X[2] = x[0], x[1], x[2]
+    X[1] = rate_from_momentum(X[1], X[2], ctx[0])
+    return 0.0
+
+
+@njit(cache=True, inline="always")
+def _plant_start(X, t, u, ctx, t_sig, sig):
+    """Stage 1 of the rig's plant step (:func:`eots.sim.etdrk4.plant_start`)."""
+    return etd.plant_start(_axis_inputs, _axis_load, _axis_rates, ctx, X, 0.0, t, u, t_sig,
+                           sig)
+
+
+@njit(cache=True, inline="always")
+def _plant_advance(X, t, h, start, u, ctx):
+    """Stages 2–4 of the rig's plant step (:func:`eots.sim.etdrk4.plant_advance`);
+    returns (t + h, the inputs at t + h)."""
+    _, t_sig, sig = etd.plant_advance(_axis_inputs, _axis_prepare, _axis_rates, _axis_store,
+                                      ctx, X, t, h, start, u)
+    return t_sig, sig
 
 
 @njit(cache=True, _nrt=False, error_model="numpy")
@@ -438,17 +299,18 @@ def _clamp(cp, X, xc):
 
 
 @njit(cache=True, error_model="numpy")
-def advance_sample(X, t, h, substeps, u, P, signals, W, out, max_rate):
+def advance_sample(X, t, h, substeps, u, P, signals, max_rate):
     """The rig's plant (θ, ω, z) in X over one sample from t: ``substeps`` plant steps
-    of h with U = u held, the same steps as :func:`run_rig`'s (``_start_plant``,
-    ``_advance_plant``, then the divergence check). ``W`` and ``out`` are the caller's
-    work arrays, kept from sample to sample (W holds the last Δ for the next step).
-    Returns (status, the time reached): for a sample loop outside the engine, such as
-    the SIL harness of eots.codegen."""
+    of h with U = u held, the same steps as :func:`run_rig`'s (:func:`_plant_start`,
+    :func:`_plant_advance`, then the divergence check). Returns (status, the time
+    reached): for a sample loop outside the engine, such as the SIL harness of
+    eots.codegen."""
+    ctx = (P, signals)
+    t_sig, sig = math.nan, _axis_inputs(ctx, t)
     for j in range(substeps):
         tj = t + j * h
-        _start_plant(X, tj, u, P, signals, W, out)
-        _advance_plant(X, tj, h, u, P, signals, W)
+        start = _plant_start(X, tj, u, ctx, t_sig, sig)
+        t_sig, sig = _plant_advance(X, tj, h, start, u, ctx)
         status = _check(X, max_rate)
         if status != OK:
             return status, tj + h
@@ -464,7 +326,7 @@ def run_ideal(X, P, cp, signals, steps, logs, acc):
     room for the row."""
     n_ctrl = X.size - N_PLANT
     return _ideal_loop(X, P, cp, signals, steps, logs, acc,
-                       np.zeros((_W_ROWS, X.size)), np.zeros(n_ctrl), np.zeros(n_ctrl),
+                       np.zeros((etd.ROWS, X.size)), np.zeros(n_ctrl), np.zeros(n_ctrl),
                        np.zeros(n_ctrl), np.zeros(_OUT_SIZE))
 
 
@@ -530,15 +392,13 @@ def run_rig(X, P, cp, signals, steps, rig, logs, acc):
     """Sampled controller with ZOH (rig mode). Returns (rows logged, status, failure time);
     ``acc`` as for :func:`run_ideal`."""
     n_ctrl = X.size - N_PLANT
-    return _rig_loop(X, P, cp, signals, steps, rig, logs, acc,
-                     np.zeros((_W_ROWS, N_PLANT)), np.zeros(N_PLANT), np.zeros(n_ctrl),
+    return _rig_loop(X, P, cp, signals, steps, rig, logs, acc, np.zeros(N_PLANT), np.zeros(n_ctrl),
                      np.zeros(n_ctrl), np.zeros(n_ctrl), np.zeros(n_ctrl),
                      np.zeros(MEMORY), np.zeros(_OUT_SIZE))
 
 
 @njit(cache=True, _nrt=False, error_model="numpy")
-def _rig_loop(X, P, cp, signals, steps, rig, logs, acc, W, Xp, xc, xlog, dxc, rlc,
-              est, out):
+def _rig_loop(X, P, cp, signals, steps, rig, logs, acc, Xp, xc, xlog, dxc, rlc, est, out):
     """The sample loop of :func:`run_rig` over its preallocated work arrays: ``xc`` the
     controller states (advanced once per sample), ``xlog`` the states the held U was
     computed from, ``est`` the rate estimator's memory. ``steps.count`` is the number of
@@ -550,6 +410,8 @@ def _rig_loop(X, P, cp, signals, steps, rig, logs, acc, W, Xp, xc, xlog, dxc, rl
     ts, substeps, resolution = rig.ts, rig.substeps, rig.resolution
     h = ts / substeps
     rkind, rp, rtab = signals.ref_kind, signals.ref_params, signals.ref_table
+    ctx = (P, signals)
+    t_sig, sig = math.nan, _axis_inputs(ctx, 0.0)  # the inputs of the last stage (none yet)
     u_apply = 0.0  # voltage applied over the current interval
     u_pending = 0.0  # computed, waiting one sample (computation_delay)
     row = 0
@@ -575,10 +437,11 @@ def _rig_loop(X, P, cp, signals, steps, rig, logs, acc, W, Xp, xc, xlog, dxc, rl
         out[3], out[4] = s, f_hat
         for j in range(substeps):
             tj = t + j * h
-            _start_plant(Xp, tj, u_apply, P, signals, W, out)
+            start = _plant_start(Xp, tj, u_apply, ctx, t_sig, sig)
             on_grid = step % steps.log_every == 0
             logging = on_grid and row < logs.shape[1]
             if logging or (on_grid and acc.size > 0):
+                out[0], out[1], out[2] = u_apply, start[4][0], start[3][0]
                 if j == 0:  # tj is t: the sample's reference
                     out[5], out[6], out[7] = yd, yd1, yd2
                 else:
@@ -588,7 +451,7 @@ def _rig_loop(X, P, cp, signals, steps, rig, logs, acc, W, Xp, xc, xlog, dxc, rl
             if logging:
                 _log(logs, row, tj, Xp, xlog, out, angle, rate)
                 row += 1
-            _advance_plant(Xp, tj, h, u_apply, P, signals, W)
+            t_sig, sig = _plant_advance(Xp, tj, h, start, u_apply, ctx)
             step += 1
             status = _check(Xp, steps.max_rate)
             if status != OK:
@@ -631,7 +494,7 @@ def _batch_ideal_run(i, X, batch, logs, acc, rows, status, t_end):
     cp, signals, steps = _run_inputs(batch, i)
     rows[i], status[i], t_end[i] = _ideal_loop(
         X[i], batch.plants[i], cp, signals, steps, logs[i], acc[i:i + 1],
-        np.zeros((_W_ROWS, X.shape[1])), np.zeros(n_ctrl), np.zeros(n_ctrl),
+        np.zeros((etd.ROWS, X.shape[1])), np.zeros(n_ctrl), np.zeros(n_ctrl),
         np.zeros(n_ctrl), np.zeros(_OUT_SIZE))
 
 
@@ -644,7 +507,7 @@ def _batch_rig_run(i, X, batch, rig, logs, acc, rows, status, t_end):
                       rig.est_kind[i], _part(rig.est_params, i), rig.delay[i])
     rows[i], status[i], t_end[i] = _rig_loop(
         X[i], batch.plants[i], cp, signals, steps, rig_i, logs[i], acc[i:i + 1],
-        np.zeros((_W_ROWS, N_PLANT)), np.zeros(N_PLANT), np.zeros(n_ctrl),
+        np.zeros(N_PLANT), np.zeros(n_ctrl),
         np.zeros(n_ctrl), np.zeros(n_ctrl), np.zeros(n_ctrl),
         np.zeros(MEMORY), np.zeros(_OUT_SIZE))
 

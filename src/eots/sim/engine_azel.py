@@ -48,12 +48,8 @@ from eots.model.gimbal import (
     los_error_sc,
     los_rates_sc,
 )
+from eots.sim import etdrk4 as etd
 from eots.sim.engine import (
-    _F,
-    _RL,
-    _W_ROWS,
-    _XS,
-    _Y,
     INTERRUPTED,
     NONFINITE,
     OK,
@@ -61,10 +57,6 @@ from eots.sim.engine import (
     STOP_EVERY_STEPS,
     TOO_FAST,
     _law,
-    _stage_time,
-    _weights,
-    etd_first_stage,
-    etd_stage,
     sample_update,
 )
 from eots.sim.rate_estimators import MEMORY, estimate_rate
@@ -88,7 +80,6 @@ N_SHARED, N_AXIS = len(AZEL_SHARED_COLUMNS), len(AXIS_COLUMNS)
 # per-axis out = [U, F_f, Δ, s, F̂, yd, yd', yd'', inertial rate]; shared = base ω, ω'
 _AXIS_OUT, _SHARED_OUT = 9, 6
 RATE_ENCODER, RATE_GYRO, RATE_BLEND = 0, 1, 2
-_MEMO_SIZE = 10  # [t, 1.0 once set, Δa, Δe, base ω, ω'] (:func:`_rig_signals`)
 
 
 @njit(cache=True, inline="always")
@@ -145,15 +136,6 @@ def _azel_signals_at(signals, base, t):
 
 
 @njit(cache=True, inline="always")
-def _plant_signals(signals, base, t):
-    """:func:`_azel_signals_at` for the plant alone (rig mode): Δ and the base motion,
-    the references left at 0 (the sample loop evaluates them)."""
-    return ((0.0, 0.0, 0.0, disturbance_at(signals.az.dist_params, signals.az.dist_table, t)),
-            (0.0, 0.0, 0.0, disturbance_at(signals.el.dist_params, signals.el.dist_table, t)),
-            _base_at(base, t))
-
-
-@njit(cache=True, inline="always")
 def _azel_kinematics(plant, trig, y, base):
     """(θa', θe', the two gyros' rates, dJ_a/dθe) at the plant states y (a 12-tuple in Y's
     variables, momenta for the rates; eq. G10) under the base rates ``base``."""
@@ -205,12 +187,13 @@ def _state_row(W, r):
 
 @njit(cache=True, inline="always")
 def _azel_rates(W, log, plant, cps, at, trig, xca, xce, dxc, rlc, out_a, out_e, out_s):
-    """W[_F] = Y', W[_RL] = relaxation rates at Y = W[_XS] in ideal mode (both laws inside),
-    with ``at`` the signals and base motion (:func:`_azel_signals_at`) and ``trig`` the sines
-    and cosines of θa = W[_XS, 0], θe = W[_XS, 1]; the values a row logs into out_a,
-    out_e, out_s if ``log``. W[_RL, 0:12] but the bristles' stay 0 from the allocation."""
+    """W[etd.F] = Y', W[etd.RL] = relaxation rates at Y = W[etd.XS] in ideal mode (both laws
+    inside), with ``at`` the signals and base motion (:func:`_azel_signals_at`) and
+    ``trig`` the sines and cosines of θa = W[etd.XS, 0], θe = W[etd.XS, 1]; the values a
+    row logs into out_a, out_e, out_s if ``log``. W[etd.RL, 0:12] but the bristles' stay 0
+    from the allocation."""
     sig_a, sig_e, base = at
-    y = _state_row(W, _XS)
+    y = _state_row(W, etd.XS)
     kin = _azel_kinematics(plant, trig, y, base)
     g_a, g_e = kin[2], kin[3]
     ang_a, ang_e = y[6], y[7]
@@ -229,8 +212,8 @@ def _azel_rates(W, log, plant, cps, at, trig, xca, xce, dxc, rlc, out_a, out_e, 
             ue, s_e, f_e = u, s_k, f_k
     dy, aa, ae, ffa, ffe = _azel_dynamics(plant, trig, y, kin, ua, ue, sig_a[3], sig_e[3], base)
     for i in range(N_AZEL):
-        W[_F, i] = dy[i]
-    W[_RL, 4], W[_RL, 5] = aa, ae
+        W[etd.F, i] = dy[i]
+    W[etd.RL, 4], W[etd.RL, 5] = aa, ae
     if log:
         _log_values(out_a, out_e, out_s, at, (ua, ue), (ffa, ffe), (g_a, g_e), (s_a, s_e),
                     (f_a, f_e))
@@ -246,14 +229,14 @@ def _rates_from_momenta(X, trig, plant):
 
 @njit(cache=True, inline="always")
 def _azel_load_start(X, trig, plant, W):
-    """Stage 1's state: Y = X with the momenta for the rates, into W[_Y] and W[_XS]."""
+    """Stage 1's state: Y = X with the momenta for the rates, into W[etd.Y] and W[etd.XS]."""
     ja, je, _ = inertia_sc(trig[2], trig[3], plant.gimbal)
     for i in range(X.size):
-        W[_Y, i] = X[i]
-    W[_Y, 2] = ja * X[2] + plant.az.mu * plant.az.sigma1 * X[4]
-    W[_Y, 3] = je * X[3] + plant.el.mu * plant.el.sigma1 * X[5]
+        W[etd.Y, i] = X[i]
+    W[etd.Y, 2] = ja * X[2] + plant.az.mu * plant.az.sigma1 * X[4]
+    W[etd.Y, 3] = je * X[3] + plant.el.mu * plant.el.sigma1 * X[5]
     for i in range(X.size):
-        W[_XS, i] = W[_Y, i]
+        W[etd.XS, i] = W[etd.Y, i]
 
 
 _NO_SIGNALS = ((0.0, 0.0, 0.0, 0.0), (0.0, 0.0, 0.0, 0.0), (0.0, 0.0, 0.0, 0.0, 0.0, 0.0))
@@ -276,9 +259,9 @@ def _azel_step(X, trig, t, h, last, log, row, logs, plant, cps, signals, W, xca,
             tr = trig
         else:
             if stage == 2:
-                etd_first_stage(W, n, h)
-            tr = _azel_trig(W[_XS, 0], W[_XS, 1])
-        ts = _stage_time(stage, t, h)
+                etd.first_stage(W, n, h)
+            tr = _azel_trig(W[etd.XS, 0], W[etd.XS, 1])
+        ts = etd.stage_time(stage, t, h)
         if ts != t_sig:  # one call site: the references are compiled once too
             t_sig, at = ts, _azel_signals_at(signals, plant.base, ts)
         _azel_rates(W, log and stage == 1, plant, cps, at, tr, xca, xce, dxc, rlc, out_a,
@@ -287,7 +270,7 @@ def _azel_step(X, trig, t, h, last, log, row, logs, plant, cps, signals, W, xca,
             meas[0], meas[1], meas[2], meas[3] = X[6], out_a[8], X[7], out_e[8]
             _azel_log(logs, row, t, X, trig, xca, xce, out_a, out_e, out_s, meas)
         if stage > 1:
-            etd_stage(W, n, stage, X)
+            etd.stage(W, n, stage, X)
     if last < 4:
         return trig, t_sig, at
     trig = _azel_trig(X[0], X[1])
@@ -295,116 +278,69 @@ def _azel_step(X, trig, t, h, last, log, row, logs, plant, cps, signals, W, xca,
     return trig, t_sig, at
 
 
-# Rig mode: X is the plant's 12 states alone and U is held, so a step is the same ETDRK4
-# arithmetic as _azel_step (bit for bit) done on 12-tuples instead of W's rows: the
-# stage chain stays in registers (the one-axis engine's _start_plant and
-# _advance_plant; docs/gimbal.md §10). Only the bristles relax (L0 = a_a, a_e); the ten
-# other states step by classical RK4, whose ETD weights are (1, 1, h/2, h/6, h/3, h/6).
+# The gimbal's plant (the 12 states alone) as an instance of etdrk4's plant interface,
+# for the rig mode's plant step on tuples (U held); ctx = (plant, signals). Only the
+# bristles relax (L0 = a_a, a_e); the ten other states step by classical RK4. The sines
+# and cosines of θa, θe are the interface's per-stage values (``prepare``), and the step's
+# end hands those of the new angles to the next step's start (docs/gimbal.md §10).
 @njit(cache=True, inline="always")
-def _lin(a, x, b, y):
-    """a∘x + b∘y, elementwise, for 12-tuples."""
-    return (a[0] * x[0] + b[0] * y[0], a[1] * x[1] + b[1] * y[1], a[2] * x[2] + b[2] * y[2],
-            a[3] * x[3] + b[3] * y[3], a[4] * x[4] + b[4] * y[4], a[5] * x[5] + b[5] * y[5],
-            a[6] * x[6] + b[6] * y[6], a[7] * x[7] + b[7] * y[7], a[8] * x[8] + b[8] * y[8],
-            a[9] * x[9] + b[9] * y[9], a[10] * x[10] + b[10] * y[10],
-            a[11] * x[11] + b[11] * y[11])
-
-
-@njit(cache=True, inline="always")
-def _slope(f, a_a, a_e, y):
-    """N = Y' + L0∘Y, the ETD slope, for L0 = a_a, a_e on the bristles and 0 elsewhere:
-    there N is Y' itself (what f + 0.0·y gives for a finite y, but for the sign of a zero)."""
-    return (f[0], f[1], f[2], f[3], f[4] + a_a * y[4], f[5] + a_e * y[5], f[6], f[7], f[8],
-            f[9], f[10], f[11])
+def _gimbal_inputs(ctx, t):
+    """(Δa, Δe, ωx, ωy, ωz, ωx', ωy', ωz') at t: the disturbance torques and the base."""
+    plant, signals = ctx
+    wx, wy, wz, wxd, wyd, wzd = _base_at(plant.base, t)
+    return (disturbance_at(signals.az.dist_params, signals.az.dist_table, t),
+            disturbance_at(signals.el.dist_params, signals.el.dist_table, t),
+            wx, wy, wz, wxd, wyd, wzd)
 
 
 @njit(cache=True, inline="always")
-def _spread(v, v_a, v_e):
-    """The 12-tuple of one value per state: v_a, v_e for the bristles z_a, z_e, v elsewhere."""
-    return v, v, v, v, v_a, v_e, v, v, v, v, v, v
-
-
-@njit(cache=True, inline="always")
-def _rig_signals(memo, signals, base, t):
-    """:func:`_plant_signals` (Δ and the base motion; no reference), taken
-    from ``memo`` = [t, 1.0 once set, Δa, Δe, base…] when the step before ended at this
-    very t (the same numbers)."""
-    if memo[1] == 1.0 and memo[0] == t:
-        return ((0.0, 0.0, 0.0, memo[2]), (0.0, 0.0, 0.0, memo[3]),
-                (memo[4], memo[5], memo[6], memo[7], memo[8], memo[9]))
-    return _plant_signals(signals, base, t)
-
-
-@njit(cache=True, inline="always")
-def _keep_signals(memo, t, at):
-    """Store the stage-4 signals ``at`` of time t for :func:`_rig_signals`."""
-    memo[0], memo[1], memo[2], memo[3] = t, 1.0, at[0][3], at[1][3]
-    for i in range(6):
-        memo[4 + i] = at[2][i]
-
-
-@njit(cache=True, inline="always")
-def _azel_plant_rates(plant, y, trig, ua, ue, at):
-    """(Y', a_a, a_e, F_a, F_e, the gyros' rates) of the plant alone at the 12-tuple y
-    (``trig``: :func:`_azel_trig` of y[0], y[1])."""
-    kin = _azel_kinematics(plant, trig, y, at[2])
-    dy, aa, ae, ffa, ffe = _azel_dynamics(plant, trig, y, kin, ua, ue, at[0][3], at[1][3],
-                                          at[2])
-    return dy, aa, ae, ffa, ffe, kin[2], kin[3]
-
-
-@njit(cache=True, inline="always")
-def _azel_start_plant(X, trig, t, log, ua, ue, plant, signals, memo, out_a, out_e, out_s):
-    """Stage 1 of :func:`_azel_step` in rig mode: (Y, Y', a_a, a_e) at t for
-    :func:`_azel_advance_plant`, the values a row logs into out if ``log``."""
+def _gimbal_load(ctx, X, trig):
+    """Y from X: the momenta for the rates, at θe (``trig`` of X[0], X[1])."""
+    plant = ctx[0]
     ja, je, _ = inertia_sc(trig[2], trig[3], plant.gimbal)
-    y = (X[0], X[1], ja * X[2] + plant.az.mu * plant.az.sigma1 * X[4],
-         je * X[3] + plant.el.mu * plant.el.sigma1 * X[5], X[4], X[5], X[6], X[7], X[8], X[9],
-         X[10], X[11])
-    at = _rig_signals(memo, signals, plant.base, t)
-    dy, aa, ae, ffa, ffe, g_a, g_e = _azel_plant_rates(plant, y, trig, ua, ue, at)
-    if log:
-        _log_values(out_a, out_e, out_s, at, (ua, ue), (ffa, ffe), (g_a, g_e), (0.0, 0.0),
-                    (0.0, 0.0))
-    return y, dy, aa, ae
+    return (X[0], X[1], ja * X[2] + plant.az.mu * plant.az.sigma1 * X[4],
+            je * X[3] + plant.el.mu * plant.el.sigma1 * X[5], X[4], X[5], X[6], X[7], X[8],
+            X[9], X[10], X[11])
 
 
 @njit(cache=True, inline="always")
-def _azel_advance_plant(X, t, h, start, ua, ue, plant, signals, memo):
-    """Stages 2–4 of :func:`_azel_step` in rig mode from ``start``
-    (:func:`_azel_start_plant`): the new state into X, the stage-4 signals into ``memo``.
-    Returns :func:`_azel_trig` of the new angles."""
-    y, f, aa, ae = start
-    e, e2, p1, fu, fab, fc = _weights(0.0, h)
-    ea, e2a, p1a, fua, faba, fca = _weights(aa, h)
-    ee, e2e, p1e, fue, fabe, fce = _weights(ae, h)
-    one, E2, P1 = _spread(1.0, 1.0, 1.0), _spread(e2, e2a, e2e), _spread(p1, p1a, p1e)
-    k1 = _slope(f, aa, ae, y)
-    a = _lin(E2, y, P1, k1)
-    stage_y, k2, k3, k4 = a, k1, k1, k1
-    at = _NO_SIGNALS
-    for stage in range(2, 5):  # one call site of the plant: compiled once (see _stages)
-        if stage != 3:  # stages 2 and 3 share t + h/2
-            at = _plant_signals(signals, plant.base, t + 0.5 * h if stage == 2 else t + h)
-        if stage == 4:
-            _keep_signals(memo, t + h, at)
-        k = _slope(_azel_plant_rates(plant, stage_y, _azel_trig(stage_y[0], stage_y[1]), ua,
-                                     ue, at)[0], aa, ae, stage_y)
-        if stage == 2:
-            k2, stage_y = k, _lin(E2, y, P1, k)  # b
-        elif stage == 3:  # c
-            k3, stage_y = k, _lin(E2, a, P1, _lin(_spread(2.0, 2.0, 2.0), k,
-                                                 _spread(-1.0, -1.0, -1.0), k1))
-        else:
-            k4 = k
-    x = _lin(_spread(e, ea, ee), y, _spread(fu, fua, fue), k1)
-    x = _lin(one, x, _spread(fab, faba, fabe), _lin(one, k2, one, k3))
-    x = _lin(one, x, _spread(fc, fca, fce), k4)
+def _gimbal_prepare(ctx, y):
+    """The sines and cosines of a stage's angles, for every gimbal kernel."""
+    return _azel_trig(y[0], y[1])
+
+
+@njit(cache=True, inline="always")
+def _gimbal_rates(ctx, y, trig, sig, u):
+    """(Y', L0, (F_a, F_e, the gyros' rates)) at the 12-tuple y under U = u = (ua, ue)."""
+    plant = ctx[0]
+    base = (sig[2], sig[3], sig[4], sig[5], sig[6], sig[7])
+    kin = _azel_kinematics(plant, trig, y, base)
+    dy, aa, ae, ffa, ffe = _azel_dynamics(plant, trig, y, kin, u[0], u[1], sig[0], sig[1],
+                                          base)
+    return (dy, (0.0, 0.0, 0.0, 0.0, aa, ae, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
+            (ffa, ffe, kin[2], kin[3]))
+
+
+@njit(cache=True, inline="always")
+def _gimbal_store(ctx, X, x):
+    """X from Y's variables x: the rates back from the momenta at the new θe; returns the
+    new angles' sines and cosines."""
     for i in range(N_AZEL):
         X[i] = x[i]
     trig = _azel_trig(X[0], X[1])
-    _rates_from_momenta(X, trig, plant)
+    _rates_from_momenta(X, trig, ctx[0])
     return trig
+
+
+@njit(cache=True, inline="always")
+def _rig_log_values(out_a, out_e, out_s, u, start):
+    """The values a logged row takes from the plant step's start (:func:`_log_values`; the
+    references and the controllers' values are the sample loop's)."""
+    _, _, _, sig, extra = start
+    at = ((0.0, 0.0, 0.0, sig[0]), (0.0, 0.0, 0.0, sig[1]),
+          (sig[2], sig[3], sig[4], sig[5], sig[6], sig[7]))
+    _log_values(out_a, out_e, out_s, at, u, (extra[0], extra[1]), (extra[2], extra[3]),
+                (0.0, 0.0), (0.0, 0.0))
 
 
 @njit(cache=True, _nrt=False, error_model="numpy")
@@ -461,7 +397,7 @@ def _azel_clamp(cps, X, xa, xe):
 def run_azel_ideal(X, plant, cps, signals, steps, logs):
     """Both continuous controllers (ideal mode). Returns (rows, status, time reached)."""
     n = (X.size - N_AZEL) // 2
-    return _azel_ideal_loop(X, plant, cps, signals, steps, logs, np.zeros((_W_ROWS, X.size)),
+    return _azel_ideal_loop(X, plant, cps, signals, steps, logs, np.zeros((etd.ROWS, X.size)),
                             np.zeros(n), np.zeros(n), np.zeros(n),
                             np.zeros(n), np.zeros(_AXIS_OUT), np.zeros(_AXIS_OUT),
                             np.zeros(_SHARED_OUT), np.zeros(4))
@@ -540,7 +476,7 @@ def run_azel_rig(X, plant, cps, signals, steps, rig_a, rig_e, sensors, logs):
     """Both controllers sampled with ZOH (rig mode). Returns (rows, status, failure time)."""
     n = (X.size - N_AZEL) // 2
     return _azel_rig_loop(X, plant, cps, signals, steps, rig_a, rig_e, sensors, logs,
-                          np.zeros(_MEMO_SIZE), np.zeros(N_AZEL),
+                          np.zeros(N_AZEL),
                           np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n),
                           np.zeros(n), np.zeros(MEMORY), np.zeros(MEMORY), np.zeros(_AXIS_OUT),
                           np.zeros(_AXIS_OUT), np.zeros(_SHARED_OUT), np.zeros(4), np.zeros(4),
@@ -548,7 +484,7 @@ def run_azel_rig(X, plant, cps, signals, steps, rig_a, rig_e, sensors, logs):
 
 
 @njit(cache=True, _nrt=False, error_model="numpy")
-def _azel_rig_loop(X, plant, cps, signals, steps, rig_a, rig_e, sensors, logs, memo, Xp,
+def _azel_rig_loop(X, plant, cps, signals, steps, rig_a, rig_e, sensors, logs, Xp,
                    xa, xe, la, le, dxc, rlc, est_a, est_e, out_a, out_e, out_s, meas,
                    gyro_state, u_pending):
     n = xa.size
@@ -567,6 +503,8 @@ def _azel_rig_loop(X, plant, cps, signals, steps, rig_a, rig_e, sensors, logs, m
     t_end = steps.count * ts
     tracker = plant.tracker != 0.0
     trig = _azel_trig(Xp[0], Xp[1])
+    ctx = (plant, signals)
+    t_sig, sig = math.nan, _gimbal_inputs(ctx, 0.0)  # the inputs of the last stage (none yet)
     for k in range(steps.count):
         t = k * ts
         wx, wy, wz, _, _, _ = _base_at(plant.base, t)
@@ -595,9 +533,10 @@ def _azel_rig_loop(X, plant, cps, signals, steps, rig_a, rig_e, sensors, logs, m
         for j in range(substeps):
             tj = t + j * h
             logging = step % steps.log_every == 0 and row < logs.shape[1]
-            start = _azel_start_plant(Xp, trig, tj, logging, ua, ue, plant, signals, memo,
-                                      out_a, out_e, out_s)
+            start = etd.plant_start(_gimbal_inputs, _gimbal_load, _gimbal_rates, ctx, Xp, trig,
+                                    tj, (ua, ue), t_sig, sig)
             if logging:
+                _rig_log_values(out_a, out_e, out_s, (ua, ue), start)
                 out_a[3], out_a[4], out_e[3], out_e[4] = s_a, f_a, s_e, f_e
                 if j == 0:  # tj is t: the sample's references
                     out_a[5], out_a[6], out_a[7] = yda, yda1, yda2
@@ -609,7 +548,8 @@ def _azel_rig_loop(X, plant, cps, signals, steps, rig_a, rig_e, sensors, logs, m
                                                                 se.ref_table, tj)
                 _azel_log(logs, row, tj, Xp, trig, la, le, out_a, out_e, out_s, meas)
                 row += 1
-            trig = _azel_advance_plant(Xp, tj, h, start, ua, ue, plant, signals, memo)
+            trig, t_sig, sig = etd.plant_advance(_gimbal_inputs, _gimbal_prepare, _gimbal_rates,
+                                                 _gimbal_store, ctx, Xp, tj, h, start, (ua, ue))
             step += 1
             status = _azel_check(Xp, steps.max_rate)
             if status != OK:

@@ -61,9 +61,8 @@ def _plant_step() -> None:
     from eots.sim.packing import pack
 
     k = pack(_scenario("sine"))
-    X, W = np.zeros(engine.N_PLANT), np.zeros((engine._W_ROWS, engine.N_PLANT))
-    engine.advance_sample(X, 0.0, 1e-4, 10, 0.0, k.plant, k.signals, W,
-                          np.zeros(engine._OUT_SIZE), 1.0)
+    engine.advance_sample(np.zeros(engine.N_PLANT), 0.0, 1e-4, 10, 0.0, k.plant, k.signals,
+                          1.0)
 
 
 #: (what, how): each compiles one part of the engine
