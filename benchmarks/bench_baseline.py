@@ -33,7 +33,8 @@ CASES = {"sim-sine ideal nftsm 60 s": ("sim-sine", "nftsm", {}),
          "sim-sine ideal pid 60 s": ("sim-sine", "pid", {}),
          "sim-sine ideal pid h = 1 ms 60 s": ("sim-sine", "pid", {"solver": {"step": "1 ms"}}),
          "sine rig nftsm 60 s": ("sine", "nftsm", {}),
-         "multisine rig aibsm 60 s": ("multisine", "aibsm", {})}
+         "multisine rig aibsm 60 s": ("multisine", "aibsm", {}),
+         "stab-ship rig aibsm 60 s (two axes)": ("stab-ship", "aibsm", {})}
 SINGLE_RIG = "sine rig nftsm 60 s"
 TWO_AXIS = "stab-ship rig nftsm 60 s (two axes)"
 MAX_SLOWDOWN = 1.05

@@ -5,7 +5,7 @@ Times ``eots.sim.engine.run_rig`` on a preset (default ``sine`` with NFTSM: 60 s
 packing and Result, and prints the median wall and CPU (thread) time, CPU ns per plant
 step, the load average, and a digest of the logs and final state (equal digests:
 bit-identical runs), and the CPU time of the same number of plant steps alone under a
-U = 0 (``_start`` and ``_advance`` in a bare loop: no controller, log or checks; the
+U = 0 (``engine.advance_sample`` over them: no controller, log or checks; the
 axis stays in presliding under the disturbance, a different regime from the run).
 With ``--against DIR`` (a folder holding another commit's ``eots`` package, e.g. from
 ``git archive``) it times that engine too (repeatable), each in a subprocess of the same
@@ -62,18 +62,14 @@ for _ in range(runs):
     cpus.append(time.thread_time() - c)
     times.append(time.perf_counter() - t)
 # the plant alone at U = 0 (presliding under the disturbance: no controller, log, check)
-from numba import njit
-@njit(error_model="numpy")
-def plant_loop(X, P, cp, signals, W, xc, dxc, rlc, out, tmp, h, n, u):
-    for k in range(n):
-        t = k * h
-        mod._start(X, t, False, u, P, cp, signals, W, xc, dxc, rlc, out)
-        mod._advance(X, t, h, False, u, P, cp, signals, W, xc, dxc, rlc, tmp)
-    return X[0]
 def plant():
-    W = np.zeros((mod._W_ROWS, N_PLANT)); work = [np.zeros(k.state0.size) for _ in range(3)]
-    return plant_loop(np.zeros(N_PLANT), k.plant, k.controller, k.signals, W, *work,
-                      np.zeros(mod._OUT_SIZE), np.zeros(mod._OUT_SIZE), h, n * substeps, 0.0)
+    X = np.zeros(N_PLANT)
+    try:
+        engine.advance_sample(X, 0.0, h, n * substeps, 0.0, k.plant, k.signals, math.inf)
+    except TypeError:  # engines before the plant interface: the work arrays as arguments
+        engine.advance_sample(X, 0.0, h, n * substeps, 0.0, k.plant, k.signals,
+                              np.zeros((15, N_PLANT)), np.zeros(8), math.inf)
+    return X[0]
 plant()
 plant_cpus = []
 for _ in range(runs):

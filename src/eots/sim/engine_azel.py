@@ -24,11 +24,11 @@ cosines of θa, θe are computed once per stage for every gimbal kernel (their `
 forms), and the step's end hands those of the new angles to the next step's start; the
 tables are searched by ``waveforms.table_row`` (a linear guess on evenly spaced rows);
 the values a logged row needs are written at the logged stages only. In rig mode, where
-X is the plant's 12 states and U is held, a step runs on 12-tuples instead of W's rows
-(:func:`_azel_start_plant`, :func:`_azel_advance_plant`: the one-axis engine's
-``_start_plant`` / ``_advance_plant``), and the stage-4 signals of one step serve the
-next step's start when its time is the same number (:func:`_rig_signals`). All of it
-leaves the arithmetic, and so every result, unchanged.
+X is the plant's 12 states and U is held, the gimbal is the second instance of the plant
+interface of :mod:`eots.sim.etdrk4` (``_gimbal_*``: the one-axis plant is the first), so
+a step runs on 12-tuples instead of W's rows, and the stage-4 inputs of one step serve the
+next step's start when its time is the same number. All of it leaves the arithmetic, and
+so every result, unchanged.
 """
 
 from __future__ import annotations
