@@ -1,7 +1,7 @@
 """Does a lockstep SIMD batch pay (issue 22 item 3)? `python benchmarks/bench_lockstep.py`.
 
-A self-contained prototype of the one-axis rig plant step (``engine._plant_start``,
-``engine._plant_advance``, ``engine._check``: ETDRK4 in (θ, p, z) with z's relaxation
+A self-contained prototype of the one-axis rig plant step (``etdrk4.plant_start``,
+``etdrk4.plant_advance``, ``engine._check``: ETDRK4 in (θ, p, z) with z's relaxation
 exact, the same operations in the same order) in two layouts:
 
 - ``aos``: one run after another, each run a loop over its steps on scalars, the way
@@ -64,6 +64,7 @@ from eots.sim import engine
 from eots.sim.engine import N_LOG, N_PLANT
 from eots.sim.inputs import Signals
 from eots.sim.packing import pack, pack_rig, pack_steps
+from eots.sim.rig_sample import plant_over_sample
 from eots.sim.running_metrics import NO_MEASURES
 from eots.sim.waveforms import table_at
 
@@ -175,12 +176,12 @@ def make_kernels(exp, expm1, fastmath=False, lane_sin=False):
             for k in range(n):
                 t = k * h
                 u = useq[k] * scale[i]
-                # _plant_start
+                # plant_start
                 y0, y1, y2 = th, J * om + mu * s1 * z, z
                 delta = d_cache if dt_cache == t else disturbance(dc[i], da[i], w, ph, tt,
                                                                       col, t)
                 f0, f1, f2, lz = rates(y1, y2, u, delta, prm)
-                # _plant_advance
+                # plant_advance
                 ez, e2z, p1z, fuz, fabz, fcz = weights(lz, h)
                 k10, k11, k12 = f0 + 0.0 * y0, f1 + 0.0 * y1, f2 + lz * y2
                 a0, a1, a2 = e2 * y0 + p1 * k10, e2 * y1 + p1 * k11, e2z * y2 + p1z * k12
@@ -278,7 +279,7 @@ def make_kernels(exp, expm1, fastmath=False, lane_sin=False):
                 break
             t = k * h
             uk = useq[k]
-            for i in range(m):  # _plant_start: Y, U
+            for i in range(m):  # plant_start: Y, U
                 S[Y0 * G + i] = S[TH * G + i]
                 S[Y1 * G + i] = J * S[OM * G + i] + mu * s1 * S[Z * G + i]
                 S[Y2 * G + i] = S[Z * G + i]
@@ -402,7 +403,8 @@ def make_kernels(exp, expm1, fastmath=False, lane_sin=False):
 
 @njit(error_model="numpy")
 def engine_batch(X, P, useq, scale, dps, tables, h, n, max_rate, status):
-    """The engine's own _plant_start, _plant_advance, _check, one run after another."""
+    """The engine's own plant step (rig_sample.plant_over_sample with the one-axis plant
+    and no record), one run after another."""
     rp = np.zeros(1)
     rt = np.zeros((0, 2))
     for i in range(X.shape[0]):
@@ -414,9 +416,10 @@ def engine_batch(X, P, useq, scale, dps, tables, h, n, max_rate, status):
         for k in range(n):
             t = k * h
             u = useq[k] * scale[i]
-            start = engine._plant_start(x, t, u, ctx, t_sig, inputs)
-            t_sig, inputs = engine._plant_advance(x, t, h, start, u, ctx)
-            st = engine._check(x, max_rate)
+            st, _, _, t_sig, inputs, _, _ = plant_over_sample(
+                engine._axis_inputs, engine._axis_load, engine._axis_prepare,
+                engine._axis_rates, engine._axis_store, engine._no_record, engine._axis_check,
+                ctx, x, 0.0, t, h, 1, u, t_sig, inputs, 0, 0, 0, max_rate)
             if st != engine.OK:
                 break
         status[i] = st

@@ -58,6 +58,7 @@ from eots.sim import etdrk4 as etd
 from eots.sim.inputs import ControllerInputs, RigInputs, Signals, Steps
 from eots.sim.law_call import call_law
 from eots.sim.rate_estimators import MEMORY, estimate_rate
+from eots.sim.rig_sample import plant_over_sample
 from eots.sim.running_metrics import accumulate
 from eots.sim.waveforms import disturbance_at, reference_at, reference_sample
 
@@ -76,6 +77,7 @@ STATUS_NAMES = ("ok", "diverged", "diverged", "interrupted")
 # out = [U, F_f, Δ, s, F̂, yd, yd', yd'']
 _OUT_SIZE = 8
 _NO_SIG = (0.0, 0.0, 0.0, 0.0)  # (yd, yd', yd'', Δ) not evaluated yet (at time NaN)
+_NO_INPUTS = (0.0,)  # the plant's inputs (Δ,) not evaluated yet (at time NaN)
 
 
 @njit(cache=True, inline="always")
@@ -249,19 +251,38 @@ def _axis_store(ctx, X, x):
 
 
 @njit(cache=True, inline="always")
-def _plant_start(X, t, u, ctx, t_sig, sig):
-    """Stage 1 of the rig's plant step (:func:`eots.sim.etdrk4.plant_start`)."""
-    return etd.plant_start(_axis_inputs, _axis_load, _axis_rates, ctx, X, 0.0, t, u, t_sig,
-                           sig)
+def _axis_check(ctx, X, max_rate):
+    """:func:`_check` in the plant interface's form (:mod:`eots.sim.rig_sample`)."""
+    return _check(X, max_rate)
 
 
 @njit(cache=True, inline="always")
-def _plant_advance(X, t, h, start, u, ctx):
-    """Stages 2–4 of the rig's plant step (:func:`eots.sim.etdrk4.plant_advance`);
-    returns (t + h, the inputs at t + h)."""
-    _, t_sig, sig = etd.plant_advance(_axis_inputs, _axis_prepare, _axis_rates, _axis_store,
-                                      ctx, X, t, h, start, u)
-    return t_sig, sig
+def _no_record(rec, j, tj, X, aux, start, row, step):
+    """Nothing kept of a plant step (the SIL harness's samples)."""
+    return row
+
+
+@njit(cache=True, inline="always")
+def _rig_record(rec, j, tj, Xp, aux, start, row, step):
+    """The rig loop's record of a plant step's start (:mod:`eots.sim.rig_sample`): the
+    running measures and the logged row on the log grid. ``rec`` = (logs, acc, out,
+    xlog, log_every, the sample's measured angle and rate, U, the sample's (yd, yd',
+    yd''), the reference's kind, parameters and table)."""
+    logs, acc, out, xlog, log_every, angle, rate, u, ref, rkind, rp, rtab = rec
+    on_grid = step % log_every == 0
+    logging = on_grid and row < logs.shape[1]
+    if logging or (on_grid and acc.size > 0):
+        out[0], out[1], out[2] = u, start[4][0], start[3][0]
+        if j == 0:  # tj is t: the sample's reference
+            out[5], out[6], out[7] = ref
+        else:
+            out[5], out[6], out[7] = reference_sample(rkind, rp, rtab, tj)
+        if acc.size > 0:
+            accumulate(acc[0], tj, Xp[0] - out[5], out[0])
+    if logging:
+        _log(logs, row, tj, Xp, xlog, out, angle, rate)
+        row += 1
+    return row
 
 
 @njit(cache=True, _nrt=False, error_model="numpy")
@@ -301,20 +322,15 @@ def _clamp(cp, X, xc):
 @njit(cache=True, error_model="numpy")
 def advance_sample(X, t, h, substeps, u, P, signals, max_rate):
     """The rig's plant (θ, ω, z) in X over one sample from t: ``substeps`` plant steps
-    of h with U = u held, the same steps as :func:`run_rig`'s (:func:`_plant_start`,
-    :func:`_plant_advance`, then the divergence check). Returns (status, the time
+    of h with U = u held, the same steps as :func:`run_rig`'s
+    (:func:`eots.sim.rig_sample.plant_over_sample`). Returns (status, the time
     reached): for a sample loop outside the engine, such as the SIL harness of
     eots.codegen."""
-    ctx = (P, signals)
-    t_sig, sig = math.nan, _axis_inputs(ctx, t)
-    for j in range(substeps):
-        tj = t + j * h
-        start = _plant_start(X, tj, u, ctx, t_sig, sig)
-        t_sig, sig = _plant_advance(X, tj, h, start, u, ctx)
-        status = _check(X, max_rate)
-        if status != OK:
-            return status, tj + h
-    return OK, t + substeps * h
+    status, t_end, _, _, _, _, _ = plant_over_sample(
+        _axis_inputs, _axis_load, _axis_prepare, _axis_rates, _axis_store, _no_record,
+        _axis_check, (P, signals), X, 0.0, t, h, substeps, u, math.nan, _NO_INPUTS, 0, 0, 0,
+        max_rate)
+    return status, t_end
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
@@ -411,7 +427,7 @@ def _rig_loop(X, P, cp, signals, steps, rig, logs, acc, Xp, xc, xlog, dxc, rlc, 
     h = ts / substeps
     rkind, rp, rtab = signals.ref_kind, signals.ref_params, signals.ref_table
     ctx = (P, signals)
-    t_sig, sig = math.nan, _axis_inputs(ctx, 0.0)  # the inputs of the last stage (none yet)
+    t_sig, sig = math.nan, _NO_INPUTS  # the inputs of the last stage (none yet)
     u_apply = 0.0  # voltage applied over the current interval
     u_pending = 0.0  # computed, waiting one sample (computation_delay)
     row = 0
@@ -435,28 +451,14 @@ def _rig_loop(X, P, cp, signals, steps, rig, logs, acc, Xp, xc, xlog, dxc, rlc, 
         else:
             u_apply = u_new
         out[3], out[4] = s, f_hat
-        for j in range(substeps):
-            tj = t + j * h
-            start = _plant_start(Xp, tj, u_apply, ctx, t_sig, sig)
-            on_grid = step % steps.log_every == 0
-            logging = on_grid and row < logs.shape[1]
-            if logging or (on_grid and acc.size > 0):
-                out[0], out[1], out[2] = u_apply, start[4][0], start[3][0]
-                if j == 0:  # tj is t: the sample's reference
-                    out[5], out[6], out[7] = yd, yd1, yd2
-                else:
-                    out[5], out[6], out[7] = reference_sample(rkind, rp, rtab, tj)
-                if acc.size > 0:
-                    accumulate(acc[0], tj, Xp[0] - out[5], out[0])
-            if logging:
-                _log(logs, row, tj, Xp, xlog, out, angle, rate)
-                row += 1
-            t_sig, sig = _plant_advance(Xp, tj, h, start, u_apply, ctx)
-            step += 1
-            status = _check(Xp, steps.max_rate)
-            if status != OK:
-                t_end = tj + h
-                break
+        rec = (logs, acc, out, xlog, steps.log_every, angle, rate, u_apply, (yd, yd1, yd2),
+               rkind, rp, rtab)
+        status, t_reached, _, t_sig, sig, step, row = plant_over_sample(
+            _axis_inputs, _axis_load, _axis_prepare, _axis_rates, _axis_store, _rig_record,
+            _axis_check, ctx, Xp, 0.0, t, h, substeps, u_apply, t_sig, sig, rec, step, row,
+            steps.max_rate)
+        if status != OK:
+            t_end = t_reached
         if status == OK and k % STOP_EVERY_SAMPLES == STOP_EVERY_SAMPLES - 1 \
                 and steps.stop[0] != 0:
             status, t_end = INTERRUPTED, t + ts

@@ -60,6 +60,7 @@ from eots.sim.engine import (
     sample_update,
 )
 from eots.sim.rate_estimators import MEMORY, estimate_rate
+from eots.sim.rig_sample import plant_over_sample
 from eots.sim.waveforms import (
     disturbance_at,
     reference_at,
@@ -240,6 +241,7 @@ def _azel_load_start(X, trig, plant, W):
 
 
 _NO_SIGNALS = ((0.0, 0.0, 0.0, 0.0), (0.0, 0.0, 0.0, 0.0), (0.0, 0.0, 0.0, 0.0, 0.0, 0.0))
+_NO_INPUTS = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)  # the rig plant's, not evaluated yet
 
 
 @njit(cache=True, inline="always")
@@ -380,6 +382,35 @@ def _azel_log(logs, row, t, X, trig, xa, xe, out_a, out_e, out_s, meas):
             logs[base + N_AXIS + i, row] = x[i]
 
 
+@njit(cache=True, inline="always")
+def _gimbal_check(ctx, X, max_rate):
+    """:func:`_azel_check` in the plant interface's form (:mod:`eots.sim.rig_sample`)."""
+    return _azel_check(X, max_rate)
+
+
+@njit(cache=True, inline="always")
+def _gimbal_record(rec, j, tj, Xp, trig, start, row, step):
+    """The rig loop's record of a plant step's start (:mod:`eots.sim.rig_sample`): the
+    logged row on the log grid. ``rec`` = (logs, log_every, the states each axis's held U
+    was computed from, out_a, out_e, out_s, meas, U, (s, F̂) of both axes, both axes'
+    references at the sample, both axes' signals)."""
+    logs, log_every, la, le, out_a, out_e, out_s, meas, u, sf, ref_a, ref_e, sa, se = rec
+    if step % log_every != 0 or row >= logs.shape[1]:
+        return row
+    _rig_log_values(out_a, out_e, out_s, u, start)
+    out_a[3], out_a[4], out_e[3], out_e[4] = sf
+    if j == 0:  # tj is t: the sample's references
+        out_a[5], out_a[6], out_a[7] = ref_a
+        out_e[5], out_e[6], out_e[7] = ref_e
+    else:
+        out_a[5], out_a[6], out_a[7] = reference_sample(sa.ref_kind, sa.ref_params,
+                                                        sa.ref_table, tj)
+        out_e[5], out_e[6], out_e[7] = reference_sample(se.ref_kind, se.ref_params,
+                                                        se.ref_table, tj)
+    _azel_log(logs, row, tj, Xp, trig, la, le, out_a, out_e, out_s, meas)
+    return row + 1
+
+
 @njit(cache=True, _nrt=False, error_model="numpy")
 def _azel_clamp(cps, X, xa, xe):
     n = xa.size
@@ -504,7 +535,7 @@ def _azel_rig_loop(X, plant, cps, signals, steps, rig_a, rig_e, sensors, logs, X
     tracker = plant.tracker != 0.0
     trig = _azel_trig(Xp[0], Xp[1])
     ctx = (plant, signals)
-    t_sig, sig = math.nan, _gimbal_inputs(ctx, 0.0)  # the inputs of the last stage (none yet)
+    t_sig, sig = math.nan, _NO_INPUTS  # the inputs of the last stage (none yet)
     for k in range(steps.count):
         t = k * ts
         wx, wy, wz, _, _, _ = _base_at(plant.base, t)
@@ -530,31 +561,14 @@ def _azel_rig_loop(X, plant, cps, signals, steps, rig_a, rig_e, sensors, logs, X
             ue, u_pending[1] = u_pending[1], new_e
         else:
             ua, ue = new_a, new_e
-        for j in range(substeps):
-            tj = t + j * h
-            logging = step % steps.log_every == 0 and row < logs.shape[1]
-            start = etd.plant_start(_gimbal_inputs, _gimbal_load, _gimbal_rates, ctx, Xp, trig,
-                                    tj, (ua, ue), t_sig, sig)
-            if logging:
-                _rig_log_values(out_a, out_e, out_s, (ua, ue), start)
-                out_a[3], out_a[4], out_e[3], out_e[4] = s_a, f_a, s_e, f_e
-                if j == 0:  # tj is t: the sample's references
-                    out_a[5], out_a[6], out_a[7] = yda, yda1, yda2
-                    out_e[5], out_e[6], out_e[7] = yde, yde1, yde2
-                else:
-                    out_a[5], out_a[6], out_a[7] = reference_sample(sa.ref_kind, sa.ref_params,
-                                                                sa.ref_table, tj)
-                    out_e[5], out_e[6], out_e[7] = reference_sample(se.ref_kind, se.ref_params,
-                                                                se.ref_table, tj)
-                _azel_log(logs, row, tj, Xp, trig, la, le, out_a, out_e, out_s, meas)
-                row += 1
-            trig, t_sig, sig = etd.plant_advance(_gimbal_inputs, _gimbal_prepare, _gimbal_rates,
-                                                 _gimbal_store, ctx, Xp, tj, h, start, (ua, ue))
-            step += 1
-            status = _azel_check(Xp, steps.max_rate)
-            if status != OK:
-                t_end = tj + h
-                break
+        rec = (logs, steps.log_every, la, le, out_a, out_e, out_s, meas, (ua, ue),
+               (s_a, f_a, s_e, f_e), (yda, yda1, yda2), (yde, yde1, yde2), sa, se)
+        status, t_reached, trig, t_sig, sig, step, row = plant_over_sample(
+            _gimbal_inputs, _gimbal_load, _gimbal_prepare, _gimbal_rates, _gimbal_store,
+            _gimbal_record, _gimbal_check, ctx, Xp, trig, t, h, substeps, (ua, ue), t_sig, sig,
+            rec, step, row, steps.max_rate)
+        if status != OK:
+            t_end = t_reached
         if status == OK and k % STOP_EVERY_SAMPLES == STOP_EVERY_SAMPLES - 1 \
                 and steps.stop[0] != 0:
             status, t_end = INTERRUPTED, t + ts
