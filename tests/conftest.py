@@ -3,8 +3,8 @@ engine warmed once before any test runs."""
 
 from __future__ import annotations
 
-import fcntl
 import math
+import os
 import warnings
 
 import pytest
@@ -29,18 +29,10 @@ def swapped_axis() -> Axis:
 
 @pytest.fixture(scope="session", autouse=True)
 def warm_engine() -> None:
-    """Compile (or load) every kernel before the tests, one worker at a time: under
-    ``pytest -n 2`` the first worker compiles each kernel once and the other loads it
-    from the cache, instead of both compiling the same kernels side by side."""
-    from eots._numba_cache import cache_folder
-    from eots.sim.warm import warm
+    """Compile (or load) every kernel before the tests: under ``pytest -n 2`` the two
+    workers take the parts of the warm-up from opposite ends, each part under its own
+    lock (:func:`eots.sim.warm.warm`), so that the two cores compile different kernels
+    side by side and no kernel is compiled twice."""
+    from eots.sim.warm import warm_lane
 
-    folder = cache_folder()
-    folder.mkdir(parents=True, exist_ok=True)
-    with open(folder / ".warm.lock", "w") as lock:
-        fcntl.flock(lock, fcntl.LOCK_EX)
-        try:
-            for _ in warm():
-                pass
-        finally:
-            fcntl.flock(lock, fcntl.LOCK_UN)
+    warm_lane(int(os.environ.get("PYTEST_XDIST_WORKER", "gw0").removeprefix("gw") or 0))

@@ -9,6 +9,8 @@ plus each registered kind's law adapter. A warm cache makes each of these a load
 
 from __future__ import annotations
 
+import fcntl
+import re
 import time
 import warnings
 from collections.abc import Callable, Iterator
@@ -78,11 +80,44 @@ PARTS: tuple[tuple[str, Callable[[], None]], ...] = (
 )
 
 
-def warm() -> Iterator[tuple[str, float]]:
-    """Compile or load each of :data:`PARTS`, yielding (what, seconds) as each is done."""
+def warm(lane: int = 0) -> Iterator[tuple[str, float | None]]:
+    """Compile or load each of :data:`PARTS`, yielding (what, seconds) as each is done;
+    seconds is None for a part skipped as already done.
+
+    Each part runs under its own lock file in the cache folder and leaves a marker there
+    when done, and an odd ``lane`` takes the parts from the end: two processes warming at
+    once (``eots warm --jobs 2``, the test suite's two workers) compile different parts
+    side by side, and a part already done (by the other, or earlier into this cache
+    folder) is skipped, never compiled twice. The laws are always run (a load when
+    cached): the registered kinds can change without the cache folder changing.
+    """
+    from eots._numba_cache import cache_folder
+
+    folder = cache_folder()
+    folder.mkdir(parents=True, exist_ok=True)
+    order = list(PARTS)
+    if lane % 2:
+        order.reverse()
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        for what, how in PARTS:
-            start = time.perf_counter()
-            how()
-            yield what, time.perf_counter() - start
+        for what, how in order:
+            name = re.sub(r"[^a-z0-9]+", "-", what.lower()).strip("-")
+            with open(folder / f".warm-{name}.lock", "w") as lock:
+                fcntl.flock(lock, fcntl.LOCK_EX)
+                try:
+                    start = time.perf_counter()
+                    done = folder / f".warm-{name}.done"
+                    seconds = None
+                    if how is _laws or not done.exists():
+                        how()
+                        done.touch()
+                        seconds = time.perf_counter() - start
+                finally:
+                    fcntl.flock(lock, fcntl.LOCK_UN)
+            yield what, seconds
+
+
+def warm_lane(lane: int) -> None:
+    """All of :func:`warm` in one lane (a worker process of ``eots warm --jobs``)."""
+    for _ in warm(lane):
+        pass
