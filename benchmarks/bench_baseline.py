@@ -12,8 +12,9 @@ seconds, inside one process as much as between processes (a 30 s series of one r
 82-149 ms), so the two processes stay up and take turns run by run: each round times
 every case once on each commit, the order alternating between rounds, and the verdict
 is the median over the rounds of each case's ratio now / old, with its interquartile
-range. A two-axis 60 s rig run (``stab-ship`` at its preset step) is timed by the same
-rounds, as a ratio to the single-axis ``sine`` rig run (target ≤ 2.5×).
+range; the ratio of the two commits' fastest runs is printed beside it (the machine's slow
+phases leave the minima alone). A two-axis 60 s rig run (``stab-ship`` at its preset step)
+is timed by the same rounds, as a ratio to the single-axis ``sine`` rig run (target ≤ 2.5×).
 """
 
 from __future__ import annotations
@@ -129,13 +130,16 @@ def main() -> None:
         new.close()
     print(f"\n{args.rounds} rounds, CPU time of one run; ratio now / {args.commit}: median over "
           f"the rounds and its quartiles (target ≤ {MAX_SLOWDOWN:g})")
-    print(f"{'case':40s} {args.commit:>10s} {'now':>10s} {'ratio':>7s} {'q1-q3':>13s}")
+    print(f"{'case':40s} {args.commit:>10s} {'now':>10s} {'ratio':>7s} {'q1-q3':>13s} "
+          f"{'ratio of the minima':>20s}")
     for case in CASES:
         o = statistics.median(r[case][0] for r in table)
         n = statistics.median(r[case][1] for r in table)
         q1, q2, q3 = quartiles([r[case][1] / r[case][0] for r in table])
+        fastest = min(r[case][1] for r in table) / min(r[case][0] for r in table)
         flag = "" if q2 <= MAX_SLOWDOWN else "  SLOWER"
-        print(f"{case:40s} {o * 1e3:8.1f}ms {n * 1e3:8.1f}ms {q2:7.3f} {q1:6.3f}-{q3:.3f}{flag}")
+        print(f"{case:40s} {o * 1e3:8.1f}ms {n * 1e3:8.1f}ms {q2:7.3f} {q1:6.3f}-{q3:.3f} "
+              f"{fastest:20.3f}{flag}")
     q1, q2, q3 = quartiles([r[TWO_AXIS][1] / r[TWO_AXIS][0] for r in table])
     print(f"\ntwo-axis stab-ship rig 60 s (preset step) / single-axis sine rig 60 s, now: "
           f"{q2:.2f}x (q1-q3 {q1:.2f}-{q3:.2f}; target ≤ {TARGET_RATIO:g}x)")
