@@ -1,12 +1,12 @@
 """The closed-loop engine: one numba kernel for every controller (docs/model.md §1 "Numerics").
 
 State X = [θ, ω, z, controller states…] (the controller's states are named by its
-:class:`~eots.control.registry.ControllerKind`). A fixed step h advances it by an exponential RK4
-(Cox & Matthews' ETDRK4, :func:`_stages`) in the variables Y = [θ, p, z, ẑ, …], where
-the generalized momentum p = J ω + μ σ1 z replaces ω. The linear bristle relaxation
-−|ω|/g(ω)·z of the plant (and of the observer's ẑ) is frozen at the step's start and
-integrated exactly, the rest to fourth order. Both choices matter at slew speed, where
-z relaxes at a = |ω|/g(ω) ≫ 1/h (docs/model.md §1):
+:class:`~eots.control.registry.ControllerKind`). A fixed step h advances it by an
+exponential RK4 (Cox & Matthews' ETDRK4, :mod:`eots.sim.etdrk4`; :func:`_stages`) in the
+variables Y = [θ, p, z, ẑ, …], where the generalized momentum p = J ω + μ σ1 z replaces ω.
+The linear bristle relaxation −|ω|/g(ω)·z of the plant (and of the observer's ẑ) is
+frozen at the step's start and integrated exactly, the rest to fourth order. Both choices
+matter at slew speed, where z relaxes at a = |ω|/g(ω) ≫ 1/h (docs/model.md §1):
 
 - in (θ, ω, z) the damping term σ1 z' of eq. 5 turns into an impulse inside each step
   that RK stage samples cannot integrate: an integrating-factor RK4 there is unstable
@@ -37,8 +37,12 @@ controller kind (docs/numerics.md "One engine"). Entry points: ``run_ideal``,
 ``run_rig``, ``sample_update``, ``evaluate``, and ``run_batch_ideal``/``run_batch_rig``,
 which run many scenarios in one call per thread (:mod:`eots.sim.batch`).
 
+In rig mode the plant (θ, ω, z) steps alone with U held, as the first instance of the
+plant interface of :mod:`eots.sim.etdrk4` (``_axis_*``), one sample at a time through
+:func:`eots.sim.rig_sample.plant_over_sample`.
+
 Performance: the stepping kernels run without the Numba runtime (see the note above
-:func:`_start`), work arrays are allocated once per run, the reference and disturbance
+:func:`_load_start`), work arrays are allocated once per run, the reference and disturbance
 are evaluated once per distinct stage time (t, t + h/2, t + h), and the exponentials
 are skipped where the relaxation rate is zero.
 """

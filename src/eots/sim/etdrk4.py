@@ -40,9 +40,9 @@ plant's own ``ctx`` (its parameters and input tables, a tuple):
 - ``store(ctx, X, x)``: the new state from Y's variables x into X; returns ``prepare``
   of it for the next step's start.
 
-The inputs at the end of a step (stage 4, time t + h) are kept in ``memo`` = [t + h,
-1.0, inputs…] and serve the next step's start when its time is the same number (about
-70 % of the steps; the same numbers).
+:func:`plant_advance` returns the inputs of its stage 4 (time t + h) with that time; the
+caller hands them to the next step's :func:`plant_start`, which takes them when its time
+is the same number (about 70 % of the steps at 10 steps a sample; the same numbers).
 """
 
 from __future__ import annotations
