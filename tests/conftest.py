@@ -27,6 +27,17 @@ def swapped_axis() -> Axis:
     return load_axis("paper-2019-swapped")
 
 
+@pytest.fixture
+def quiet_tuning():
+    """Optuna's per-trial log lines and the tuning's UserWarnings off (the tuning tests)."""
+    import optuna
+
+    optuna.logging.set_verbosity(optuna.logging.WARNING)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", UserWarning)
+        yield
+
+
 @pytest.fixture(scope="session", autouse=True)
 def warm_engine() -> None:
     """Compile (or load) every kernel before the tests: under ``pytest -n 2`` the two

@@ -5,7 +5,6 @@ from __future__ import annotations
 import dataclasses
 import math
 import shutil
-import warnings
 
 import numpy as np
 import optuna
@@ -26,12 +25,7 @@ DEG = math.pi / 180
 MODELS = {"nftsm": NFTSMGains, "aibsm": AIBSMGains, "pid": PIDGains, "rate-loop": RateLoopGains}
 
 
-@pytest.fixture(autouse=True)
-def _quiet():
-    optuna.logging.set_verbosity(optuna.logging.WARNING)
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", UserWarning)
-        yield
+pytestmark = pytest.mark.usefixtures("quiet_tuning")
 
 
 def tiny_plan(trials: int = 4, seed: int = 5) -> Plan:

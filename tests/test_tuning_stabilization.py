@@ -6,7 +6,6 @@ from __future__ import annotations
 
 import math
 import shutil
-import warnings
 
 import optuna
 import pytest
@@ -29,12 +28,7 @@ SCENARIOS = ("stab-ship", "stab-vehicle", "track-ship")
 CONTROLLERS = ("nftsm", "aibsm", "pid", "rate-loop")
 
 
-@pytest.fixture(autouse=True)
-def _quiet():
-    optuna.logging.set_verbosity(optuna.logging.WARNING)
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", UserWarning)
-        yield
+pytestmark = pytest.mark.usefixtures("quiet_tuning")
 
 
 PLAN = """\
@@ -202,7 +196,7 @@ def test_stored_stabilization_gains_reproduce_their_recorded_objective(controlle
     assert plan.objective(runs) == pytest.approx(record["objective"], rel=0.05)
     assert all(v <= 0 for v in _azel_violations(plan, runs).values())
     tuned = {n: with_gains(plan.scenario_for(controller, n), gains) for n in plan.scenarios}
-    margins = _margin_violations(plan, controller, tuned)
+    margins = _margin_violations(plan, tuned)
     # the laws with a linear part at zero (docs/frequency.md §10) have margins to bound
     assert bool(margins) == (controller in ("pid", "rate-loop"))
     assert all(v <= 0 for v in margins.values()), margins

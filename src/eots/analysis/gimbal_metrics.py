@@ -97,13 +97,19 @@ def _by_frequency(iso: Isolation) -> list[dict[str, Any]]:
              "excited": f not in iso.not_excited} for f, db in iso.by_frequency.items()]
 
 
+def measured_window(t: np.ndarray, transient: float = TRANSIENT_S) -> np.ndarray:
+    """The samples the two-axis metrics are taken over: from ``transient`` s on, or the
+    second half of a run shorter than twice that (a boolean mask over ``t``)."""
+    return t >= min(transient, 0.5 * t[-1])
+
+
 def gimbal_summary(result, *, transient: float = TRANSIENT_S,
                    exposures: Sequence[float] | None = None,
                    corner: float = jitter.CORNER_HZ) -> dict[str, Any]:
     """The two-axis metrics of ``result`` (µrad, dB, V); ``exposures`` (s) and ``corner``
     (Hz) as :func:`jitter_metrics`."""
     s = result.signals
-    keep = s["t"] >= min(transient, 0.5 * s["t"][-1])
+    keep = measured_window(s["t"], transient)
     t = s["t"][keep]
     el, xel = s["los_el"][keep], s["los_xel"][keep]
     out: dict[str, Any] = {

@@ -22,7 +22,8 @@ from typing import Any
 import numpy as np
 
 from eots.analysis import jitter
-from eots.analysis.gimbal_metrics import TRANSIENT_S, exposure_label
+from eots.analysis.gimbal_metrics import TRANSIENT_S, exposure_label, measured_window
+from eots.analysis.metrics import total_variation
 from eots.config.gimbal_scenario import GimbalScenario
 from eots.sim.simulate import SimulationDiverged, simulate
 
@@ -41,7 +42,7 @@ def gimbal_measures(result, exposure: float, transient: float = TRANSIENT_S
                     ) -> dict[str, float]:
     """The :data:`MEASURE_NAMES` of a finished two-axis run (``exposure`` in s)."""
     s = result.signals
-    keep = s["t"] >= min(transient, 0.5 * s["t"][-1])
+    keep = measured_window(s["t"], transient)
     t = s["t"][keep]
     out: dict[str, float] = {}
     drift, expo = {}, {}
@@ -57,7 +58,7 @@ def gimbal_measures(result, exposure: float, transient: float = TRANSIENT_S
     for axis in AXES:
         u = s[f"voltage_{axis}"][keep]
         out[f"rms_control_V_{axis}"] = float(np.sqrt(np.mean(u * u)))
-        out[f"control_variation_V_per_s_{axis}"] = float(np.abs(np.diff(u)).sum() / span)
+        out[f"control_variation_V_per_s_{axis}"] = total_variation(u) / span
     return out
 
 

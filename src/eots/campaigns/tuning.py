@@ -17,6 +17,16 @@ saturated more than ``rig_max_late_saturation`` of the time (a full-drive limit
 cycle), the RMS error exceeds ``rig_max_late_rms_error`` (deg), or the drive command
 varies faster than ``rig_max_late_control_variation`` (V/s, total variation per
 second: a chattering limit cycle that the plant's inertia hides from the angle).
+
+Two-axis plans (a family whose ``[tuning]`` names ``scenarios``, such as
+``stabilization``): the objective is summed over those two-axis scenarios (the exposure
+jitter at the plan's ``exposure`` plus ``drift_weight`` times the drift, µrad;
+:mod:`eots.campaigns.stabilization_objective`),
+both axes take the trial's gains, and a trial is infeasible if a run diverges, if an
+axis's RMS voltage or TV(U)/T exceeds the plan's bound, or, for a plan with
+``min_phase_margin`` / ``min_gain_margin``, if an axis's sampled-loop margin falls short
+(:func:`eots.interop.axis_margins.axis_margins`; laws without a linear part at zero have
+none to bound). There is no separate rig check: the scenarios are rig runs already.
 """
 
 from __future__ import annotations
@@ -281,7 +291,7 @@ def plan_record(plan: Plan, controller: str) -> dict[str, Any]:
                   "fixed": plan.fixed, "max_rms_voltage": plan.max_rms_voltage,
                   "max_control_variation": plan.max_control_variation,
                   "space": [[p.name, p.low, p.high] for p in space.params]}
-        if _margin_checked(plan, controller):  # a bound the others' search does not see
+        if _margin_checked(plan):  # the plan's margin bounds, recorded with the study
             record |= {k: getattr(plan, k) for k in MARGIN_KEYS}
         return record
     return {"family": plan.family, "controller": controller, "scenario": plan.scenario,
@@ -359,7 +369,7 @@ def tune(plan: Plan, controller: str, storage: Path | optuna.storages.BaseStorag
         trial.set_user_attr("gains", gains)
         if plan.two_axis:
             tuned = {name: with_gains(sc, gains) for name, sc in two_axis.items()}
-            short = _margin_violations(plan, controller, tuned)
+            short = _margin_violations(plan, tuned)
             if short and any(v > 0 for v in short.values()):  # not worth running
                 trial.set_user_attr("run", {"diverged": False, "skipped": "margins"})
                 # not run: no divergence to report; the run limits count as unmet
@@ -416,18 +426,17 @@ def _violations(plan: Plan, run: dict[str, Any], check: dict[str, Any] | None,
     return out
 
 
-def _margin_checked(plan: Plan, controller: str) -> bool:
-    """Whether the plan bounds a margin (the laws without a linear part at zero have none
-    to bound: :func:`_margin_violations` then returns {})."""
+def _margin_checked(plan: Plan) -> bool:
+    """Whether the plan bounds a margin (for a law without a linear part at zero
+    :func:`_margin_violations` still returns {}: there is none to bound)."""
     return any(getattr(plan, k) is not None for k in MARGIN_KEYS)
 
 
-def _margin_violations(plan: Plan, controller: str,
-                       scenarios: dict[str, GimbalScenario]) -> dict[str, float]:
+def _margin_violations(plan: Plan, scenarios: dict[str, GimbalScenario]) -> dict[str, float]:
     """Relative shortfall of the smallest phase and gain margins over the scenarios and
     both axes (:func:`eots.interop.axis_margins.axis_margins`, the rig model; feasible iff
     ≤ 0); {} where the plan bounds none or the law has no linear part at zero."""
-    if not _margin_checked(plan, controller):
+    if not _margin_checked(plan):
         return {}
     from eots.interop.axis_margins import axis_margins
 

@@ -14,7 +14,6 @@ from __future__ import annotations
 
 import io
 from collections.abc import Mapping, Sequence
-from pathlib import Path
 from typing import Any
 
 import matplotlib.pyplot as plt
@@ -242,11 +241,6 @@ def png(fig) -> bytes:
                 pil_kwargs={"compress_level": PNG_COMPRESS_LEVEL})
     plt.close(fig)
     return buffer.getvalue()
-
-
-def save(fig, path: Path) -> Path:
-    path.write_bytes(png(fig))
-    return path
 
 
 KINDS = {"paper": (figure_name, paper_figure, paper_title, COMPARED),

@@ -59,13 +59,13 @@ from eots.sim.simulate import simulate
 
 SCENARIOS = ("stab-ship", "stab-vehicle", "track-ship")
 QUICK_DURATION_S = 10.0
+"""``--quick`` shortens every run to this (or less): same outputs, short signals."""
 REJECTION_HZ = (0.1, 50.0, 12)
 """The rejection curve's sweep: (lowest, highest, points), log-spaced."""
 QUICK_REJECTION_HZ = (1.0, 50.0, 5)
 REJECTION_AMPLITUDE = math.radians(1.0)
 """The rejection curve's base-rate amplitude: 1 °/s (the curve of a loop with friction
 depends on it)."""
-"""``--quick`` shortens every run to this (or less): same outputs, short signals."""
 RATE_AXIS = "el"
 """The LOS axis of the rate figure: elevation, which carries the ships' pitch and the
 vehicle's largest base rate (docs/assumptions.md, base motion)."""

@@ -36,8 +36,6 @@ from eots.analysis.los import EXCITED_FRACTION
 from eots.config.gimbal_scenario import GimbalScenario
 from eots.model.gimbal import los_rates
 
-DEFAULT_AMPLITUDE = "1 deg/s"
-
 
 def locked_share(scenario: GimbalScenario, input: str, output: str) -> float:
     """|locked-gimbal LOS rate about ``output``| per unit base rate ``input``, at the
