@@ -47,3 +47,14 @@ def test_two_lanes_at_once_run_each_part_once(fake_parts) -> None:
     for t in lanes:
         t.join()
     assert sorted(p for p in fake_parts if p != "laws") == ["first", "second"]
+
+
+def test_a_marker_from_other_sources_is_not_trusted(fake_parts, tmp_path) -> None:
+    """A marker left by another checkout of the same sources (another stamp: numba would
+    not load those kernels) does not skip the part."""
+    dict(warm_module.warm(0))
+    for marker in tmp_path.glob(".warm-*.done"):
+        marker.write_text("another checkout")
+    again = dict(warm_module.warm(0))
+    assert again["first loop"] is not None and again["second loop"] is not None
+    assert fake_parts == ["laws", "first", "second", "laws", "first", "second"]

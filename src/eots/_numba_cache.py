@@ -73,6 +73,18 @@ def source_digest(root: Path) -> str:
     return digest.hexdigest()[:16]
 
 
+def source_stamp(root: Path) -> str:
+    """SHA-1 over the absolute paths, modification times and sizes of
+    :func:`kernel_sources`: what numba's own cache index checks before it loads a kernel,
+    so that a marker keyed on it (``eots.sim.warm``) is stale exactly when numba's
+    entries are (a fresh clone, a checkout, a restored cache)."""
+    digest = hashlib.sha1(usedforsecurity=False)
+    for path in kernel_sources(root):
+        stat = path.stat()
+        digest.update(f"{path.resolve()}:{stat.st_mtime_ns}:{stat.st_size};".encode())
+    return digest.hexdigest()[:16]
+
+
 def cache_folder() -> Path:
     """The folder :func:`configure` points numba at."""
     if "NUMBA_CACHE_DIR" in os.environ:

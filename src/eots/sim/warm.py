@@ -14,6 +14,7 @@ import re
 import time
 import warnings
 from collections.abc import Callable, Iterator
+from pathlib import Path
 
 import numpy as np
 
@@ -88,12 +89,16 @@ def warm(lane: int = 0) -> Iterator[tuple[str, float | None]]:
     when done, and an odd ``lane`` takes the parts from the end: two processes warming at
     once (``eots warm --jobs 2``, the test suite's two workers) compile different parts
     side by side, and a part already done (by the other, or earlier into this cache
-    folder) is skipped, never compiled twice. The laws are always run (a load when
-    cached): the registered kinds can change without the cache folder changing.
+    folder) is skipped, never compiled twice. A marker holds
+    :func:`eots._numba_cache.source_stamp`, the source stamps numba's own index checks,
+    so it counts only while numba would load the part's kernels (not after a fresh clone
+    or checkout of the same sources). The laws are always run (a load when cached): a
+    plugin's kinds and sources are outside the stamp.
     """
-    from eots._numba_cache import cache_folder
+    from eots import _numba_cache
 
-    folder = cache_folder()
+    folder = _numba_cache.cache_folder()
+    stamp = _numba_cache.source_stamp(Path(_numba_cache.__file__).parent)
     folder.mkdir(parents=True, exist_ok=True)
     order = list(PARTS)
     if lane % 2:
@@ -108,9 +113,9 @@ def warm(lane: int = 0) -> Iterator[tuple[str, float | None]]:
                     start = time.perf_counter()
                     done = folder / f".warm-{name}.done"
                     seconds = None
-                    if how is _laws or not done.exists():
+                    if how is _laws or not (done.exists() and done.read_text() == stamp):
                         how()
-                        done.touch()
+                        done.write_text(stamp)
                         seconds = time.perf_counter() - start
                 finally:
                     fcntl.flock(lock, fcntl.LOCK_UN)
