@@ -147,3 +147,16 @@ def test_advance_sample_steps_the_plant_as_the_rig_loop() -> None:
                                           float(run.voltage[row]), k.plant, k.signals,
                                           sc.solver.max_rate)
         assert status == engine.OK
+
+
+def test_tmap_refuses_a_tuple_of_mixed_types() -> None:
+    @njit
+    def add(a, b):
+        return a + b
+
+    @njit
+    def bad(x, y):
+        return tmap(add, (x, y))
+
+    with pytest.raises(TypingError, match="one type each"):
+        bad((1.0, 2.0), (0, 2.0))

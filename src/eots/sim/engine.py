@@ -85,16 +85,11 @@ _NO_INPUTS = (0.0,)  # the plant's inputs (Δ,) not evaluated yet (at time NaN)
 
 
 @njit(cache=True, inline="always")
-def _signals_at(ideal, signals, t):
-    """(yd, yd', yd'', Δ) at time t: everything the stage rates need from outside.
-
-    The reference only where the law runs inside the step (ideal mode); the rig's plant
-    substeps need Δ alone, and its loop evaluates yd at the sample and for logged rows.
-    """
-    if ideal:
-        yd, yd1, yd2 = reference_at(signals.ref_kind, signals.ref_params, signals.ref_table, t)
-    else:
-        yd = yd1 = yd2 = 0.0
+def _signals_at(signals, t):
+    """(yd, yd', yd'', Δ) at time t: everything the ideal mode's stage rates need from
+    outside (the law runs inside the step). The rig plant reads Δ alone
+    (:func:`_axis_inputs`)."""
+    yd, yd1, yd2 = reference_at(signals.ref_kind, signals.ref_params, signals.ref_table, t)
     return yd, yd1, yd2, disturbance_at(signals.dist_params, signals.dist_table, t)
 
 
@@ -206,7 +201,7 @@ def _stages(X, t, h, first, last, P, cp, signals, W, xc, dxc, rlc, out, t_sig, s
             etd.first_stage(W, n, h)
         ts = etd.stage_time(k, t, h)
         if ts != t_sig:  # one call site: the reference is compiled once too
-            t_sig, sig = ts, _signals_at(True, signals, ts)
+            t_sig, sig = ts, _signals_at(signals, ts)
         _rates(W, P, cp, sig, xc, dxc, rlc, out)
         if k > 1:
             etd.stage(W, n, k, X)
@@ -221,7 +216,8 @@ def _stages(X, t, h, first, last, P, cp, signals, W, xc, dxc, rlc, out, t_sig, s
 @njit(cache=True, inline="always")
 def _axis_inputs(ctx, t):
     """(Δ,) at t: the disturbance torque."""
-    return (_signals_at(False, ctx[1], t)[3],)
+    signals = ctx[1]
+    return (disturbance_at(signals.dist_params, signals.dist_table, t),)
 
 
 @njit(cache=True, inline="always")

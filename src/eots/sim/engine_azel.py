@@ -1,8 +1,8 @@
 """The two-axis engine: an azimuth-over-elevation gimbal on a moving base (docs/gimbal.md).
 
-It reuses the ETDRK4 stages of :mod:`eots.sim.engine` and, like it, calls the law by
-the address in each axis's ``ControllerInputs`` (the same kind on both axes, each with
-its own gains): compiled once for every controller kind.
+It steps by the ETDRK4 of :mod:`eots.sim.etdrk4` and, like :mod:`eots.sim.engine`, calls
+the law by the address in each axis's ``ControllerInputs`` (the same kind on both axes,
+each with its own gains): compiled once for every controller kind.
 
 State X = [θa, θe, θa', θe', za, ze, φa, φe, q0, q1, q2, q3, azimuth controller states…,
 elevation controller states…] (ideal mode; rig mode integrates the first 12 alone):
@@ -334,17 +334,6 @@ def _gimbal_store(ctx, X, x):
     return trig
 
 
-@njit(cache=True, inline="always")
-def _rig_log_values(out_a, out_e, out_s, u, start):
-    """The values a logged row takes from the plant step's start (:func:`_log_values`; the
-    references and the controllers' values are the sample loop's)."""
-    _, _, _, sig, extra = start
-    at = ((0.0, 0.0, 0.0, sig[0]), (0.0, 0.0, 0.0, sig[1]),
-          (sig[2], sig[3], sig[4], sig[5], sig[6], sig[7]))
-    _log_values(out_a, out_e, out_s, at, u, (extra[0], extra[1]), (extra[2], extra[3]),
-                (0.0, 0.0), (0.0, 0.0))
-
-
 @njit(cache=True, _nrt=False, error_model="numpy")
 def _azel_check(X, max_rate):
     for i in range(X.size):
@@ -397,8 +386,11 @@ def _gimbal_record(rec, j, tj, Xp, trig, start, row, step):
     logs, log_every, la, le, out_a, out_e, out_s, meas, u, sf, ref_a, ref_e, sa, se = rec
     if step % log_every != 0 or row >= logs.shape[1]:
         return row
-    _rig_log_values(out_a, out_e, out_s, u, start)
-    out_a[3], out_a[4], out_e[3], out_e[4] = sf
+    sig, extra = start[3], start[4]
+    at = ((0.0, 0.0, 0.0, sig[0]), (0.0, 0.0, 0.0, sig[1]),
+          (sig[2], sig[3], sig[4], sig[5], sig[6], sig[7]))
+    _log_values(out_a, out_e, out_s, at, u, (extra[0], extra[1]), (extra[2], extra[3]),
+                (sf[0], sf[2]), (sf[1], sf[3]))
     if j == 0:  # tj is t: the sample's references
         out_a[5], out_a[6], out_a[7] = ref_a
         out_e[5], out_e[6], out_e[7] = ref_e

@@ -23,6 +23,11 @@ def tmap(typingctx, fn, args):
     to every call unchanged."""
     if not isinstance(args, types.BaseTuple):
         raise errors.TypingError("tmap: the arguments must be given as a tuple")
+    mixed = [a for a in args
+             if isinstance(a, types.BaseTuple) and not isinstance(a, types.UniTuple)]
+    if mixed:
+        raise errors.TypingError(f"tmap: the tuples must hold one type each (a float where a "
+                                 f"literal 0 was meant?); got {mixed}")
     lengths = {a.count for a in args if isinstance(a, types.UniTuple)}
     if len(lengths) != 1:
         raise errors.TypingError(f"tmap: expected tuples of one length among {args}")
