@@ -81,13 +81,21 @@ def evaluate_batch(scenarios: Sequence[Scenario], *, step_metrics: bool = False,
     each row has the bits :func:`evaluate` gives for its scenario alone.
 
     Traces are kept only where the step measures need them (step references with
-    ``step_metrics``); the other measures are accumulated in the kernel.
+    ``step_metrics``): those runs go through their own batch call, so a run that needs no
+    trace never has one allocated (what :func:`eots.campaigns.runner.chunk_size` counts);
+    the other measures are accumulated in the kernel.
     """
-    steps = step_metrics and any(s.reference.kind == "step" for s in scenarios)
+    traced = [step_metrics and s.reference.kind == "step" for s in scenarios]
+    runs: list = [None] * len(scenarios)
+    for keep in (True, False):
+        members = [i for i, t in enumerate(traced) if t == keep]
+        if members:
+            batch = simulate_batch([scenarios[i] for i in members], traces=keep,
+                                   threads=threads)
+            for i, run in zip(members, batch, strict=True):
+                runs[i] = run
     out = []
-    for scenario, run in zip(scenarios, simulate_batch(scenarios, traces=steps,
-                                                       threads=threads), strict=True):
-        is_step = steps and scenario.reference.kind == "step"
+    for is_step, run in zip(traced, runs, strict=True):
         if run.measures is None:
             out.append(_failed(is_step, run.time))
         else:
