@@ -114,7 +114,11 @@ def test_a_third_plant_converges_at_fourth_order() -> None:
     assert all(13.0 < r < 19.0 for r in ratios), (errors, ratios)
 
 
-def test_tmap_refuses_tuples_of_different_lengths() -> None:
+@pytest.mark.parametrize(("second", "message"), [((1.0,), "tuples of one length"),
+                                                 ((0, 2.0), "one type each")])
+def test_tmap_refuses_tuples_it_cannot_map(second, message) -> None:
+    """Tuples of different lengths, or a tuple of mixed types (an int 0 in L0), are a
+    typing error, not a silently wrong map."""
     @njit
     def add(a, b):
         return a + b
@@ -123,8 +127,8 @@ def test_tmap_refuses_tuples_of_different_lengths() -> None:
     def bad(x, y):
         return tmap(add, (x, y))
 
-    with pytest.raises(TypingError, match="tuples of one length"):
-        bad((1.0, 2.0), (1.0,))
+    with pytest.raises(TypingError, match=message):
+        bad((1.0, 2.0), second)
 
 
 def test_advance_sample_steps_the_plant_as_the_rig_loop() -> None:
@@ -148,15 +152,3 @@ def test_advance_sample_steps_the_plant_as_the_rig_loop() -> None:
                                           sc.solver.max_rate)
         assert status == engine.OK
 
-
-def test_tmap_refuses_a_tuple_of_mixed_types() -> None:
-    @njit
-    def add(a, b):
-        return a + b
-
-    @njit
-    def bad(x, y):
-        return tmap(add, (x, y))
-
-    with pytest.raises(TypingError, match="one type each"):
-        bad((1.0, 2.0), (0, 2.0))
