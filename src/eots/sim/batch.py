@@ -1,12 +1,13 @@
 """Many one-axis runs in one compiled call, parallel over the runs (docs/numerics.md
-"Batch runs").
+"Batch runs", "Lockstep batch").
 
 :func:`simulate_batch` packs each scenario as :func:`eots.sim.simulate.simulate` does,
-concatenates the per-run arrays (:class:`~eots.sim.inputs.Ragged`), and calls the
-kind's ``run_batch_ideal`` or ``run_batch_rig`` once per thread, each call without the
-GIL on every ``threads``-th run (numba's ``prange`` cannot take the batch's named tuples
-of arrays into its parallel region), each run through the same loop as a single run, so
-every run gives the bits it gives alone.
+concatenates the per-run arrays (:class:`~eots.sim.inputs.Ragged`), and calls a kernel
+once per thread, each call without the GIL on its share (numba's ``prange`` cannot take
+the batch's named tuples of arrays into its parallel region): ideal runs one by one
+through ``engine.run_batch_ideal``; rig runs in lockstep groups of one family (the same
+sample period, plant steps per sample and length; :func:`lockstep_groups`) through
+``lockstep.run_batch_lockstep``. Either way every run gives the bits it gives alone.
 Without traces a run keeps only its accumulated measures (:mod:`eots.sim.running_metrics`):
 memory grows with the number of runs, not with runs × samples.
 """
@@ -21,7 +22,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from eots.config.scenario import Scenario
-from eots.sim import engine
+from eots.sim import engine, lockstep
 from eots.sim.engine import N_LOG, OK, PLANT_STATES, STATUS_NAMES
 from eots.sim.inputs import (
     Batch,
@@ -32,6 +33,7 @@ from eots.sim.inputs import (
     StepsBatch,
 )
 from eots.sim.interrupt import run_all_interruptibly
+from eots.sim.lanes import LANES
 from eots.sim.result import Result
 from eots.sim.running_metrics import finish, new_accumulators
 from eots.sim.simulate import Prepared, divergence, prepare, to_result
@@ -95,6 +97,31 @@ def _stack_rig(runs: Sequence[Prepared]) -> RigBatch:
                     np.array([r.delay for r in rigs], dtype=np.bool_))
 
 
+def lockstep_groups(runs: Sequence[Prepared], threads: int) -> tuple[np.ndarray, np.ndarray]:
+    """(groups, sizes): the rig runs cut into groups of one family (the same sample period,
+    plant steps per sample and number of samples), each at most ``LANES`` runs and as
+    even as can be. A family is cut into a multiple of ``threads`` groups where each keeps
+    ``MIN_LANES`` runs, so that the threads' shares are even; one too small for a group
+    per thread is cut into ``threads`` groups that run per run (``MIN_LANES``). Row g of
+    ``groups`` holds ``sizes[g]`` run indices (then −1)."""
+    families: dict[tuple[float, int, int], list[int]] = {}
+    for i, r in enumerate(runs):
+        families.setdefault((r.rig.ts, r.rig.substeps, r.steps.count), []).append(i)
+    parts = []
+    for members in families.values():
+        count = -(-len(members) // LANES)
+        even = -(-count // threads) * threads
+        if len(members) >= even * lockstep.MIN_LANES:
+            count = even
+        elif count < threads:
+            count = min(threads, len(members))
+        parts += np.array_split(np.array(members, dtype=np.int64), count)
+    groups = np.full((len(parts), LANES), -1, dtype=np.int64)
+    for g, part in enumerate(parts):
+        groups[g, :part.size] = part
+    return groups, np.array([p.size for p in parts], dtype=np.int64)
+
+
 def simulate_batch(scenarios: Sequence[Scenario], *, traces: bool = False,
                    threads: int | None = None) -> list[BatchRun]:
     """Run every scenario on the compiled engine, ``threads`` at a time (default: the CPU
@@ -134,12 +161,14 @@ def simulate_batch(scenarios: Sequence[Scenario], *, traces: bool = False,
     status = np.zeros(len(runs), dtype=np.int64)
     t_end = np.zeros(len(runs))
     batch = _stack(runs)
+    count = min(threads or os.cpu_count() or 1, len(runs))
     if runs[0].rig is None:
         kernel, args = engine.run_batch_ideal, (X, batch, logs, acc, rows, status, t_end)
     else:
-        kernel, args = engine.run_batch_rig, (X, batch, _stack_rig(runs), logs, acc, rows,
-                                               status, t_end)
-    count = min(threads or os.cpu_count() or 1, len(runs))
+        groups, sizes = lockstep_groups(runs, count)
+        count = min(count, len(sizes))
+        kernel, args = lockstep.run_batch_lockstep, (X, batch, _stack_rig(runs), logs, acc,
+                                                     rows, status, t_end, groups, sizes)
     _, interrupted = run_all_interruptibly(
         [(kernel, (*args, first, count)) for first in range(count)], batch.steps.stop)
     if interrupted:

@@ -1,0 +1,109 @@
+"""The lockstep rig batch (docs/numerics.md "Lockstep batch"): every run of a lockstep
+group gives the bits it gives alone, with shared or per-lane disturbances and
+references, at one or several plant steps per sample; a lane that diverges drops out
+with the status, time and state it has alone, and the others go on unchanged."""
+
+from __future__ import annotations
+
+import warnings
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+
+from eots import load_scenario, simulate
+from eots.campaigns import monte_carlo, with_values
+from eots.sim.batch import lockstep_groups, simulate_batch
+from eots.sim.lanes import LANES
+from eots.sim.lockstep import MIN_LANES
+from eots.sim.simulate import prepare
+
+pytestmark = pytest.mark.filterwarnings("ignore::UserWarning")
+
+
+def _same_trace(a, b) -> None:
+    assert a.signals.keys() == b.signals.keys()
+    for name in a.signals:
+        assert np.array_equal(a.signals[name], b.signals[name]), name
+
+
+def _scenarios(name: str, controller: str, count: int, **overrides):
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", UserWarning)
+        base = load_scenario(name, controller, overrides={"duration": "1 s", **overrides})
+        return [c.scenario for c in monte_carlo(base, count, seed=11)]
+
+
+def _in_lockstep(scenarios) -> None:
+    """The batch of ``scenarios`` on one thread is one lockstep group (not per run)."""
+    _, sizes = lockstep_groups([prepare(s) for s in scenarios], 1)
+    assert list(sizes) == [len(scenarios)] and len(scenarios) >= MIN_LANES
+
+
+def test_monte_carlo_family_shares_its_signals_and_keeps_every_runs_bits() -> None:
+    """A Monte Carlo family (drawn μ, ν, J, amplitudes and noise seeds; one reference and
+    one disturbance shape: both evaluated once for the group) with NFTSM's states."""
+    cases = _scenarios("sine", "nftsm", 6)
+    cases[1] = with_values(cases[1], {"rig.computation_delay": False})
+    cases[4] = with_values(cases[4], {"rig.rate_estimator": {"kind": "backward-difference",
+                                                             "window": 4}})
+    _in_lockstep(cases)
+    runs = simulate_batch(cases, traces=True, threads=1)
+    for scenario, run in zip(cases, runs, strict=True):
+        assert run.status == "ok"
+        _same_trace(run.result, simulate(scenario))
+    assert len({r.measures["rms_error_deg"] for r in runs}) == len(cases)
+
+
+def test_lanes_with_their_own_signals_and_substeps_keep_every_runs_bits() -> None:
+    """Per-lane disturbance sines and references (no sharing), two plant steps per
+    sample (the record's reference between samples), a frictionless axis (σ0 = 0:
+    no relaxation) among them, PID on a step."""
+    cases = _scenarios("step", "pid", 5, solver={"step": "5e-4 s"})
+    cases[0] = with_values(cases[0], {"disturbance.sines.0.frequency": 0.7})
+    cases[2] = with_values(cases[2], {"reference.amplitude": 0.2})
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", UserWarning)
+        cases[3] = load_scenario("step", "pid", overrides={
+            "duration": "1 s", "axis": "frictionless", "solver": {"step": "5e-4 s"}})
+    _in_lockstep(cases)
+    runs = simulate_batch(cases, traces=True, threads=1)
+    for scenario, run in zip(cases, runs, strict=True):
+        assert run.status == "ok"
+        _same_trace(run.result, simulate(scenario))
+
+
+def test_a_diverging_lane_drops_out_as_it_would_alone() -> None:
+    """Two lanes stop at different times (|ω| limit); their status, time and final state
+    (in the message) are those of the run alone, and the other lanes keep their bits."""
+    cases = _scenarios("sine", "aibsm", 6)
+    cases[1] = with_values(cases[1], {"solver.max_rate": 0.004})
+    cases[4] = with_values(cases[4], {"solver.max_rate": 0.012})
+    _in_lockstep(cases)
+    runs = simulate_batch(cases, traces=True, threads=1)
+    assert [r.status for r in runs] == ["ok", "diverged", "ok", "ok", "diverged", "ok"]
+    assert runs[1].time < runs[4].time < 1.0
+    for scenario, run in zip(cases, runs, strict=True):
+        alone = simulate(scenario, throw=False)
+        _same_trace(run.result, alone)
+        if run.status == "diverged":
+            assert run.message == alone.message and "max_rate" in run.message
+
+
+def test_groups_keep_families_apart_and_spread_them_over_the_threads() -> None:
+    def run(ts=1e-3, substeps=1, count=1000):
+        return SimpleNamespace(rig=SimpleNamespace(ts=ts, substeps=substeps),
+                               steps=SimpleNamespace(count=count))
+
+    family = [run() for _ in range(40)]
+    groups, sizes = lockstep_groups(family, 2)
+    assert list(sizes) == [10, 10, 10, 10]  # a multiple of the threads, as even as can be
+    assert sorted(groups[groups >= 0]) == list(range(40))
+    mixed = [run(), run(count=500), run(), run(substeps=2), run(), run(), run()]
+    groups, sizes = lockstep_groups(mixed, 1)
+    members = [set(groups[g, :n]) for g, n in enumerate(sizes)]
+    assert sorted(map(sorted, members)) == [[0, 2, 4, 5, 6], [1], [3]]
+    _, sizes = lockstep_groups([run() for _ in range(6)], 2)
+    assert list(sizes) == [3, 3]  # too few for lockstep on both threads: per run on each
+    _, sizes = lockstep_groups([run() for _ in range(3 * LANES + 1)], 1)
+    assert max(sizes) <= LANES and sum(sizes) == 3 * LANES + 1
