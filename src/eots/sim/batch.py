@@ -22,7 +22,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from eots.config.scenario import Scenario
-from eots.sim import engine, lockstep
+from eots.sim import engine
+from eots.sim import lockstep as lockstep_kernel
 from eots.sim.engine import N_LOG, OK, PLANT_STATES, STATUS_NAMES
 from eots.sim.inputs import (
     Batch,
@@ -111,7 +112,7 @@ def lockstep_groups(runs: Sequence[Prepared], threads: int) -> tuple[np.ndarray,
     for members in families.values():
         count = -(-len(members) // LANES)
         even = -(-count // threads) * threads
-        if len(members) >= even * lockstep.MIN_LANES:
+        if len(members) >= even * lockstep_kernel.MIN_LANES:
             count = even
         elif count < threads:
             count = min(threads, len(members))
@@ -122,10 +123,19 @@ def lockstep_groups(runs: Sequence[Prepared], threads: int) -> tuple[np.ndarray,
     return groups, np.array([p.size for p in parts], dtype=np.int64)
 
 
+def one_run_groups(count: int) -> tuple[np.ndarray, np.ndarray]:
+    """(groups, sizes) of ``count`` runs, each its own group: every run per run."""
+    groups = np.full((count, LANES), -1, dtype=np.int64)
+    groups[:, 0] = np.arange(count)
+    return groups, np.ones(count, dtype=np.int64)
+
+
 def simulate_batch(scenarios: Sequence[Scenario], *, traces: bool = False,
-                   threads: int | None = None) -> list[BatchRun]:
+                   threads: int | None = None, lockstep: bool = True) -> list[BatchRun]:
     """Run every scenario on the compiled engine, ``threads`` at a time (default: the CPU
     count), one kernel call per thread per controller kind and mode (ideal or rig).
+    ``lockstep``: rig runs of one family advance in lockstep groups (the default; the
+    same bits as per run, faster from ``MIN_LANES`` runs on); ``False`` runs each alone.
 
     Runs that diverge are reported, not raised (``status`` "diverged", ``measures``
     ``None``); a Ctrl-C raises :class:`KeyboardInterrupt` after the kernel has stopped.
@@ -140,8 +150,8 @@ def simulate_batch(scenarios: Sequence[Scenario], *, traces: bool = False,
         out: list[BatchRun | None] = [None] * len(scenarios)
         for members in groups.values():
             for i, run in zip(members, simulate_batch([scenarios[i] for i in members],
-                                                      traces=traces, threads=threads),
-                              strict=True):
+                                                      traces=traces, threads=threads,
+                                                      lockstep=lockstep), strict=True):
                 out[i] = run
         return out
     runs, raised = [], []
@@ -165,10 +175,10 @@ def simulate_batch(scenarios: Sequence[Scenario], *, traces: bool = False,
     if runs[0].rig is None:
         kernel, args = engine.run_batch_ideal, (X, batch, logs, acc, rows, status, t_end)
     else:
-        groups, sizes = lockstep_groups(runs, count)
+        groups, sizes = lockstep_groups(runs, count) if lockstep else one_run_groups(len(runs))
         count = min(count, len(sizes))
-        kernel, args = lockstep.run_batch_lockstep, (X, batch, _stack_rig(runs), logs, acc,
-                                                     rows, status, t_end, groups, sizes)
+        kernel, args = lockstep_kernel.run_batch_lockstep, (
+            X, batch, _stack_rig(runs), logs, acc, rows, status, t_end, groups, sizes)
     _, interrupted = run_all_interruptibly(
         [(kernel, (*args, first, count)) for first in range(count)], batch.steps.stop)
     if interrupted:

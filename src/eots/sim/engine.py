@@ -34,8 +34,9 @@ Inputs are the namedtuples of :mod:`eots.sim.inputs`. The controller's law is da
 address of its compiled adapter in ``ControllerInputs.law``, called through
 :func:`eots.sim.law_call.call_law`, so this module is compiled and cached once for every
 controller kind (docs/numerics.md "One engine"). Entry points: ``run_ideal``,
-``run_rig``, ``sample_update``, ``evaluate``, and ``run_batch_ideal``/``run_batch_rig``,
-which run many scenarios in one call per thread (:mod:`eots.sim.batch`).
+``run_rig``, ``sample_update``, ``evaluate``, and ``run_batch_ideal``, which runs many
+scenarios in one call per thread (:mod:`eots.sim.batch`; rig batches run in
+:mod:`eots.sim.lockstep`, per run through :func:`_batch_rig_run`).
 
 In rig mode the plant (θ, ω, z) steps alone with U held, as the first instance of the
 plant interface of :mod:`eots.sim.etdrk4` (``_axis_*``), one sample at a time through
@@ -502,7 +503,8 @@ def _batch_ideal_run(i, X, batch, logs, acc, rows, status, t_end):
 
 @njit(cache=True, error_model="numpy")
 def _batch_rig_run(i, X, batch, rig, logs, acc, rows, status, t_end):
-    """Run i of :func:`run_batch_rig`: :func:`_rig_loop` on its own work arrays."""
+    """Run i of a rig batch alone (:func:`eots.sim.lockstep.run_batch_lockstep`'s groups
+    of fewer than ``MIN_LANES`` runs): :func:`_rig_loop` on its own work arrays."""
     n_ctrl = X.shape[1] - N_PLANT
     cp, signals, steps = _run_inputs(batch, i)
     rig_i = RigInputs(rig.ts[i], rig.substeps[i], rig.resolution[i], _part(rig.noise, i),
@@ -523,10 +525,3 @@ def run_batch_ideal(X, batch, logs, acc, rows, status, t_end, first, stride):
     for i in range(first, X.shape[0], stride):
         _batch_ideal_run(i, X, batch, logs, acc, rows, status, t_end)
 
-
-@njit(cache=True, nogil=True, error_model="numpy")
-def run_batch_rig(X, batch, rig, logs, acc, rows, status, t_end, first, stride):
-    """:func:`run_rig` of runs first, first + stride, … of ``batch`` with the sampled loops
-    of ``rig`` (a :class:`~eots.sim.inputs.RigBatch`), as :func:`run_batch_ideal`."""
-    for i in range(first, X.shape[0], stride):
-        _batch_rig_run(i, X, batch, rig, logs, acc, rows, status, t_end)

@@ -272,7 +272,7 @@ def run_batch_lockstep(X, batch, rig, logs, acc, rows, status, t_end, groups, si
                        stride):
     """Groups first, first + stride, … of ``groups`` (row g: the batch's run indices,
     ``sizes[g]`` of them, at most ``LANES``): in lockstep, or per run below ``MIN_LANES``
-    (``engine.run_batch_rig``'s loop). Each run's (rows, status, time reached) into
+    (``engine._batch_rig_run``). Each run's (rows, status, time reached) into
     ``rows``, ``status``, ``t_end``, its final state into X[i]; ``acc`` one accumulator per
     run (an empty array: none)."""
     for g in range(first, groups.shape[0], stride):
