@@ -15,7 +15,6 @@ replaces the scenario's base motion by the test sine. The rig is kept either way
 from __future__ import annotations
 
 import math
-import warnings
 from collections.abc import Sequence
 from concurrent.futures import ThreadPoolExecutor
 from typing import Any
@@ -35,6 +34,7 @@ from eots.analysis.freqresp.sweep import MAX_RUNS, FrequencyResponse, check_test
 from eots.analysis.los import EXCITED_FRACTION
 from eots.config.gimbal_scenario import GimbalScenario
 from eots.model.gimbal import los_rates
+from eots.thread_warnings import recorded_here, thread_recording
 
 
 def locked_share(scenario: GimbalScenario, input: str, output: str) -> float:
@@ -114,8 +114,7 @@ def _measure(base: GimbalScenario, input: str, output: str, frequency: float,
     while True:
         scenario = base_excited(base, input, frequency, amplitude,
                                 settle + 2 * periods / frequency, background)
-        with warnings.catch_warnings(record=True) as caught:
-            warnings.simplefilter("always")
+        with recorded_here() as caught:  # a thread of isolation_response's pool
             result = simulate(scenario, throw=False)
         seen |= {(w.category.__name__, str(w.message)) for w in caught}
         if not result.success:
@@ -147,7 +146,7 @@ def isolation_response(scenario: GimbalScenario, *, input: str = "base-pitch",
     check_isolation_sweep(scenario, input, output, frequencies, amplitudes, rule)
     tasks = [(scenario, input, output, f, a, rule, background)
              for a in amplitudes for f in frequencies]
-    with ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
+    with thread_recording(), ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
         points = list(pool.map(lambda task: _measure(*task), tasks))
     n = len(frequencies)
     controller = scenario.controller_id or scenario.azimuth.controller.kind
