@@ -70,8 +70,9 @@ def test_the_stabilization_plan_sums_over_the_three_two_axis_scenarios() -> None
     ({"scenarios": '["stab-ship", "stab-ship"]'}, "lists one twice"),
     ({"scenarios": '["stab-sea"]'}, "unknown scenario preset 'stab-sea'"),
     ({"exposure": "0.01"}, "exposure needs a unit"),
-    ({"exposure": '"0.8 s"', "duration": '"1 s"'}, r"exposure 0.8 s is longer than "
-                                                   r"'stab-ship'.s measured record \(0.5 s"),
+    ({"exposure": '"0.8 s"', "duration": '"1 s"'}, r"exposure on 'stab-ship' = 0.8 s is "
+                                                   r"longer than the measured record \(0.5 s"),
+    ({"exposure": '"1 ms"'}, r"exposure on 'stab-ship' = 0.001 s is shorter than two samples"),
     ({"drift_weight": "-1.0"}, "drift_weight must be ≥ 0"),
     ({"max_rms_voltage": "0.0"}, "max_rms_voltage must be > 0"),
     ({"max_control_variation": "nan"}, "max_control_variation must be > 0"),

@@ -193,17 +193,21 @@ class Plan:
         return plan
 
     def check_exposure(self) -> None:
-        """ConfigError if the exposure does not fit a scenario's measured record."""
+        """ConfigError if the exposure is shorter than two logged samples or longer than a
+        scenario's measured record (:func:`eots.analysis.jitter.check_exposures`, as
+        ``eots run --exposure`` checks it)."""
         from eots.analysis.gimbal_metrics import measured_record_s
+        from eots.analysis.jitter import check_exposures
 
         for name in self.scenarios:
             scenario = self.scenario_for(None, name)
-            record = measured_record_s(scenario.duration)
-            if self.objective.exposure > record:
-                raise ConfigError(
-                    f"gains family {self.family!r}: [tuning] exposure "
-                    f"{self.objective.exposure:g} s is longer than {name!r}'s measured record "
-                    f"({record:g} s: the run less its start-up transient)")
+            sample = max(scenario.solver.step, scenario.solver.log_period)
+            try:
+                check_exposures([self.objective.exposure], measured_record_s(scenario.duration),
+                                sample, field=f"gains family {self.family!r}: [tuning] "
+                                              f"exposure on {name!r}")
+            except ValueError as exc:
+                raise ConfigError(str(exc)) from None
 
     def scenario_for(self, controller: str | None, scenario_id: str
                      ) -> Scenario | GimbalScenario:
