@@ -191,3 +191,16 @@ def test_random_band_above_nyquist_cannot_happen_and_duration_is_checked() -> No
     with pytest.raises(BaseMotionError, match="duration must be a positive number"):
         base_motion_table(m, 0.0)
     assert base_motion_table(m, 1.0).shape[1] == 7
+
+
+def test_a_two_axis_scenario_copies_with_validated_changes() -> None:
+    """``with_`` (on every configuration model) for a two-axis scenario as for a one-axis
+    one: the copy is validated, the original unchanged."""
+    from eots import load_scenario
+
+    base = load_scenario("stab-ship")
+    short = base.with_(duration=2.0)
+    assert (short.duration, base.duration) == (2.0, 60.0)
+    assert type(short) is type(base) and short.azimuth == base.azimuth
+    with pytest.raises(ValidationError, match="log_period exceeds the duration"):
+        base.with_(duration=1e-4)

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import Annotated, Any
+from typing import Annotated, Any, Self
 
 from pydantic import AfterValidator, BaseModel, BeforeValidator, ConfigDict, ValidationInfo
 
@@ -13,6 +13,11 @@ class Model(BaseModel):
     """Strict, immutable configuration model: unknown keys are errors."""
 
     model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
+
+    def with_(self, **changes: Any) -> Self:
+        """A validated copy with top-level fields replaced (``scenario.with_(duration=…)``,
+        for a one-axis or a two-axis scenario alike)."""
+        return type(self).model_validate(self.model_dump() | changes)
 
 
 def _converter(si_unit: str, *, bare_is_si: bool = False):

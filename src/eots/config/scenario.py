@@ -92,7 +92,3 @@ class Scenario(Model):
         if self.nominal is not None:
             return self.nominal
         return self.axis.with_friction(mu=1.0, nu=1.0)
-
-    def with_(self, **changes) -> Scenario:
-        """A validated copy with top-level fields replaced."""
-        return Scenario.model_validate(self.model_dump() | changes)
