@@ -151,7 +151,7 @@ def render(spec: ControllerSpec, precision: str = "double", *,
     kind = resolve_id(spec.controller_id)[0]
     template = kind.c_template
     module = template.load()
-    header_text, source_text = template.texts()
+    header_text, source_text = module.HEADER, module.SOURCE
     sources = [("gains:", prov["gains"]), ("axis model:", prov["axis"]),
                ("sample, drive:", prov["rig"])]
     if est is not None:

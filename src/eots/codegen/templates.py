@@ -13,7 +13,7 @@ template's variables (``kind``, ``boundary``, ``estimator``, ``adaptation``,
 
 from __future__ import annotations
 
-from eots.codegen.spec import ControllerSpec, motor_constants
+from eots.codegen.spec import Constants, ControllerSpec, motor_constants
 from eots.codegen.templates_common import HEADER
 from eots.config.controllers import AIBSMGains, Gains, NFTSMGains, PIDGains
 
@@ -23,7 +23,6 @@ STATE_DOCS = {"zhat": "friction observer estimate of the bristle deflection, rad
               "muhat": "estimate of mu", "nuhat": "estimate of nu",
               "deltahat": "disturbance estimate, N m",
               "integral": "chi = integral of e1 (AIBSM, PID), rad s"}
-Constants = list[tuple[str, float, str]]
 
 
 def has_estimator(spec: ControllerSpec) -> bool:

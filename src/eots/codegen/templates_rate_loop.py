@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import math
 
-from eots.codegen.spec import ControllerSpec, motor_constants
+from eots.codegen.spec import Constants, ControllerSpec, motor_constants
 from eots.codegen.templates_common import HEADER
 from eots.config.controllers import RateLoopGains
 
@@ -29,7 +29,6 @@ STATE_DOCS = {"angle_integral": "chi_theta = integral of e_theta (outer loop), r
               "lead": "lead/lag state x_L, rad/s^2",
               "notch_position": "notch state q1, rad",
               "notch_rate": "notch state q2 = q1', rad/s"}
-Constants = list[tuple[str, float, str]]
 
 
 def _gains(spec: ControllerSpec) -> RateLoopGains:

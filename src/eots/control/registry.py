@@ -72,11 +72,6 @@ class CTemplate:
         """The template module."""
         return importlib.import_module(self.module)
 
-    def texts(self) -> tuple[str, str]:
-        """(header, source) templates."""
-        module = self.load()
-        return module.HEADER, module.SOURCE
-
 
 @dataclass(frozen=True)
 class ControllerKind:
