@@ -1,9 +1,10 @@
 """Does a lockstep SIMD batch pay (issue 22 item 3)? `python benchmarks/bench_lockstep.py`.
 
 The study that led to ``eots.sim.lockstep`` (the engine's lockstep batch, timed against
-the per-run batch by ``bench_lockstep_batch.py``). A self-contained prototype of the one-axis rig plant step (``etdrk4.plant_start``,
-``etdrk4.plant_advance``, ``engine._check``: ETDRK4 in (θ, p, z) with z's relaxation
-exact, the same operations in the same order) in two layouts:
+the per-run batch by ``bench_lockstep_batch.py``). A self-contained prototype of the
+one-axis rig plant step (``etdrk4.plant_start``, ``etdrk4.plant_advance``,
+``engine._check``: ETDRK4 in (θ, p, z) with z's relaxation exact, the same operations in
+the same order) in two layouts:
 
 - ``aos``: one run after another, each run a loop over its steps on scalars, the way
   ``simulate_batch(lockstep=False)`` runs (``engine`` is the engine's own functions inlined in
