@@ -60,18 +60,24 @@ _PHI3_COEFFS = tuple(1.0 / math.factorial(j + 3) for j in range(13))
 
 
 @njit(cache=True, inline="always")
+def phi_series(z):
+    """(φ1, φ2, φ3)(z) for |z| < 1/2: φ3 from its series, φ2 = 1/2 + z φ3, φ1 = 1 + z φ2."""
+    p3 = 0.0
+    for j in range(len(_PHI3_COEFFS) - 1, -1, -1):
+        p3 = p3 * z + _PHI3_COEFFS[j]
+    p2 = 0.5 + z * p3
+    return 1.0 + z * p2, p2, p3
+
+
+@njit(cache=True, inline="always")
 def phi(z):
     """(φ1, φ2, φ3)(z) of exponential integrators, φ_k(z) = Σ_j z^j/(j+k)!, for z ≤ 0.
 
     φ1 = (e^z − 1)/z, φ2 = (φ1 − 1)/z, φ3 = (φ2 − 1/2)/z where these do not cancel;
-    nearer 0, φ3 from its series and φ2 = 1/2 + z φ3, φ1 = 1 + z φ2.
+    nearer 0, :func:`phi_series`.
     """
     if -z < _SERIES_BELOW:
-        p3 = 0.0
-        for j in range(len(_PHI3_COEFFS) - 1, -1, -1):
-            p3 = p3 * z + _PHI3_COEFFS[j]
-        p2 = 0.5 + z * p3
-        return 1.0 + z * p2, p2, p3
+        return phi_series(z)
     p1 = math.expm1(z) / z
     p2 = (p1 - 1.0) / z
     return p1, p2, (p2 - 0.5) / z

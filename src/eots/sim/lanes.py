@@ -25,7 +25,7 @@ import math
 from numba import njit
 
 from eots.sim.engine import _part
-from eots.sim.etdrk4 import _PHI3_COEFFS, _SERIES_BELOW, weights
+from eots.sim.etdrk4 import _SERIES_BELOW, phi_series, weights
 from eots.sim.waveforms import disturbance_at, table_at
 
 LANES = 16  # runs per lockstep group: the work array's row stride
@@ -45,16 +45,6 @@ OK, NONFINITE, TOO_FAST = 0, 1, 2  # as eots.sim.engine
 @njit(cache=True, inline="always")
 def _at(row, q):
     return row * LANES + q
-
-
-@njit(cache=True, inline="always")
-def _series(z):
-    """(φ1, φ2, φ3)(z) from φ3's Taylor series: :func:`eots.sim.etdrk4.phi` below |z| = 1/2."""
-    p3 = 0.0
-    for j in range(len(_PHI3_COEFFS) - 1, -1, -1):
-        p3 = p3 * z + _PHI3_COEFFS[j]
-    p2 = 0.5 + z * p3
-    return 1.0 + z * p2, p2, p3
 
 
 @njit(cache=True, _nrt=False, error_model="numpy")
@@ -173,9 +163,9 @@ def start_weights(S, m, h):
     for q in range(m):
         lz, z, e2 = S[_at(LZ, q)], S[_at(HZ, q)], S[_at(E2Z, q)]
         hz = 0.5 * z
-        series_half, _, _ = _series(hz)
+        series_half, _, _ = phi_series(hz)
         half = series_half if -hz < _SERIES_BELOW else S[_at(EMH, q)] / hz
-        q1, q2, q3 = _series(z)
+        q1, q2, q3 = phi_series(z)
         c1 = S[_at(EMF, q)] / z
         c2 = (c1 - 1.0) / z
         c3 = (c2 - 0.5) / z
