@@ -613,3 +613,15 @@ def test_local_cluster_listens_on_loopback_without_dashboard() -> None:
         port = info["services"]["dashboard"]
         with pytest.raises(urllib.error.HTTPError, match="404"):
             urllib.request.urlopen(f"http://127.0.0.1:{port}/status", timeout=10)
+
+
+def test_python_dash_m_is_the_command() -> None:
+    """``python -m eots`` runs the ``eots`` command: the same output and exit code."""
+    module = subprocess.run([sys.executable, "-m", "eots", "list"], capture_output=True,
+                            text=True, timeout=120)
+    script = subprocess.run([EOTS, "list"], capture_output=True, text=True, timeout=120)
+    assert module.returncode == script.returncode == 0
+    assert module.stdout == script.stdout
+    bad = subprocess.run([sys.executable, "-m", "eots", "nope"], capture_output=True,
+                         text=True, timeout=120)
+    assert bad.returncode == 2 and "(see 'eots --help')" in bad.stderr
