@@ -17,6 +17,7 @@ from eots import load_scenario, simulate
 from eots.sim import engine
 from eots.sim import etdrk4 as etd
 from eots.sim.packing import pack
+from eots.sim.status import OK
 from eots.sim.tuples import tmap
 
 # A third plant, for the test: a damped oscillator driven by u through a relaxing state,
@@ -150,5 +151,5 @@ def test_advance_sample_steps_the_plant_as_the_rig_loop() -> None:
         status, _ = engine.advance_sample(X, i * ts, ts / substeps, substeps,
                                           float(run.voltage[row]), k.plant, k.signals,
                                           sc.solver.max_rate)
-        assert status == engine.OK
+        assert status == OK
 

@@ -21,6 +21,7 @@ from eots.config.scenario import Scenario
 from eots.sim import engine
 from eots.sim.packing import pack, pack_rig
 from eots.sim.rate_estimators import MEMORY, estimate_rate
+from eots.sim.status import OK
 from eots.sim.waveforms import reference_sample
 
 
@@ -78,7 +79,7 @@ def close_loop(scenario: Scenario, ctl: CompiledController) -> LoopRun:
         u_log[i] = u_apply
         status, t_end = engine.advance_sample(X, t, h, substeps, u_apply, k.plant, sig,
                                               solver.max_rate)
-        if status != engine.OK:
+        if status != OK:
             m = i + 1
             return LoopRun(t_log[:m], yd_log[:m], angle_log[:m], u_log[:m], t_end)
     return LoopRun(t_log, yd_log, angle_log, u_log, None)

@@ -24,7 +24,7 @@ import numpy as np
 from eots.config.scenario import Scenario
 from eots.sim import engine
 from eots.sim import lockstep as lockstep_kernel
-from eots.sim.engine import N_LOG, OK, PLANT_STATES, STATUS_NAMES
+from eots.sim.engine import N_LOG, PLANT_STATES
 from eots.sim.inputs import (
     Batch,
     ControllerBatch,
@@ -38,6 +38,7 @@ from eots.sim.lanes import LANES
 from eots.sim.result import Result
 from eots.sim.running_metrics import finish, new_accumulators
 from eots.sim.simulate import Prepared, divergence, prepare, to_result
+from eots.sim.status import OK, STATUS_NAMES
 
 
 @dataclass(frozen=True)

@@ -65,6 +65,7 @@ from eots.sim.law_call import call_law
 from eots.sim.rate_estimators import MEMORY, estimate_rate
 from eots.sim.rig_sample import plant_over_sample
 from eots.sim.running_metrics import accumulate
+from eots.sim.status import INTERRUPTED, NONFINITE, OK, STOP_EVERY_STEPS, TOO_FAST, after_sample
 from eots.sim.waveforms import disturbance_at, reference_at, reference_sample
 
 N_PLANT = 3  # θ, ω, z
@@ -74,10 +75,6 @@ LOG_COLUMNS = (
     "disturbance", "angle_meas", "rate_meas", "sliding", "friction_est",
 )
 N_LOG = len(LOG_COLUMNS)  # then one row per controller state
-OK, NONFINITE, TOO_FAST, INTERRUPTED = 0, 1, 2, 3
-# the loops look at ``steps.stop[0]`` (set by another thread on Ctrl-C) every so often
-STOP_EVERY_STEPS, STOP_EVERY_SAMPLES = 4096, 256
-STATUS_NAMES = ("ok", "diverged", "diverged", "interrupted")
 
 # out = [U, F_f, Δ, s, F̂, yd, yd', yd'']
 _OUT_SIZE = 8
@@ -458,11 +455,7 @@ def _rig_loop(X, P, cp, signals, steps, rig, logs, acc, Xp, xc, xlog, dxc, rlc, 
             _axis_inputs, _axis_load, _axis_prepare, _axis_rates, _axis_store, _rig_record,
             _axis_check, ctx, Xp, 0.0, t, h, substeps, u_apply, t_sig, sig, rec, step, row,
             steps.max_rate)
-        if status != OK:
-            t_end = t_reached
-        if status == OK and k % STOP_EVERY_SAMPLES == STOP_EVERY_SAMPLES - 1 \
-                and steps.stop[0] != 0:
-            status, t_end = INTERRUPTED, t + ts
+        status, t_end = after_sample(status, t_reached, t_end, k, t, ts, steps.stop)
         if status != OK:
             break
     for i in range(N_PLANT):

@@ -49,18 +49,10 @@ from eots.model.gimbal import (
     los_rates_sc,
 )
 from eots.sim import etdrk4 as etd
-from eots.sim.engine import (
-    INTERRUPTED,
-    NONFINITE,
-    OK,
-    STOP_EVERY_SAMPLES,
-    STOP_EVERY_STEPS,
-    TOO_FAST,
-    _law,
-    sample_update,
-)
+from eots.sim.engine import _law, sample_update
 from eots.sim.rate_estimators import MEMORY, estimate_rate
 from eots.sim.rig_sample import plant_over_sample
+from eots.sim.status import INTERRUPTED, NONFINITE, OK, STOP_EVERY_STEPS, TOO_FAST, after_sample
 from eots.sim.waveforms import (
     disturbance_at,
     reference_at,
@@ -559,11 +551,7 @@ def _azel_rig_loop(X, plant, cps, signals, steps, rig_a, rig_e, sensors, logs, X
             _gimbal_inputs, _gimbal_load, _gimbal_prepare, _gimbal_rates, _gimbal_store,
             _gimbal_record, _gimbal_check, ctx, Xp, trig, t, h, substeps, (ua, ue), t_sig, sig,
             rec, step, row, steps.max_rate)
-        if status != OK:
-            t_end = t_reached
-        if status == OK and k % STOP_EVERY_SAMPLES == STOP_EVERY_SAMPLES - 1 \
-                and steps.stop[0] != 0:
-            status, t_end = INTERRUPTED, t + ts
+        status, t_end = after_sample(status, t_reached, t_end, k, t, ts, steps.stop)
         if status != OK:
             break
     for i in range(N_AZEL):

@@ -26,6 +26,7 @@ from numba import njit
 
 from eots.sim.engine import _part
 from eots.sim.etdrk4 import _SERIES_BELOW, phi_series, weights
+from eots.sim.status import NONFINITE, OK, TOO_FAST
 from eots.sim.waveforms import disturbance_at, table_at
 
 LANES = 16  # runs per lockstep group: the work array's row stride
@@ -39,7 +40,6 @@ _EXP_UNDERFLOW = 746.0  # as eots.model.friction._EXP_UNDERFLOW
  K10, K11, K12, K20, K21, K22, K30, K31, K32, A0, A1, A2, S0, S1, S2) = range(52)
 ROWS = 52
 PLANT_ROWS = (J, KT, KE, R, SIG0, SIG1, SIG2, FC, FS, WS, MU, NU)  # PLANT_DTYPE's order
-OK, NONFINITE, TOO_FAST = 0, 1, 2  # as eots.sim.engine
 
 
 @njit(cache=True, inline="always")
@@ -195,36 +195,54 @@ def start_weights(S, m, h):
 
 
 @njit(cache=True, inline="always")
-def stage(S, m, k, h):
-    """With the rates of stage k (2, 3, 4) at the stage state S[S0..S2]: the next stage
-    state, or after stage 4 the new (θ, ω, z) (:func:`etdrk4.stage`'s numbers). Callers
-    pass k as a constant (one loop per stage, no branch in it)."""
-    e, e2, p1, fu, fab, fc = weights(0.0, h)
+def _slopes(S, q):
+    """Lane q's N at the stage state S[S0..S2] from the rates in S[F0..F2]: f + L0 y, with
+    L0 = 0 for θ and p (:func:`etdrk4.slope`'s numbers)."""
+    return (S[_at(F0, q)] + 0.0 * S[_at(S0, q)], S[_at(F1, q)] + 0.0 * S[_at(S1, q)],
+            S[_at(F2, q)] + S[_at(LZ, q)] * S[_at(S2, q)])
+
+
+@njit(cache=True, _nrt=False, error_model="numpy")
+def stage_b(S, m, h):
+    """After stage 2's rates: N(a), then the stage state b (:func:`etdrk4.stage`'s
+    numbers). Stages 2, 3, 4 are three functions, not one with a branch per stage: each
+    loop is branch-free, and each is compiled once."""
+    _, e2, p1, _, _, _ = weights(0.0, h)
     for q in range(m):
-        lz = S[_at(LZ, q)]
-        n0 = S[_at(F0, q)] + 0.0 * S[_at(S0, q)]
-        n1 = S[_at(F1, q)] + 0.0 * S[_at(S1, q)]
-        n2 = S[_at(F2, q)] + lz * S[_at(S2, q)]
-        if k == 2:  # N(a), then b
-            S[_at(K20, q)], S[_at(K21, q)], S[_at(K22, q)] = n0, n1, n2
-            S[_at(S0, q)] = e2 * S[_at(Y0, q)] + p1 * n0
-            S[_at(S1, q)] = e2 * S[_at(Y1, q)] + p1 * n1
-            S[_at(S2, q)] = S[_at(E2Z, q)] * S[_at(Y2, q)] + S[_at(P1Z, q)] * n2
-        elif k == 3:  # N(b), then c
-            S[_at(K30, q)], S[_at(K31, q)], S[_at(K32, q)] = n0, n1, n2
-            S[_at(S0, q)] = e2 * S[_at(A0, q)] + p1 * (2.0 * n0 - S[_at(K10, q)])
-            S[_at(S1, q)] = e2 * S[_at(A1, q)] + p1 * (2.0 * n1 - S[_at(K11, q)])
-            S[_at(S2, q)] = (S[_at(E2Z, q)] * S[_at(A2, q)]
-                             + S[_at(P1Z, q)] * (2.0 * n2 - S[_at(K12, q)]))
-        else:  # N(c), the new state
-            S[_at(TH, q)] = (e * S[_at(Y0, q)] + fu * S[_at(K10, q)]
-                             + fab * (S[_at(K20, q)] + S[_at(K30, q)]) + fc * n0)
-            p = (e * S[_at(Y1, q)] + fu * S[_at(K11, q)]
-                 + fab * (S[_at(K21, q)] + S[_at(K31, q)]) + fc * n1)
-            z = (S[_at(EZ, q)] * S[_at(Y2, q)] + S[_at(FUZ, q)] * S[_at(K12, q)]
-                 + S[_at(FABZ, q)] * (S[_at(K22, q)] + S[_at(K32, q)]) + S[_at(FCZ, q)] * n2)
-            S[_at(Z, q)] = z
-            S[_at(OM, q)] = (p - S[_at(MU, q)] * S[_at(SIG1, q)] * z) / S[_at(J, q)]
+        n0, n1, n2 = _slopes(S, q)
+        S[_at(K20, q)], S[_at(K21, q)], S[_at(K22, q)] = n0, n1, n2
+        S[_at(S0, q)] = e2 * S[_at(Y0, q)] + p1 * n0
+        S[_at(S1, q)] = e2 * S[_at(Y1, q)] + p1 * n1
+        S[_at(S2, q)] = S[_at(E2Z, q)] * S[_at(Y2, q)] + S[_at(P1Z, q)] * n2
+
+
+@njit(cache=True, _nrt=False, error_model="numpy")
+def stage_c(S, m, h):
+    """After stage 3's rates: N(b), then the stage state c."""
+    _, e2, p1, _, _, _ = weights(0.0, h)
+    for q in range(m):
+        n0, n1, n2 = _slopes(S, q)
+        S[_at(K30, q)], S[_at(K31, q)], S[_at(K32, q)] = n0, n1, n2
+        S[_at(S0, q)] = e2 * S[_at(A0, q)] + p1 * (2.0 * n0 - S[_at(K10, q)])
+        S[_at(S1, q)] = e2 * S[_at(A1, q)] + p1 * (2.0 * n1 - S[_at(K11, q)])
+        S[_at(S2, q)] = (S[_at(E2Z, q)] * S[_at(A2, q)]
+                         + S[_at(P1Z, q)] * (2.0 * n2 - S[_at(K12, q)]))
+
+
+@njit(cache=True, _nrt=False, error_model="numpy")
+def stage_end(S, m, h):
+    """After stage 4's rates: N(c), then the new (θ, ω, z)."""
+    e, _, _, fu, fab, fc = weights(0.0, h)
+    for q in range(m):
+        n0, n1, n2 = _slopes(S, q)
+        S[_at(TH, q)] = (e * S[_at(Y0, q)] + fu * S[_at(K10, q)]
+                         + fab * (S[_at(K20, q)] + S[_at(K30, q)]) + fc * n0)
+        p = (e * S[_at(Y1, q)] + fu * S[_at(K11, q)]
+             + fab * (S[_at(K21, q)] + S[_at(K31, q)]) + fc * n1)
+        z = (S[_at(EZ, q)] * S[_at(Y2, q)] + S[_at(FUZ, q)] * S[_at(K12, q)]
+             + S[_at(FABZ, q)] * (S[_at(K22, q)] + S[_at(K32, q)]) + S[_at(FCZ, q)] * n2)
+        S[_at(Z, q)] = z
+        S[_at(OM, q)] = (p - S[_at(MU, q)] * S[_at(SIG1, q)] * z) / S[_at(J, q)]
 
 
 @njit(cache=True, _nrt=False, error_model="numpy")

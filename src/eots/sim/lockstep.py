@@ -23,20 +23,12 @@ import numpy as np
 from numba import njit
 
 from eots.sim import lanes as ln
-from eots.sim.engine import (
-    INTERRUPTED,
-    N_PLANT,
-    OK,
-    STOP_EVERY_SAMPLES,
-    _batch_rig_run,
-    _log,
-    _part,
-    sample_update,
-)
+from eots.sim.engine import N_PLANT, _batch_rig_run, _log, _part, sample_update
 from eots.sim.inputs import ControllerInputs
 from eots.sim.lanes import LANES, _at
 from eots.sim.rate_estimators import MEMORY, estimate_rate
 from eots.sim.running_metrics import accumulate
+from eots.sim.status import INTERRUPTED, OK, STOP_EVERY_SAMPLES
 from eots.sim.waveforms import reference_sample
 
 MIN_LANES = 4  # below this, a group runs per run (docs/numerics.md "Lockstep batch")
@@ -148,15 +140,15 @@ def _advance(S, m, members, runs, dist_params, dist_table, tj, h, shared, sines)
     ln.start_weights(S, m, h)
     ln.disturbances(S, m, members, runs, dist_params, dist_table, tj + 0.5 * h, shared, sines)
     ln.rates(S, m)
-    ln.stage(S, m, 2, h)
+    ln.stage_b(S, m, h)
     ln.rates(S, m)  # stage 3 at t + h/2 too: the same Δ
-    ln.stage(S, m, 3, h)
+    ln.stage_c(S, m, h)
     ln.disturbances(S, m, members, runs, dist_params, dist_table, tj + h, shared, sines)
     ln.rates(S, m)
-    ln.stage(S, m, 4, h)
+    ln.stage_end(S, m, h)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, _nrt=False, error_model="numpy")
 def _finish_lane(S, q, w, i, X, xc, row, rows, status, t_end, code, t_reached):
     """Run i (member w, lane q) ends: its state, rows logged, status and time."""
     X[i, 0], X[i, 1], X[i, 2] = S[_at(ln.TH, q)], S[_at(ln.OM, q)], S[_at(ln.Z, q)]

@@ -21,8 +21,7 @@ from __future__ import annotations
 from numba import njit
 
 from eots.sim import etdrk4 as etd
-
-OK = 0
+from eots.sim.status import OK
 
 
 @njit(cache=True, inline="always")

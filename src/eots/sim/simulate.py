@@ -14,21 +14,13 @@ from eots.config.scenario import Scenario
 from eots.config.stability import check_scenario
 from eots.control.registry import controller_kind
 from eots.sim import engine
-from eots.sim.engine import (
-    INTERRUPTED,
-    LOG_COLUMNS,
-    N_LOG,
-    N_PLANT,
-    OK,
-    PLANT_STATES,
-    STATUS_NAMES,
-    TOO_FAST,
-)
+from eots.sim.engine import LOG_COLUMNS, N_LOG, N_PLANT, PLANT_STATES
 from eots.sim.inputs import RigInputs, Steps
 from eots.sim.interrupt import SimulationInterrupted, run_interruptibly
 from eots.sim.packing import Packed, pack, pack_rig, pack_steps
 from eots.sim.result import Result
 from eots.sim.running_metrics import NO_MEASURES
+from eots.sim.status import INTERRUPTED, OK, STATUS_NAMES, TOO_FAST
 
 
 class SimulationDiverged(RuntimeError):

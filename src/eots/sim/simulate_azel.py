@@ -10,12 +10,12 @@ from eots.config.budget import check_run_size
 from eots.config.gimbal_scenario import GimbalScenario
 from eots.control.registry import controller_kind
 from eots.sim import engine_azel
-from eots.sim.engine import OK, STATUS_NAMES
 from eots.sim.engine_azel import AXIS_COLUMNS, AZEL_SHARED_COLUMNS, AZEL_STATES, N_AZEL
 from eots.sim.interrupt import run_interruptibly
 from eots.sim.packing import pack_steps
 from eots.sim.packing_azel import pack_azel, pack_azel_rig
 from eots.sim.result import Result
+from eots.sim.status import OK, STATUS_NAMES
 
 SUFFIX = {"azimuth": "az", "elevation": "el"}
 
