@@ -55,6 +55,7 @@ from eots.sim.rig_sample import plant_over_sample
 from eots.sim.status import INTERRUPTED, NONFINITE, OK, STOP_EVERY_STEPS, TOO_FAST, after_sample
 from eots.sim.waveforms import (
     disturbance_at,
+    disturbance_sample,
     reference_at,
     reference_sample,
     table_at,
@@ -282,8 +283,8 @@ def _gimbal_inputs(ctx, t):
     """(Δa, Δe, ωx, ωy, ωz, ωx', ωy', ωz') at t: the disturbance torques and the base."""
     plant, signals = ctx
     wx, wy, wz, wxd, wyd, wzd = _base_at(plant.base, t)
-    return (disturbance_at(signals.az.dist_params, signals.az.dist_table, t),
-            disturbance_at(signals.el.dist_params, signals.el.dist_table, t),
+    return (disturbance_sample(signals.az.dist_params, signals.az.dist_table, t),
+            disturbance_sample(signals.el.dist_params, signals.el.dist_table, t),
             wx, wy, wz, wxd, wyd, wzd)
 
 

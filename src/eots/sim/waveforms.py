@@ -117,7 +117,10 @@ def reference_at(kind: int, rp: np.ndarray, table: np.ndarray, t: float):
         if t < t0:
             return init, 0.0, 0.0
         return init + rate * (t - t0), rate, 0.0
-    return table_value(table, 1, t), table_value(table, 2, t), table_value(table, 3, t)
+    j, between = table_at(table, t)  # table_value's numbers, one search for three columns
+    if between:
+        return table_lerp(table, j, 1, t), table_lerp(table, j, 2, t), table_lerp(table, j, 3, t)
+    return table[j, 1], table[j, 2], table[j, 3]
 
 
 @njit(cache=True, error_model="numpy")
@@ -137,3 +140,11 @@ def disturbance_at(dp: np.ndarray, table: np.ndarray, t: float) -> float:
     if table.shape[0] > 0:
         d += table_value(table, 1, t)
     return d
+
+
+@njit(cache=True, _nrt=False, error_model="numpy")
+def disturbance_sample(dp: np.ndarray, table: np.ndarray, t: float) -> float:
+    """:func:`disturbance_at` as a call, for the rig plants' steps, which evaluate it at
+    three stage times: compiled once, not typed again at each inlined site, and inlined
+    by LLVM all the same (docs/numerics.md "Compile time")."""
+    return disturbance_at(dp, table, t)
