@@ -66,7 +66,7 @@ from eots.sim.rate_estimators import MEMORY, estimate_rate
 from eots.sim.rig_sample import plant_over_sample
 from eots.sim.running_metrics import accumulate
 from eots.sim.status import INTERRUPTED, NONFINITE, OK, STOP_EVERY_STEPS, TOO_FAST, after_sample
-from eots.sim.waveforms import disturbance_at, disturbance_sample, reference_at, reference_sample
+from eots.sim.waveforms import disturbance_at, reference_at, reference_sample
 
 N_PLANT = 3  # θ, ω, z
 PLANT_STATES = ("angle", "rate", "bristle")
@@ -215,7 +215,7 @@ def _stages(X, t, h, first, last, P, cp, signals, W, xc, dxc, rlc, out, t_sig, s
 def _axis_inputs(ctx, t):
     """(Δ,) at t: the disturbance torque."""
     signals = ctx[1]
-    return (disturbance_sample(signals.dist_params, signals.dist_table, t),)
+    return (disturbance_at(signals.dist_params, signals.dist_table, t),)
 
 
 @njit(cache=True, inline="always")

@@ -144,7 +144,8 @@ def disturbance_at(dp: np.ndarray, table: np.ndarray, t: float) -> float:
 
 @njit(cache=True, _nrt=False, error_model="numpy")
 def disturbance_sample(dp: np.ndarray, table: np.ndarray, t: float) -> float:
-    """:func:`disturbance_at` as a call, for the rig plants' steps, which evaluate it at
-    three stage times: compiled once, not typed again at each inlined site, and inlined
-    by LLVM all the same (docs/numerics.md "Compile time")."""
+    """:func:`disturbance_at` as a call, for the gimbal's plant step, which evaluates it
+    for two axes at three stage times: compiled once, not typed again at each inlined
+    site (docs/numerics.md "Where a rig loop's compile goes"). The one-axis step keeps it
+    inlined: there the call cost 4 % of a rig run."""
     return disturbance_at(dp, table, t)
