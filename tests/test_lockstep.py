@@ -13,9 +13,9 @@ import pytest
 
 from eots import load_scenario, simulate
 from eots.campaigns import monte_carlo, with_values
-from eots.sim.batch import lockstep_groups, simulate_batch
-from eots.sim.lanes import LANES
-from eots.sim.lockstep import MIN_LANES
+from eots.sim.batch import _stack, lockstep_groups, simulate_batch
+from eots.sim.lanes import LANES, same_disturbance_shape
+from eots.sim.lockstep import MIN_LANES, same_reference
 from eots.sim.simulate import prepare
 
 pytestmark = pytest.mark.filterwarnings("ignore::UserWarning")
@@ -40,6 +40,15 @@ def _in_lockstep(scenarios) -> None:
     assert list(sizes) == [len(scenarios)] and len(scenarios) >= MIN_LANES
 
 
+def _shared(scenarios) -> tuple[bool, bool]:
+    """Whether the group evaluates its disturbance sines and table row, and its
+    reference, once for every lane (the shared paths of eots.sim.lanes, lockstep)."""
+    signals = _stack([prepare(s) for s in scenarios]).signals
+    runs = np.arange(len(scenarios), dtype=np.int64)
+    return (bool(same_disturbance_shape(runs, signals.dist_params, signals.dist_table)),
+            bool(same_reference(runs, signals)))
+
+
 def test_monte_carlo_family_shares_its_signals_and_keeps_every_runs_bits() -> None:
     """A Monte Carlo family (drawn μ, ν, J, amplitudes and noise seeds; one reference and
     one disturbance shape: both evaluated once for the group) with NFTSM's states."""
@@ -48,6 +57,7 @@ def test_monte_carlo_family_shares_its_signals_and_keeps_every_runs_bits() -> No
     cases[4] = with_values(cases[4], {"rig.rate_estimator": {"kind": "backward-difference",
                                                              "window": 4}})
     _in_lockstep(cases)
+    assert _shared(cases) == (True, True)
     runs = simulate_batch(cases, traces=True, threads=1)
     for scenario, run in zip(cases, runs, strict=True):
         assert run.status == "ok"
@@ -67,6 +77,7 @@ def test_lanes_with_their_own_signals_and_substeps_keep_every_runs_bits() -> Non
         cases[3] = load_scenario("step", "pid", overrides={
             "duration": "1 s", "axis": "frictionless", "solver": {"step": "5e-4 s"}})
     _in_lockstep(cases)
+    assert _shared(cases) == (False, False)
     runs = simulate_batch(cases, traces=True, threads=1)
     for scenario, run in zip(cases, runs, strict=True):
         assert run.status == "ok"
@@ -75,14 +86,16 @@ def test_lanes_with_their_own_signals_and_substeps_keep_every_runs_bits() -> Non
 
 def test_a_diverging_lane_drops_out_as_it_would_alone() -> None:
     """Two lanes stop at different times (|ω| limit); their status, time and final state
-    (in the message) are those of the run alone, and the other lanes keep their bits."""
+    (in the message) are those of the run alone, and the other lanes keep their bits.
+    Lane 4 drops first (the last lane moves into its place), then lane 1, which is not
+    the last active lane then: both drops swap lanes."""
     cases = _scenarios("sine", "aibsm", 6)
-    cases[1] = with_values(cases[1], {"solver.max_rate": 0.004})
-    cases[4] = with_values(cases[4], {"solver.max_rate": 0.012})
+    cases[1] = with_values(cases[1], {"solver.max_rate": 0.012})
+    cases[4] = with_values(cases[4], {"solver.max_rate": 0.004})
     _in_lockstep(cases)
     runs = simulate_batch(cases, traces=True, threads=1)
     assert [r.status for r in runs] == ["ok", "diverged", "ok", "ok", "diverged", "ok"]
-    assert runs[1].time < runs[4].time < 1.0
+    assert runs[4].time < runs[1].time < 1.0
     for scenario, run in zip(cases, runs, strict=True):
         alone = simulate(scenario, throw=False)
         _same_trace(run.result, alone)
@@ -107,3 +120,11 @@ def test_groups_keep_families_apart_and_spread_them_over_the_threads() -> None:
     assert list(sizes) == [3, 3]  # too few for lockstep on both threads: per run on each
     _, sizes = lockstep_groups([run() for _ in range(3 * LANES + 1)], 1)
     assert max(sizes) <= LANES and sum(sizes) == 3 * LANES + 1
+
+
+def test_signed_zeros_are_not_the_same_bits() -> None:
+    """The sharing checks compare bits: 0.0 and −0.0 are equal floats, not the same bits."""
+    from eots.sim.lanes import same_bits
+
+    assert same_bits(0.25, 0.25) and same_bits(0.0, 0.0) and same_bits(-0.0, -0.0)
+    assert not same_bits(0.0, -0.0) and not same_bits(0.25, 0.5)

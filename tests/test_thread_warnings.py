@@ -4,9 +4,12 @@ loses or swaps them."""
 
 from __future__ import annotations
 
+import sys
 import threading
 import warnings
 from concurrent.futures import ThreadPoolExecutor
+
+import pytest
 
 from eots.thread_warnings import recorded_here, thread_recording
 
@@ -54,6 +57,8 @@ def test_each_thread_keeps_its_own_warnings() -> None:
         assert _interleaved(recorded_here) == [["from A"], ["from B"]]
 
 
+@pytest.mark.skipif(sys.version_info >= (3, 14),
+                    reason="3.14's context-aware warnings may keep them per thread")
 def test_catch_warnings_per_thread_would_lose_them() -> None:
     """The same interleaving with catch_warnings(record=True) in each thread: B's exit
     order leaves A's warning in B's list (or lost): why isolation_response uses the
@@ -72,3 +77,19 @@ def test_warnings_outside_a_recording_thread_go_where_they_went_before() -> None
                 warnings.warn("kept here", UserWarning, stacklevel=1)
     assert [str(w.message) for w in outer] == ["from the caller"]
     assert [str(w.message) for w in mine] == ["kept here"]
+
+
+def test_nested_recordings_keep_their_own_and_restore_the_outer() -> None:
+    with thread_recording(), recorded_here() as outer:
+        warnings.warn("before", UserWarning, stacklevel=1)
+        with recorded_here() as inner:
+            warnings.warn("inside", UserWarning, stacklevel=1)
+        warnings.warn("after", UserWarning, stacklevel=1)
+    assert [str(w.message) for w in inner] == ["inside"]
+    assert [str(w.message) for w in outer] == ["before", "after"]
+
+
+def test_recording_without_the_hook_is_refused() -> None:
+    refused = pytest.raises(RuntimeError, match=r"only under thread_recording\(\)")
+    with refused, recorded_here():
+        pass

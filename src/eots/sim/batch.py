@@ -103,9 +103,10 @@ def lockstep_groups(runs: Sequence[Prepared], threads: int) -> tuple[np.ndarray,
     """(groups, sizes): the rig runs cut into groups of one family (the same sample period,
     plant steps per sample and number of samples), each at most ``LANES`` runs and as
     even as can be. A family is cut into a multiple of ``threads`` groups where each keeps
-    ``MIN_LANES`` runs, so that the threads' shares are even; one too small for a group
-    per thread is cut into ``threads`` groups that run per run (``MIN_LANES``). Row g of
-    ``groups`` holds ``sizes[g]`` run indices (then −1)."""
+    ``MIN_LANES`` runs, so that the threads' shares are even; one with fewer groups than
+    threads into a group per thread (7 runs on 2 threads: 4 and 3). A group of fewer than
+    ``MIN_LANES`` runs runs per run. Row g of ``groups`` holds ``sizes[g]`` run indices
+    (then −1)."""
     families: dict[tuple[float, int, int], list[int]] = {}
     for i, r in enumerate(runs):
         families.setdefault((r.rig.ts, r.rig.substeps, r.steps.count), []).append(i)

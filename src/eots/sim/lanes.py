@@ -24,13 +24,13 @@ import math
 
 from numba import njit
 
+from eots.model.friction import _EXP_UNDERFLOW
 from eots.sim.engine import _part
 from eots.sim.etdrk4 import _SERIES_BELOW, phi_series, weights
 from eots.sim.status import NONFINITE, OK, TOO_FAST
 from eots.sim.waveforms import disturbance_at, table_at
 
 LANES = 16  # runs per lockstep group: the work array's row stride
-_EXP_UNDERFLOW = 746.0  # as eots.model.friction._EXP_UNDERFLOW
 
 # rows of S: the plant record (per lane: a campaign varies it), the state and its inputs,
 # then the step's work (Y, rates, relaxation, weights, slopes, stage states)
@@ -39,7 +39,6 @@ _EXP_UNDERFLOW = 746.0  # as eots.model.friction._EXP_UNDERFLOW
  Y0, Y1, Y2, F0, F1, F2, LZ, FZ, EX, HZ, E2Z, EMH, EMF, EZ, P1Z, FUZ, FABZ, FCZ,
  K10, K11, K12, K20, K21, K22, K30, K31, K32, A0, A1, A2, S0, S1, S2) = range(52)
 ROWS = 52
-PLANT_ROWS = (J, KT, KE, R, SIG0, SIG1, SIG2, FC, FS, WS, MU, NU)  # PLANT_DTYPE's order
 
 
 @njit(cache=True, inline="always")
@@ -80,20 +79,29 @@ def disturbances(S, m, members, runs, dist_params, dist_table, t, shared, sines)
         S[_at(DLT, q)] = d
 
 
+@njit(cache=True, inline="always")
+def same_bits(a, b):
+    """a and b are the same float, bit for bit: equal, and of one sign where both are zero
+    (configurations hold no NaN)."""
+    return a == b and math.copysign(1.0, a) == math.copysign(1.0, b)
+
+
 @njit(cache=True, error_model="numpy")
 def same_disturbance_shape(runs, dist_params, dist_table):
     """Whether runs ``runs`` have the same sine frequencies and phases and the same table
-    time column (bit for bit): :func:`disturbances` may then share them."""
+    time column (bit for bit, :func:`same_bits`): :func:`disturbances` may then share
+    them."""
     dp0, tab0 = _part(dist_params, runs[0]), _part(dist_table, runs[0])
     for i in runs[1:]:
         dp, tab = _part(dist_params, i), _part(dist_table, i)
         if dp.size != dp0.size or tab.shape[0] != tab0.shape[0]:
             return False
         for k in range((dp.size - 1) // 3):
-            if dp[2 + 3 * k] != dp0[2 + 3 * k] or dp[3 + 3 * k] != dp0[3 + 3 * k]:
+            if not (same_bits(dp[2 + 3 * k], dp0[2 + 3 * k])
+                    and same_bits(dp[3 + 3 * k], dp0[3 + 3 * k])):
                 return False
         for r in range(tab.shape[0]):
-            if tab[r, 0] != tab0[r, 0]:
+            if not same_bits(tab[r, 0], tab0[r, 0]):
                 return False
     return True
 

@@ -23,7 +23,7 @@ import numpy as np
 from numba import njit
 
 from eots.sim import lanes as ln
-from eots.sim.engine import N_PLANT, _batch_rig_run, _log, _part, sample_update
+from eots.sim.engine import _OUT_SIZE, N_PLANT, _batch_rig_run, _log, _part, sample_update
 from eots.sim.inputs import ControllerInputs
 from eots.sim.lanes import LANES, _at
 from eots.sim.rate_estimators import MEMORY, estimate_rate
@@ -32,7 +32,6 @@ from eots.sim.status import INTERRUPTED, OK, STOP_EVERY_SAMPLES
 from eots.sim.waveforms import reference_sample
 
 MIN_LANES = 4  # below this, a group runs per run (docs/numerics.md "Lockstep batch")
-_OUT = 8  # engine's out = [U, F_f, Δ, s, F̂, yd, yd', yd'']
 
 
 @njit(cache=True, _nrt=False, error_model="numpy")
@@ -160,7 +159,8 @@ def _finish_lane(S, q, w, i, X, xc, row, rows, status, t_end, code, t_reached):
 @njit(cache=True, error_model="numpy")
 def same_reference(runs, sig):
     """Whether runs ``runs`` have the same reference, bit for bit (its kind, parameters
-    and table): :func:`_samples` may then evaluate it once."""
+    and table, :func:`eots.sim.lanes.same_bits`): :func:`_samples` may then evaluate it
+    once."""
     i0 = runs[0]
     p0, t0 = _part(sig.ref_params, i0), _part(sig.ref_table, i0)
     for i in runs[1:]:
@@ -168,11 +168,11 @@ def same_reference(runs, sig):
         if sig.ref_kind[i] != sig.ref_kind[i0] or p.size != p0.size or tab.shape != t0.shape:
             return False
         for k in range(p.size):
-            if p[k] != p0[k]:
+            if not ln.same_bits(p[k], p0[k]):
                 return False
         for r in range(tab.shape[0]):
             for col in range(tab.shape[1]):
-                if tab[r, col] != t0[r, col]:
+                if not ln.same_bits(tab[r, col], t0[r, col]):
                     return False
     return True
 
@@ -254,7 +254,7 @@ def _run_group(X, batch, rig, logs, acc, rows, status, t_end, runs):
     _group_loop(X, batch, rig, logs, acc, rows, status, t_end, runs,
                 np.zeros(ln.ROWS * LANES), np.zeros(m, dtype=np.int64), np.zeros((m, n_ctrl)),
                 np.zeros((m, n_ctrl)), np.zeros(n_ctrl), np.zeros(n_ctrl),
-                np.zeros((m, MEMORY)), np.zeros((m, _OUT)), np.zeros((m, 2)),
+                np.zeros((m, MEMORY)), np.zeros((m, _OUT_SIZE)), np.zeros((m, 2)),
                 np.zeros((m, 2)), np.zeros(m, dtype=np.int64), np.zeros(N_PLANT), shared,
                 np.zeros(n_sines), same_reference(runs, dist))
 

@@ -2,7 +2,8 @@
 
 A loop returns one of the status codes; another thread asks it to stop by setting
 ``steps.stop[0]`` (Ctrl-C, :mod:`eots.sim.interrupt`), which the loops look at every
-``STOP_EVERY_STEPS`` plant steps (ideal) or ``STOP_EVERY_SAMPLES`` samples (rig).
+``STOP_EVERY_STEPS`` plant steps (ideal) or ``STOP_EVERY_SAMPLES`` samples (rig; the
+lockstep batch polls at the same samples for all its lanes at once, in its own loop).
 """
 
 from __future__ import annotations

@@ -146,8 +146,10 @@ def isolation_response(scenario: GimbalScenario, *, input: str = "base-pitch",
     check_isolation_sweep(scenario, input, output, frequencies, amplitudes, rule)
     tasks = [(scenario, input, output, f, a, rule, background)
              for a in amplitudes for f in frequencies]
-    with thread_recording(), ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
-        points = list(pool.map(lambda task: _measure(*task), tasks))
+    with thread_recording():
+        first = _measure(*tasks[0])  # alone: a first use compiles (eots.thread_warnings)
+        with ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
+            points = [first, *pool.map(lambda task: _measure(*task), tasks[1:])]
     n = len(frequencies)
     controller = scenario.controller_id or scenario.azimuth.controller.kind
     return [FrequencyResponse(scenario.name, controller, scenario.rig.mode, input, output, a,
