@@ -49,6 +49,18 @@ def _shared(scenarios) -> tuple[bool, bool]:
             bool(same_reference(runs, signals)))
 
 
+def _one_group_as_alone(cases, shared: tuple[bool, bool]) -> list:
+    """``cases`` as one lockstep group with these sharing paths: every run ends ok with
+    every logged signal equal to its run alone. Returns the batch runs."""
+    _in_lockstep(cases)
+    assert _shared(cases) == shared
+    runs = simulate_batch(cases, traces=True, threads=1)
+    for scenario, run in zip(cases, runs, strict=True):
+        assert run.status == "ok"
+        _same_trace(run.result, simulate(scenario))
+    return runs
+
+
 def test_monte_carlo_family_shares_its_signals_and_keeps_every_runs_bits() -> None:
     """A Monte Carlo family (drawn μ, ν, J, amplitudes and noise seeds; one reference and
     one disturbance shape: both evaluated once for the group) with NFTSM's states."""
@@ -56,12 +68,7 @@ def test_monte_carlo_family_shares_its_signals_and_keeps_every_runs_bits() -> No
     cases[1] = with_values(cases[1], {"rig.computation_delay": False})
     cases[4] = with_values(cases[4], {"rig.rate_estimator": {"kind": "backward-difference",
                                                              "window": 4}})
-    _in_lockstep(cases)
-    assert _shared(cases) == (True, True)
-    runs = simulate_batch(cases, traces=True, threads=1)
-    for scenario, run in zip(cases, runs, strict=True):
-        assert run.status == "ok"
-        _same_trace(run.result, simulate(scenario))
+    runs = _one_group_as_alone(cases, shared=(True, True))
     assert len({r.measures["rms_error_deg"] for r in runs}) == len(cases)
 
 
@@ -76,12 +83,7 @@ def test_lanes_with_their_own_signals_and_substeps_keep_every_runs_bits() -> Non
         warnings.simplefilter("ignore", UserWarning)
         cases[3] = load_scenario("step", "pid", overrides={
             "duration": "1 s", "axis": "frictionless", "solver": {"step": "5e-4 s"}})
-    _in_lockstep(cases)
-    assert _shared(cases) == (False, False)
-    runs = simulate_batch(cases, traces=True, threads=1)
-    for scenario, run in zip(cases, runs, strict=True):
-        assert run.status == "ok"
-        _same_trace(run.result, simulate(scenario))
+    _one_group_as_alone(cases, shared=(False, False))
 
 
 def test_a_diverging_lane_drops_out_as_it_would_alone() -> None:
