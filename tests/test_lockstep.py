@@ -19,6 +19,9 @@ from eots.sim.lockstep import MIN_LANES, same_reference
 from eots.sim.simulate import prepare
 
 pytestmark = pytest.mark.filterwarnings("ignore::UserWarning")
+#: two plant steps per 1 ms sample, each step's start logged and measured (the records
+#: between samples)
+HALF_SAMPLE = {"step": "5e-4 s", "log_period": "5e-4 s"}
 
 
 def _same_trace(a, b) -> None:
@@ -72,17 +75,24 @@ def test_monte_carlo_family_shares_its_signals_and_keeps_every_runs_bits() -> No
     assert len({r.measures["rms_error_deg"] for r in runs}) == len(cases)
 
 
+def test_a_shared_reference_between_samples_keeps_every_runs_bits() -> None:
+    """Two plant steps per sample with a shared reference and disturbance: the records
+    between samples take the group's one evaluation of the reference."""
+    _one_group_as_alone(_scenarios("sine", "pid", 4, solver=HALF_SAMPLE),
+                        shared=(True, True))
+
+
 def test_lanes_with_their_own_signals_and_substeps_keep_every_runs_bits() -> None:
     """Per-lane disturbance sines and references (no sharing), two plant steps per
     sample (the record's reference between samples), a frictionless axis (σ0 = 0:
     no relaxation) among them, PID on a step."""
-    cases = _scenarios("step", "pid", 5, solver={"step": "5e-4 s"})
+    cases = _scenarios("step", "pid", 5, solver=HALF_SAMPLE)
     cases[0] = with_values(cases[0], {"disturbance.sines.0.frequency": 0.7})
     cases[2] = with_values(cases[2], {"reference.amplitude": 0.2})
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", UserWarning)
         cases[3] = load_scenario("step", "pid", overrides={
-            "duration": "1 s", "axis": "frictionless", "solver": {"step": "5e-4 s"}})
+            "duration": "1 s", "axis": "frictionless", "solver": HALF_SAMPLE})
     _one_group_as_alone(cases, shared=(False, False))
 
 

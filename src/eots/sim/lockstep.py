@@ -97,8 +97,10 @@ def _samples(S, m, members, runs, k, t, c, sig, rig, shared_ref, xc, xlog, dxc, 
 def _records(S, m, members, runs, j, tj, step, sig, shared_ref, log_every, logs, acc, xlog,
              out, meas, row, xp):
     """``engine._rig_record`` of each active lane at the start of the plant step at tj
-    (substep j of its sample): the running measures and the logged row on the log grid."""
-    ref = _reference(sig, runs[members[0]], tj) if shared_ref and j > 0 else (0.0, 0.0, 0.0)
+    (substep j of its sample): the running measures and the logged row on the log grid.
+    A shared reference is evaluated once, at the first lane that records."""
+    ref = (0.0, 0.0, 0.0)
+    have_ref = False
     for q in range(m):
         w = members[q]
         i = runs[w]
@@ -110,7 +112,12 @@ def _records(S, m, members, runs, j, tj, step, sig, shared_ref, log_every, logs,
         o = out[w]
         o[0], o[1], o[2] = S[_at(ln.U, q)], S[_at(ln.FF, q)], S[_at(ln.DLT, q)]
         if j > 0:  # else tj is the sample's time, and o[5:8] its reference (_samples)
-            o[5], o[6], o[7] = ref if shared_ref else _reference(sig, i, tj)
+            if not shared_ref:
+                o[5], o[6], o[7] = _reference(sig, i, tj)
+            else:
+                if not have_ref:
+                    ref, have_ref = _reference(sig, runs[members[0]], tj), True
+                o[5], o[6], o[7] = ref
         if measuring:
             accumulate(acc[i], tj, S[_at(ln.TH, q)] - o[5], o[0])
         if logging:
