@@ -10,7 +10,7 @@ M = I α + ω × I ω, gives the torques. The axis components of those torques a
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -43,6 +43,13 @@ def rot_y(a: float) -> np.ndarray:
     return np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
 
 
+def cross(a, b) -> np.ndarray:
+    """a × b of two 3-vectors, written out: ``np.cross`` costs about 20 µs a call, which
+    made it most of a Radau integration's time; the same products and differences."""
+    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2],
+                     a[0] * b[1] - a[1] * b[0]])
+
+
 def skew(v: np.ndarray) -> np.ndarray:
     return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
 
@@ -71,8 +78,8 @@ def kinematics(theta, rates, accels, w, wd, p: Params) -> Kinematics:
     omega_a = w + rates[0] * z_axis
     omega_e = omega_a + rates[1] * y_axis
     # transport theorem: d/dt (θ' u) = θ'' u + θ' (ω_carrier × u) for u fixed in the carrier
-    alpha_a = wd + accels[0] * z_axis + rates[0] * np.cross(w, z_axis)
-    alpha_e = alpha_a + accels[1] * y_axis + rates[1] * np.cross(omega_a, y_axis)
+    alpha_a = wd + accels[0] * z_axis + rates[0] * cross(w, z_axis)
+    alpha_e = alpha_a + accels[1] * y_axis + rates[1] * cross(omega_a, y_axis)
     inertia_a = r_ba @ np.diag([p.jax, p.jay, p.jaz]) @ r_ba.T
     inertia_e = r_be @ np.diag([p.jex, p.jey, p.jez]) @ r_be.T
     centre = r_be @ np.array([p.lx, 0.0, p.lz])
@@ -80,22 +87,36 @@ def kinematics(theta, rates, accels, w, wd, p: Params) -> Kinematics:
                       centre)
 
 
+def with_accelerations(k: Kinematics, accels) -> Kinematics:
+    """``k`` with the gimbal accelerations (θa'', θe'') added to those it was computed
+    with: the bodies' inertial accelerations are affine in them (transport theorem)."""
+    spin_a = accels[0] * k.azimuth_axis
+    return replace(k, alpha_a=k.alpha_a + spin_a,
+                   alpha_e=k.alpha_e + spin_a + accels[1] * k.elevation_axis)
+
+
 def axis_torques(theta, rates, accels, w, wd, p: Params) -> np.ndarray:
     """Net torque (motor − friction − disturbance) each gimbal axis must receive from its
     carrier for the given accelerations: Euler about the centre, gravity level along +z_B."""
-    k = kinematics(theta, rates, accels, w, wd, p)
-    euler_a = k.inertia_a @ k.alpha_a + np.cross(k.omega_a, k.inertia_a @ k.omega_a)
-    euler_e = k.inertia_e @ k.alpha_e + np.cross(k.omega_e, k.inertia_e @ k.omega_e)
-    gravity = np.cross(k.mass_centre, p.mass * p.gravity * EZ)
+    return torques_of(kinematics(theta, rates, accels, w, wd, p), p)
+
+
+def torques_of(k: Kinematics, p: Params) -> np.ndarray:
+    """:func:`axis_torques` of the bodies' motion ``k``."""
+    euler_a = k.inertia_a @ k.alpha_a + cross(k.omega_a, k.inertia_a @ k.omega_a)
+    euler_e = k.inertia_e @ k.alpha_e + cross(k.omega_e, k.inertia_e @ k.omega_e)
+    gravity = cross(k.mass_centre, p.mass * p.gravity * EZ)
     elevation = k.elevation_axis @ (euler_e - gravity)
     azimuth = k.azimuth_axis @ (euler_a + euler_e - gravity)
     return np.array([azimuth, elevation])
 
 
 def mass_matrix_and_coupling(theta, rates, w, wd, p: Params):
-    """(M, τ) with axis_torques = M θ'' − τ, so M θ'' = T + τ."""
-    zero = axis_torques(theta, rates, (0.0, 0.0), w, wd, p)
-    m = np.column_stack([axis_torques(theta, rates, acc, w, wd, p) - zero
+    """(M, τ) with axis_torques = M θ'' − τ, so M θ'' = T + τ (the kinematics computed
+    once, at zero acceleration, then each unit acceleration added)."""
+    still = kinematics(theta, rates, (0.0, 0.0), w, wd, p)
+    zero = torques_of(still, p)
+    m = np.column_stack([torques_of(with_accelerations(still, acc), p) - zero
                          for acc in ((1.0, 0.0), (0.0, 1.0))])
     return m, -zero
 
@@ -117,8 +138,9 @@ def body_rates(theta, rates, w) -> tuple[np.ndarray, np.ndarray]:
     """(ω_A in A's basis, ω_E in E's basis)."""
     r_ba = rot_z(theta[0])
     r_be = r_ba @ rot_y(theta[1])
-    k = kinematics(theta, rates, (0.0, 0.0), w, np.zeros(3), Params(1, 1, 1, 1, 1, 1))
-    return r_ba.T @ k.omega_a, r_be.T @ k.omega_e
+    omega_a = np.asarray(w, float) + rates[0] * EZ  # as in kinematics()
+    omega_e = omega_a + rates[1] * (r_ba @ EY)
+    return r_ba.T @ omega_a, r_be.T @ omega_e
 
 
 def los_direction(r_ib: np.ndarray, theta) -> np.ndarray:

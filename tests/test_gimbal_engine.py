@@ -12,11 +12,9 @@ from __future__ import annotations
 import itertools
 import math
 import re
-import types
 import warnings
 from pathlib import Path
 
-import gimbal_reference
 import numpy as np
 import pytest
 from gimbal_reference import Drive, Params, body_rates, plant_rhs
@@ -34,6 +32,7 @@ from eots.control.stepper import DigitalController
 from eots.sim.simulate import CoarseEncoderWarning
 
 CONTROLLERS = ("pid", "nftsm", "aibsm")
+ATTITUDE = np.eye(3).ravel()  # the R_IB plant_rhs takes; the reference loop drops its rate
 
 
 def quiet_load(name: str, controller: str) -> dict:
@@ -150,8 +149,10 @@ def sine_value(offset: float, components, t: float) -> tuple[float, float, float
 
 class ReferenceLoop:
     """The closed loop of the ideal two-axis engine written from docs/gimbal.md:
-    x = (θa, θe, θa′, θe′, z_a, z_e, R_IB (9), φa, φe, azimuth controller states,
-    elevation controller states). The plant is ``gimbal_reference.plant_rhs``; each
+    x = (θa, θe, θa′, θe′, z_a, z_e, φa, φe, azimuth controller states, elevation
+    controller states). The plant is ``gimbal_reference.plant_rhs`` without its R_IB
+    (nothing below reads the base attitude, and its nine states would be most of Radau's
+    Jacobian columns); each
     controller is the continuous law (``DigitalController.derivatives``) reading φ and the
     gyro rate (azimuth r_E / cos θe, elevation q_E, from ``body_rates``), φ′ = those rates;
     the base rates and their derivatives interpolated linearly in the engine's table."""
@@ -175,9 +176,8 @@ class ReferenceLoop:
             assert dist.noise is None and dist.table is None
 
     def initial(self) -> np.ndarray:
-        x = np.zeros(17 + 2 * self.n)
-        x[6:15] = np.eye(3).ravel()
-        x[17:] = np.concatenate([c.state_vector for c in self.controllers])
+        x = np.zeros(8 + 2 * self.n)
+        x[8:] = np.concatenate([c.state_vector for c in self.controllers])
         return x
 
     def rhs(self, t: float, x: np.ndarray) -> np.ndarray:
@@ -191,31 +191,19 @@ class ReferenceLoop:
             ref = axis.reference
             yd = (sine_value(ref.offset, ref.components, t) if ref.kind == "sine"
                   else (ref.initial + ref.amplitude, 0.0, 0.0))  # a step at t = 0
-            ctl.set_state(x[17 + i * self.n:17 + (i + 1) * self.n])
-            u, dx = ctl.derivatives(x[15 + i], gyros[i], yd)
+            ctl.set_state(x[8 + i * self.n:8 + (i + 1) * self.n])
+            u, dx = ctl.derivatives(x[6 + i], gyros[i], yd)
             dist = axis.disturbance
             voltages.append(u)
             disturbances.append(sine_value(dist.constant, dist.sines, t)[0])
             dstates.append(dx)
-        plant = plant_rhs(x[:15], voltages, disturbances, w, wd, self.params, self.drives)
+        plant = plant_rhs(np.concatenate([x[:6], ATTITUDE]), voltages, disturbances, w, wd,
+                          self.params, self.drives)[:6]
         return np.concatenate([plant, gyros, *dstates])
 
 
-class _FastCrossNumpy(types.ModuleType):
-    """numpy with a 3-vector ``cross`` written out: ``np.cross`` costs ~20 µs a call and
-    is two thirds of the reference's time. The same formula as numpy's for 3-vectors."""
-
-    def __getattr__(self, name):
-        return getattr(np, name)
-
-    @staticmethod
-    def cross(a, b):
-        return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2],
-                         a[0] * b[1] - a[1] * b[0]])
-
-
 @pytest.mark.slow
-def test_engine_matches_an_independent_radau_integration(monkeypatch) -> None:
+def test_engine_matches_an_independent_radau_integration() -> None:
     """Issue 8 (c): 10 s of ship motion (the stab-ship sines), the paper's axis on both
     gimbals (LuGre, μ = 1.2, ν = 0.8), PID with a smooth feed-forward (tanh width 0.05
     rad/s), azimuth holding 0 and elevation following 0.3 rad sin(2π 0.2 Hz t) (so θe and
@@ -224,10 +212,9 @@ def test_engine_matches_an_independent_radau_integration(monkeypatch) -> None:
 
     SciPy Radau, rtol 1e-10, atol 1e-11, restarted at each row of the base table (its
     linear interpolation has a kink there). Gimbal angles and inertial angles within
-    1e-8 rad over the 10 s, rates within 1e-6 rad/s (measured at atol 1e-12: angles
-    9e-12 (az) and 5.5e-10 (el) rad, rates 5.5e-8 rad/s; about four minutes of Radau
-    on the loaded 2-core machine, hence ``slow``)."""
-    monkeypatch.setattr(gimbal_reference, "np", _FastCrossNumpy("numpy"))
+    1e-8 rad over the 10 s, rates within 1e-6 rad/s (measured: angles 4.0e-12 (az) and
+    3.3e-10 (el) rad, rates 4.1e-8 rad/s; about 70 s of Radau on the 2-core machine,
+    hence ``slow``)."""
     d = stab_ship("pid", 10.0)
     d["axes"][1]["reference"] = {"kind": "sine", "components": [
         {"amplitude": 0.3, "frequency": 0.2}]}
@@ -255,7 +242,7 @@ def test_engine_matches_an_independent_radau_integration(monkeypatch) -> None:
     assert ref.shape[0] == t_log.size
     for i, s in enumerate(("az", "el")):
         assert np.abs(ref[:, i] - result[f"angle_{s}"]).max() <= 1e-8, s
-        assert np.abs(ref[:, 15 + i] - result[f"inertial_angle_{s}"]).max() <= 1e-8, s
+        assert np.abs(ref[:, 6 + i] - result[f"inertial_angle_{s}"]).max() <= 1e-8, s
         assert np.abs(ref[:, 2 + i] - result[f"rate_{s}"]).max() <= 1e-6, s
     assert np.abs(result["angle_el"]).max() > 0.25  # the elevation did move
 
