@@ -1,5 +1,5 @@
 """Where a first use's compile goes, function by function:
-`python benchmarks/compile_parts.py sine nftsm [--batch] [--top 20]`.
+`python benchmarks/compile_parts.py sine nftsm [--batch] [--top 20] [--inlines]`.
 
 Run it with an empty cache (``NUMBA_CACHE_DIR=$(mktemp -d)``): it records numba's compile
 events (``numba.core.event``) during a first ``simulate`` of the preset (0.5 s of it),
@@ -8,6 +8,12 @@ after that simulate, and prints each compiled function's compile time, callees i
 (a nested function's time is inside its caller's), and the ``llvm_lock`` /
 ``compiler_lock`` timers numba keeps for the top kernel (docs/numerics.md "Where a rig
 loop's compile goes", "Lockstep batch").
+
+``--inlines`` also times numba's IR inliner (``InlineWorker.inline_function``, wrapped
+for the run): for each ``inline="always"`` call site numba builds the callee's IR again
+through its untyped pipeline (nested inlines included) and deep-copies it. It prints the
+time per callee and caller (a nested inline's time is inside its caller's) and the total
+of the outermost ones, the part of the compile that is numba's inlining machinery.
 """
 
 from __future__ import annotations
@@ -18,6 +24,35 @@ import time
 import warnings
 
 from numba.core import event
+from numba.core import inline_closurecall as closurecall
+
+
+def time_inlines() -> tuple[dict, list]:
+    """Wrap numba's inliner; returns ({(callee, caller): [sites, seconds]}, [outermost
+    total]), filled as the compile runs."""
+    sites: dict[tuple[str, str], list] = {}
+    outermost = [0.0]
+    depth = [0]
+    inline = closurecall.InlineWorker.inline_function
+
+    def timed(self, caller_ir, block, i, function, arg_typs=None):
+        depth[0] += 1
+        start = time.perf_counter()
+        try:
+            return inline(self, caller_ir, block, i, function, arg_typs)
+        finally:
+            seconds = time.perf_counter() - start
+            depth[0] -= 1
+            if depth[0] == 0:
+                outermost[0] += seconds
+            key = (f"{function.__module__.rsplit('.', 1)[-1]}.{function.__name__}",
+                   caller_ir.func_id.func_name)
+            entry = sites.setdefault(key, [0, 0.0])
+            entry[0] += 1
+            entry[1] += seconds
+
+    closurecall.InlineWorker.inline_function = timed
+    return sites, outermost
 
 
 def main() -> None:
@@ -26,7 +61,9 @@ def main() -> None:
     parser.add_argument("controller")
     parser.add_argument("--batch", action="store_true")
     parser.add_argument("--top", type=int, default=20)
+    parser.add_argument("--inlines", action="store_true", help="time numba's IR inliner")
     args = parser.parse_args()
+    inlines = time_inlines() if args.inlines else None
     warnings.simplefilter("ignore")
     from eots import load_scenario, simulate
     from eots.campaigns import monte_carlo
@@ -61,6 +98,12 @@ def main() -> None:
     if top is not None:
         timers = top[1].get_metadata(top[2]).get("timers", {})
         print(f"{top[0][0]}: " + ", ".join(f"{k} {v:.2f} s" for k, v in timers.items()))
+    if inlines is not None:
+        sites, outermost = inlines
+        print(f"numba's inliner: {outermost[0]:.2f} s in all (outermost inlines)")
+        for (callee, caller), (count, seconds) in sorted(sites.items(),
+                                                         key=lambda kv: -kv[1][1])[:args.top]:
+            print(f"{seconds:7.2f} s  {count:2d}x  {callee} into {caller}")
 
 
 if __name__ == "__main__":
