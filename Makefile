@@ -3,18 +3,31 @@ PYTHON ?= python3
 VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
+DEV    := $(VENV)/.installed-dev
+# pip without its bytecode step, which it runs in one process; compileall then writes the
+# same .pyc files on every core (docs/numerics.md "The suite's two longest items")
+PIP    := $(BIN)/pip install --progress-bar on --disable-pip-version-check --no-compile -c constraints.txt
+PYC    := $(BIN)/python -m compileall -q -j 0 $(VENV)/lib > /dev/null
 
 .PHONY: venv test reproduce bench lint clean
 
+# eots and what it needs to run (make reproduce, make bench)
 $(STAMP): pyproject.toml constraints.txt
 	$(PYTHON) -m venv $(VENV)
-	$(BIN)/pip install --progress-bar on --disable-pip-version-check --no-compile -c constraints.txt -e '.[dev]'
-	$(BIN)/python -m compileall -q -j 0 $(VENV)/lib > /dev/null  # pip's bytecode step, on every core
+	$(PIP) -e .
+	$(PYC)
 	touch $(STAMP)
 
-venv: $(STAMP)
+# the same and the test and lint tools ([dev]), in one install
+$(DEV): pyproject.toml constraints.txt
+	$(PYTHON) -m venv $(VENV)
+	$(PIP) -e '.[dev]'
+	$(PYC)
+	touch $(STAMP) $(DEV)
 
-test: $(STAMP)
+venv: $(DEV)
+
+test: $(DEV)
 	$(BIN)/pytest -q -n 2
 
 reproduce: $(STAMP)
@@ -29,7 +42,7 @@ bench: $(STAMP)
 	$(BIN)/python benchmarks/bench_campaign.py
 	$(BIN)/python benchmarks/bench_targets.py
 
-lint: $(STAMP)
+lint: $(DEV)
 	$(BIN)/ruff check .
 
 clean:
