@@ -28,7 +28,7 @@ $(DEV): pyproject.toml constraints.txt
 venv: $(DEV)
 
 test: $(DEV)
-	$(BIN)/pytest -q -n 2
+	$(BIN)/pytest -q -n 2 --dist loadgroup
 
 reproduce: $(STAMP)
 	$(BIN)/eots reproduce --out out --force  # out/ is the Makefile's own folder (make clean deletes it)
