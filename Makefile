@@ -5,7 +5,7 @@ BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 DEV    := $(VENV)/.installed-dev
 # pip without its bytecode step, which it runs in one process; compileall then writes the
-# same .pyc files on every core (docs/numerics.md "The suite's two longest items")
+# same .pyc files on every core (docs/numerics.md "The suite's two longest items, later")
 PIP    := $(BIN)/pip install --progress-bar on --disable-pip-version-check --no-compile -c constraints.txt
 PYC    := $(BIN)/python -m compileall -q -j 0 $(VENV)/lib > /dev/null
 
