@@ -152,10 +152,10 @@ class ReferenceLoop:
     x = (θa, θe, θa′, θe′, z_a, z_e, φa, φe, azimuth controller states, elevation
     controller states). The plant is ``gimbal_reference.plant_rhs`` without its R_IB
     (nothing below reads the base attitude, and its nine states would be most of Radau's
-    Jacobian columns); each
-    controller is the continuous law (``DigitalController.derivatives``) reading φ and the
-    gyro rate (azimuth r_E / cos θe, elevation q_E, from ``body_rates``), φ′ = those rates;
-    the base rates and their derivatives interpolated linearly in the engine's table."""
+    Jacobian columns); each controller is the continuous law
+    (``DigitalController.derivatives``) reading φ and the gyro rate (azimuth r_E / cos θe,
+    elevation q_E, from ``body_rates``), φ′ = those rates; the base rates and their
+    derivatives interpolated linearly in the engine's table."""
 
     def __init__(self, scenario: GimbalScenario) -> None:
         g = scenario.gimbal

@@ -40,8 +40,9 @@ BUDGET_CELL_REL = 5e-3
 
 
 # one worker runs every test of this module, so the quick stabilization page (its module
-# fixture, about 25 s) is made once under `pytest -n 2 --dist loadgroup`, not once per worker
+# fixture, about 30 s) is made once under `pytest -n 2 --dist loadgroup`, not once per worker
 pytestmark = pytest.mark.xdist_group("stabilization")
+
 
 @pytest.fixture(scope="module")
 def page(tmp_path_factory):

@@ -26,9 +26,10 @@ EXPECTED_MODE = {"sim-sine": "ideal", "step": "rig", "sine": "rig", "multisine":
                  "step-ideal": "ideal", "sine-ideal": "ideal", "multisine-ideal": "ideal"}
 
 
-# one worker runs every test of this module, so the quick reproduction (its module fixture, about
-# 25 s) is made once under `pytest -n 2 --dist loadgroup`, not once per worker
+# one worker runs every test of this module, so the quick reproduction (its module
+# fixture, about 25 s) is made once under `pytest -n 2 --dist loadgroup`, not once per worker
 pytestmark = pytest.mark.xdist_group("reproduce")
+
 
 @pytest.fixture(scope="module")
 def quick_out(tmp_path_factory):
