@@ -10,10 +10,11 @@ after that simulate, and prints each compiled function's compile time, callees i
 loop's compile goes", "Lockstep batch").
 
 ``--inlines`` also times numba's IR inliner (``InlineWorker.inline_function``, wrapped
-for the run): for each ``inline="always"`` call site numba builds the callee's IR again
-through its untyped pipeline (nested inlines included) and deep-copies it. It prints the
-time per callee and caller (a nested inline's time is inside its caller's) and the total
-of the outermost ones, the part of the compile that is numba's inlining machinery.
+over the same span as the events): for each ``inline="always"`` call site, numba builds
+the callee's IR again through its untyped pipeline (nested inlines included) and
+deep-copies it. It prints the time per callee and caller (a nested inline's time is
+inside its caller's) and the total of the outermost ones, the part of the compile that is
+numba's inlining machinery.
 """
 
 from __future__ import annotations
@@ -27,32 +28,37 @@ from numba.core import event
 from numba.core import inline_closurecall as closurecall
 
 
-def time_inlines() -> tuple[dict, list]:
-    """Wrap numba's inliner; returns ({(callee, caller): [sites, seconds]}, [outermost
-    total]), filled as the compile runs."""
-    sites: dict[tuple[str, str], list] = {}
-    outermost = [0.0]
-    depth = [0]
-    inline = closurecall.InlineWorker.inline_function
+class InlineTimes:
+    """numba's IR inliner, timed while :meth:`start` is in force: per (callee, caller)
+    the sites and seconds (a nested inline's time is inside its caller's), and the total
+    of the outermost inlines."""
 
-    def timed(self, caller_ir, block, i, function, arg_typs=None):
-        depth[0] += 1
-        start = time.perf_counter()
-        try:
-            return inline(self, caller_ir, block, i, function, arg_typs)
-        finally:
-            seconds = time.perf_counter() - start
-            depth[0] -= 1
-            if depth[0] == 0:
-                outermost[0] += seconds
-            key = (f"{function.__module__.rsplit('.', 1)[-1]}.{function.__name__}",
-                   caller_ir.func_id.func_name)
-            entry = sites.setdefault(key, [0, 0.0])
-            entry[0] += 1
-            entry[1] += seconds
+    def __init__(self) -> None:
+        self.sites: dict[tuple[str, str], list] = {}
+        self.total = 0.0
+        self._depth = 0
 
-    closurecall.InlineWorker.inline_function = timed
-    return sites, outermost
+    def start(self) -> None:
+        """Wrap ``InlineWorker.inline_function`` for the rest of the process."""
+        inline = closurecall.InlineWorker.inline_function
+
+        def timed(worker, caller_ir, block, i, function, arg_typs=None):
+            self._depth += 1
+            began = time.perf_counter()
+            try:
+                return inline(worker, caller_ir, block, i, function, arg_typs)
+            finally:
+                seconds = time.perf_counter() - began
+                self._depth -= 1
+                if self._depth == 0:
+                    self.total += seconds
+                key = (f"{function.__module__.rsplit('.', 1)[-1]}.{function.__name__}",
+                       caller_ir.func_id.func_name)
+                entry = self.sites.setdefault(key, [0, 0.0])
+                entry[0] += 1
+                entry[1] += seconds
+
+        closurecall.InlineWorker.inline_function = timed
 
 
 def main() -> None:
@@ -63,7 +69,6 @@ def main() -> None:
     parser.add_argument("--top", type=int, default=20)
     parser.add_argument("--inlines", action="store_true", help="time numba's IR inliner")
     args = parser.parse_args()
-    inlines = time_inlines() if args.inlines else None
     warnings.simplefilter("ignore")
     from eots import load_scenario, simulate
     from eots.campaigns import monte_carlo
@@ -72,13 +77,20 @@ def main() -> None:
     print(f"load average {os.getloadavg()[0]:.2f}")
     base = load_scenario(args.preset, args.controller).with_(duration=0.5)
     recorder = event.RecordingListener()
-    if not args.batch:
+    inlines = InlineTimes() if args.inlines else None
+
+    def record() -> None:  # from here on: the first simulate, or with --batch the batch
         event.register("numba:compile", recorder)
+        if inlines is not None:
+            inlines.start()
+
+    if not args.batch:
+        record()
     start = time.perf_counter()
     simulate(base)
     print(f"first simulate: {time.perf_counter() - start:.1f} s")
     if args.batch:
-        event.register("numba:compile", recorder)
+        record()
         cases = [c.scenario for c in monte_carlo(base, 8, seed=3)]
         start = time.perf_counter()
         simulate_batch(cases, threads=2)
@@ -99,9 +111,8 @@ def main() -> None:
         timers = top[1].get_metadata(top[2]).get("timers", {})
         print(f"{top[0][0]}: " + ", ".join(f"{k} {v:.2f} s" for k, v in timers.items()))
     if inlines is not None:
-        sites, outermost = inlines
-        print(f"numba's inliner: {outermost[0]:.2f} s in all (outermost inlines)")
-        for (callee, caller), (count, seconds) in sorted(sites.items(),
+        print(f"numba's inliner: {inlines.total:.2f} s in all (outermost inlines)")
+        for (callee, caller), (count, seconds) in sorted(inlines.sites.items(),
                                                          key=lambda kv: -kv[1][1])[:args.top]:
             print(f"{seconds:7.2f} s  {count:2d}x  {callee} into {caller}")
 
