@@ -4,25 +4,24 @@ VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 DEV    := $(VENV)/.installed-dev
-# pip without its bytecode step, which it runs in one process; compileall then writes the
-# same .pyc files on every core (docs/numerics.md "The suite's two longest items, later")
-PIP    := $(BIN)/pip install --progress-bar on --disable-pip-version-check --no-compile -c constraints.txt
-PYC    := $(BIN)/python -m compileall -q -j 0 $(VENV)/lib > /dev/null
+# a venv with eots installed editable, extras $(1): pip without its bytecode step, which
+# it runs in one process, then compileall writes the same .pyc files on every core
+# (docs/numerics.md "The suite's two longest items, later")
+install = $(PYTHON) -m venv $(VENV) \
+	&& $(BIN)/pip install --progress-bar on --disable-pip-version-check --no-compile \
+	   -c constraints.txt -e '.$(1)' \
+	&& $(BIN)/python -m compileall -q -j 0 $(VENV)/lib > /dev/null
 
 .PHONY: venv test reproduce bench lint clean
 
 # eots and what it needs to run (make reproduce, make bench)
 $(STAMP): pyproject.toml constraints.txt
-	$(PYTHON) -m venv $(VENV)
-	$(PIP) -e .
-	$(PYC)
+	$(call install,)
 	touch $(STAMP)
 
-# the same and the test and lint tools ([dev]), in one install
+# the same and the test and lint tools, in one install
 $(DEV): pyproject.toml constraints.txt
-	$(PYTHON) -m venv $(VENV)
-	$(PIP) -e '.[dev]'
-	$(PYC)
+	$(call install,[dev])
 	touch $(STAMP) $(DEV)
 
 venv: $(DEV)
