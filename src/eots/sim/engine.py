@@ -65,7 +65,15 @@ from eots.sim.law_call import call_law
 from eots.sim.rate_estimators import MEMORY, estimate_rate
 from eots.sim.rig_sample import plant_over_sample
 from eots.sim.running_metrics import accumulate
-from eots.sim.status import INTERRUPTED, NONFINITE, OK, STOP_EVERY_STEPS, TOO_FAST, after_sample
+from eots.sim.status import (
+    INTERRUPTED,
+    NONFINITE,
+    OK,
+    STOP_EVERY_STEPS,
+    TOO_FAST,
+    after_sample,
+    stop_asked,
+)
 from eots.sim.waveforms import disturbance_at, reference_at, reference_sample
 
 N_PLANT = 3  # θ, ω, z
@@ -396,7 +404,7 @@ def _ideal_loop(X, P, cp, signals, steps, logs, acc, W, xc, dxc, rlc, out):
         status = _check(X, steps.max_rate)
         if status != OK:
             return row, status, t + h
-        if k % STOP_EVERY_STEPS == STOP_EVERY_STEPS - 1 and steps.stop[0] != 0:
+        if stop_asked(k, STOP_EVERY_STEPS, steps.stop):
             return row, INTERRUPTED, t + h
     return row, OK, n_steps * h
 

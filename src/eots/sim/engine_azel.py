@@ -52,7 +52,15 @@ from eots.sim import etdrk4 as etd
 from eots.sim.engine import _law, sample_update
 from eots.sim.rate_estimators import MEMORY, estimate_rate
 from eots.sim.rig_sample import plant_over_sample
-from eots.sim.status import INTERRUPTED, NONFINITE, OK, STOP_EVERY_STEPS, TOO_FAST, after_sample
+from eots.sim.status import (
+    INTERRUPTED,
+    NONFINITE,
+    OK,
+    STOP_EVERY_STEPS,
+    TOO_FAST,
+    after_sample,
+    stop_asked,
+)
 from eots.sim.waveforms import (
     disturbance_at,
     disturbance_sample,
@@ -442,7 +450,7 @@ def _azel_ideal_loop(X, plant, cps, signals, steps, logs, W, xa, xe, dxc, rlc, o
         status = _azel_check(X, steps.max_rate)
         if status != OK:
             return row, status, t + h
-        if k % STOP_EVERY_STEPS == STOP_EVERY_STEPS - 1 and steps.stop[0] != 0:
+        if stop_asked(k, STOP_EVERY_STEPS, steps.stop):
             return row, INTERRUPTED, t + h
     return row, OK, n_steps * h
 

@@ -28,7 +28,7 @@ from eots.sim.inputs import ControllerInputs
 from eots.sim.lanes import LANES, _at
 from eots.sim.rate_estimators import MEMORY, estimate_rate
 from eots.sim.running_metrics import accumulate
-from eots.sim.status import INTERRUPTED, OK, STOP_EVERY_SAMPLES
+from eots.sim.status import INTERRUPTED, OK, STOP_EVERY_SAMPLES, stop_asked
 from eots.sim.waveforms import reference_sample
 
 MIN_LANES = 4  # below this, a group runs per run (docs/numerics.md "Lockstep batch")
@@ -239,7 +239,7 @@ def _group_loop(X, batch, rig, logs, acc, rows, status, t_end, runs, S, members,
                                   tj + h)
         if m == 0:
             return
-        if k % STOP_EVERY_SAMPLES == STOP_EVERY_SAMPLES - 1 and stop[0] != 0:
+        if stop_asked(k, STOP_EVERY_SAMPLES, stop):
             for q in range(m):
                 w = members[q]
                 _finish_lane(S, q, w, runs[w], X, xc, row, rows, status, t_end,
